@@ -81,7 +81,12 @@ pub struct ContactMaterial {
 
 impl ContactMaterial {
     /// A validated contact material.
-    pub fn new(youngs_modulus: f64, poisson_ratio: f64, friction: f64, damping_ratio: f64) -> Result<Self, MaterialError> {
+    pub fn new(
+        youngs_modulus: f64,
+        poisson_ratio: f64,
+        friction: f64,
+        damping_ratio: f64,
+    ) -> Result<Self, MaterialError> {
         let material = Self { youngs_modulus, poisson_ratio, friction, damping_ratio };
         material.validate()?;
         Ok(material)

@@ -98,9 +98,8 @@ impl Spheres {
     /// The index of the first sphere with a non-finite position, velocity or angular velocity.
     pub fn first_non_finite(&self) -> Option<usize> {
         let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        (0..self.len()).find(|&i| {
-            !(finite(&self.position[i]) && finite(&self.velocity[i]) && finite(&self.angular_velocity[i]))
-        })
+        (0..self.len())
+            .find(|&i| !(finite(&self.position[i]) && finite(&self.velocity[i]) && finite(&self.angular_velocity[i])))
     }
 }
 

@@ -1,1 +1,27 @@
-//! placeholder
+//! The space a scene lives in and the search for sphere pairs that may touch.
+//!
+//! - [`Space`]: open box, fully periodic box and sheared periodic (Lees–Edwards) box, behind one trait
+//!   that gives the minimum-image displacement of a pair, its image index, the velocity jump of that
+//!   image and the wrapping of a position and velocity. Every use of a pair goes through
+//!   [`Space::minimum_image`].
+//! - [`CellGrid`] and [`VerletList`]: a uniform cell grid and a Verlet neighbour list with a skin, rebuilt
+//!   only when accumulated displacements (and the change of the image shift) could let a contact be missed.
+//! - [`walls`]: plane and box walls, whose contact with a sphere is parry's query.
+//! - [`shapes`]: parry `Ball`/`Aabb` for spheres, cells and the domain; the glam ↔ nalgebra edge.
+
+pub mod grid;
+pub mod open;
+pub mod periodic;
+pub mod shapes;
+pub mod sheared;
+pub mod space;
+pub mod verlet;
+pub mod walls;
+
+pub use grid::{CellGrid, brute_force_pairs};
+pub use open::OpenSpace;
+pub use periodic::PeriodicBox;
+pub use sheared::ShearedBox;
+pub use space::{GeometryError, PairImage, Space};
+pub use verlet::VerletList;
+pub use walls::{Wall, WallContact};

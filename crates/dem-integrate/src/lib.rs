@@ -1,1 +1,31 @@
-//! placeholder
+//! Time stepping of bonded spheres and rigid clumps: the engine's step loop.
+//!
+//! One step of [`Simulation::step`], top to bottom: half kick → drift (and wrap) → hooks (a shear cell moves
+//! its images) → neighbour update → contact forces → bond forces → body forces → half kick → energy ledger
+//! and blow-up guard. Forces are computed per pair in parallel and summed per sphere in pair order, so the
+//! result is bit-for-bit the same for any number of threads.
+//!
+//! The state is the caller's ([`World`]); the laws are type parameters (no dynamic dispatch per pair).
+
+pub mod bonds;
+pub mod clump;
+pub mod contacts;
+pub mod energy;
+pub mod error;
+pub mod guard;
+pub mod hooks;
+pub mod rotation;
+pub mod stepper;
+pub mod timestep;
+pub mod world;
+
+pub use bonds::Bonds;
+pub use clump::{Clump, Clumps};
+pub use contacts::{ContactRecord, Contacts, SelfContact};
+pub use energy::{EnergyLedger, RodEnergy, rod_energy};
+pub use error::StepError;
+pub use guard::Guard;
+pub use hooks::{NoHook, StepHook};
+pub use stepper::Simulation;
+pub use timestep::{LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step};
+pub use world::World;

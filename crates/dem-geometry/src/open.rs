@@ -1,0 +1,24 @@
+//! Open space: no periodicity, the displacement of a pair is plain `a - b`.
+
+use crate::space::{PairImage, Space};
+use dem_core::Vec3;
+
+/// Unbounded space (walls, if any, are separate objects).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct OpenSpace;
+
+impl Space for OpenSpace {
+    fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
+        PairImage { displacement: a - b, image: 0 }
+    }
+
+    fn velocity_jump(&self, _image: i32) -> Vec3 {
+        Vec3::zeros()
+    }
+
+    fn wrap(&self, _position: &mut Vec3, _velocity: &mut Vec3) {}
+
+    fn periodic_lengths(&self) -> [Option<f64>; 3] {
+        [None; 3]
+    }
+}

@@ -1,0 +1,94 @@
+//! Sheared periodic box (Lees–Edwards geometry): periodic in x and z; the images across y are shifted in
+//! x by `s` and move with `U = gamma_dot L_y` in x.
+//!
+//! The shift `s(t) = U t mod L_x` and the velocity jump `U` are set from outside (the shear cell drives
+//! them, see `dem-shear`). Minimum image of `d`: `k = round(d_y/L_y)`, `d_y -= k L_y`, `d_x -= k s`, then
+//! the x and z wraps; the relative velocity loses `k U e_x`. A sphere leaving through the top re-enters at
+//! the bottom with `x -= s`, `v_x -= U`, and the reverse through the bottom.
+
+use crate::space::{GeometryError, PairImage, Space, check_length, nearest, wrap_coordinate};
+use dem_core::Vec3;
+
+/// Periodic box whose y-images slide in x.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ShearedBox {
+    lengths: Vec3,
+    shift: f64,
+    jump_velocity: f64,
+}
+
+impl ShearedBox {
+    /// A sheared box with edges `lengths`, no shift and no velocity jump yet.
+    pub fn new(lengths: Vec3) -> Result<Self, GeometryError> {
+        for (axis, length) in ['x', 'y', 'z'].into_iter().zip(lengths.iter()) {
+            check_length(axis, *length)?;
+        }
+        Ok(Self { lengths, shift: 0.0, jump_velocity: 0.0 })
+    }
+
+    /// Edge lengths, m.
+    pub fn lengths(&self) -> Vec3 {
+        self.lengths
+    }
+
+    /// Sets the x-offset `s` of the image above (reduced to `[0, L_x)`), m.
+    pub fn set_shift(&mut self, shift: f64) {
+        self.shift = wrap_coordinate(shift, self.lengths.x);
+    }
+
+    /// Sets the x-velocity `U` of the image above relative to the primary cell, m/s.
+    pub fn set_jump_velocity(&mut self, jump_velocity: f64) {
+        self.jump_velocity = jump_velocity;
+    }
+
+    /// The x-velocity `U` of the image above, m/s.
+    pub fn jump_velocity(&self) -> f64 {
+        self.jump_velocity
+    }
+}
+
+impl Space for ShearedBox {
+    fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
+        let d = a - b;
+        let image = (d.y / self.lengths.y).round();
+        let k = image as i32;
+        PairImage {
+            displacement: Vec3::new(
+                nearest(d.x - image * self.shift, self.lengths.x),
+                d.y - image * self.lengths.y,
+                nearest(d.z, self.lengths.z),
+            ),
+            image: k,
+        }
+    }
+
+    fn velocity_jump(&self, image: i32) -> Vec3 {
+        Vec3::new(f64::from(image) * self.jump_velocity, 0.0, 0.0)
+    }
+
+    fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3) {
+        let height = self.lengths.y;
+        let mut crossings = (position.y / height).floor();
+        let mut y = position.y - crossings * height;
+        if y >= height {
+            // Round-off put a sphere just below the bottom at the top edge: it has not crossed.
+            y -= height;
+            crossings += 1.0;
+        }
+        if crossings != 0.0 {
+            position.x -= crossings * self.shift;
+            velocity.x -= crossings * self.jump_velocity;
+        }
+        position.y = y.max(0.0);
+        position.x = wrap_coordinate(position.x, self.lengths.x);
+        position.z = wrap_coordinate(position.z, self.lengths.z);
+    }
+
+    fn periodic_lengths(&self) -> [Option<f64>; 3] {
+        [Some(self.lengths.x), Some(self.lengths.y), Some(self.lengths.z)]
+    }
+
+    fn image_shift(&self) -> f64 {
+        self.shift
+    }
+}

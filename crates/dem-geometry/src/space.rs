@@ -1,0 +1,104 @@
+//! The [`Space`] trait: minimum image, image index, velocity jump and wrapping.
+//!
+//! For a pair vector `d = x_a - x_b` the space picks the nearest image of `b`,
+//! `b' = b + k (s, L_y, 0) + m_x L_x e_x + m_z L_z e_z`, and reports `d' = x_a - x_b'` and the
+//! y-image index `k`. In a sheared box the image `k` moves with `k U e_x` (`U = gamma_dot L_y`), so the
+//! relative velocity of the pair is `v_a - v_b - k U e_x`: [`Space::velocity_jump`] gives `k U e_x`.
+
+use dem_core::Vec3;
+use thiserror::Error;
+
+/// A pair vector reduced to the nearest image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairImage {
+    /// Minimum-image displacement `x_a - x_b'`, m.
+    pub displacement: Vec3,
+    /// The y-image index `k` of `b'` (0 in spaces not periodic in y).
+    pub image: i32,
+}
+
+/// Errors of geometry set-up.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum GeometryError {
+    /// A periodic edge shorter than twice the interaction range: the minimum image is not unique.
+    #[error(
+        "the periodic box edge along {axis} is {length:e} m, but it must be at least twice the interaction range \
+         ({cutoff:e} m) so that each pair has one nearest image"
+    )]
+    BoxTooSmall {
+        /// `x`, `y` or `z`.
+        axis: char,
+        /// Edge length, m.
+        length: f64,
+        /// Largest pair cut-off (sum of radii plus skin), m.
+        cutoff: f64,
+    },
+    /// A box edge that is not a positive finite length.
+    #[error("the box edge along {axis} is {length}, but it must be a finite length > 0")]
+    InvalidLength {
+        /// `x`, `y` or `z`.
+        axis: char,
+        /// The value given.
+        length: f64,
+    },
+    /// A non-finite position handed to the neighbour search.
+    #[error("sphere {sphere} has a non-finite position: the state has blown up")]
+    NonFinitePosition {
+        /// Sphere index.
+        sphere: usize,
+    },
+}
+
+/// Checks that a box edge is a positive finite length.
+pub(crate) fn check_length(axis: char, length: f64) -> Result<(), GeometryError> {
+    if length.is_finite() && length > 0.0 { Ok(()) } else { Err(GeometryError::InvalidLength { axis, length }) }
+}
+
+/// The geometry of the domain: how pairs see each other and how spheres re-enter.
+pub trait Space: Send + Sync {
+    /// Minimum-image displacement `a - b` and the y-image index.
+    fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage;
+
+    /// The velocity of y-image `image` relative to the primary cell, `k U e_x` (zero unless sheared).
+    fn velocity_jump(&self, image: i32) -> Vec3;
+
+    /// Brings a position back into the primary cell and adjusts the velocity by the jump of the image
+    /// it came from. Idempotent.
+    fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3);
+
+    /// Edge lengths of the periodic directions (`None` where the space is open).
+    fn periodic_lengths(&self) -> [Option<f64>; 3];
+
+    /// The x-offset `s` of the first y-image (zero unless sheared), m.
+    fn image_shift(&self) -> f64 {
+        0.0
+    }
+
+    /// Minimum-image displacement alone.
+    fn displacement(&self, a: &Vec3, b: &Vec3) -> Vec3 {
+        self.minimum_image(a, b).displacement
+    }
+
+    /// Checks that every periodic edge is at least twice `cutoff`.
+    fn check_cutoff(&self, cutoff: f64) -> Result<(), GeometryError> {
+        for (axis, length) in ['x', 'y', 'z'].into_iter().zip(self.periodic_lengths()) {
+            if let Some(length) = length
+                && length < 2.0 * cutoff
+            {
+                return Err(GeometryError::BoxTooSmall { axis, length, cutoff });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Wraps `x` into `[0, length)`, robust to round-off at the upper edge.
+pub(crate) fn wrap_coordinate(x: f64, length: f64) -> f64 {
+    let wrapped = x.rem_euclid(length);
+    if wrapped >= length { 0.0 } else { wrapped }
+}
+
+/// Reduces a component of a displacement to the nearest image, `d - L round(d / L)`.
+pub(crate) fn nearest(d: f64, length: f64) -> f64 {
+    d - length * (d / length).round()
+}

@@ -1,0 +1,169 @@
+//! The bonds of a scene: which spheres each joins, its constants, its law's state, and the per-step
+//! evaluation (parallel per bond, summed per sphere in bond order).
+
+use crate::world::World;
+use dem_bond::{BondKinematics, BondLaw, BondProperties};
+use dem_core::{BodyKind, BondMaterial, Vec3};
+use dem_geometry::Space;
+use rayon::prelude::*;
+
+/// Loads of one bond in the last evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+struct BondLoad {
+    force_on_i: Vec3,
+    moment_on_i: Vec3,
+    moment_on_j: Vec3,
+    potential_energy: f64,
+    dissipation_power: f64,
+    broken: bool,
+}
+
+/// All bonds, with the state of law `B`.
+#[derive(Clone, Debug)]
+pub struct Bonds<B: BondLaw> {
+    /// Sphere pairs `(i, j)` joined by each bond.
+    pub pairs: Vec<(u32, u32)>,
+    /// Constants of each bond.
+    pub properties: Vec<BondProperties>,
+    /// The law's state of each bond.
+    pub states: Vec<B::State>,
+    /// Whether each bond has broken (a broken bond carries nothing).
+    pub broken: Vec<bool>,
+    loads: Vec<BondLoad>,
+    /// `(min, max)` sphere pair and bond index, sorted: the bonded-pair lookup.
+    sorted_pairs: Vec<((u32, u32), usize)>,
+}
+
+impl<B: BondLaw> Default for Bonds<B> {
+    fn default() -> Self {
+        Self {
+            pairs: Vec::new(),
+            properties: Vec::new(),
+            states: Vec::new(),
+            broken: Vec::new(),
+            loads: Vec::new(),
+            sorted_pairs: Vec::new(),
+        }
+    }
+}
+
+/// The kinematics of bond `(i, j)`: `d = x_j - x_i` (minimum image) and `v_j` seen from `i`'s image.
+pub fn bond_kinematics<S: Space>(world: &World<S>, i: usize, j: usize, time_step: f64) -> BondKinematics {
+    let s = &world.spheres;
+    let image = world.space.minimum_image(&s.position[j], &s.position[i]);
+    BondKinematics {
+        displacement: image.displacement,
+        velocity_i: s.velocity[i],
+        velocity_j: s.velocity[j] - world.space.velocity_jump(image.image),
+        angular_velocity_i: s.angular_velocity[i],
+        angular_velocity_j: s.angular_velocity[j],
+        orientation_i: s.orientation[i],
+        orientation_j: s.orientation[j],
+        time_step,
+    }
+}
+
+impl<B: BondLaw> Bonds<B> {
+    /// No bonds.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of bonds (broken ones included).
+    pub fn len(&self) -> usize {
+        self.pairs.len()
+    }
+
+    /// True when there are no bonds.
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// Joins spheres `i` and `j` with an unstressed bond of `material`; its rest length is their present
+    /// distance.
+    pub fn add<S: Space>(&mut self, law: &B, world: &World<S>, i: usize, j: usize, material: &BondMaterial) {
+        let s = &world.spheres;
+        let kinematics = bond_kinematics(world, i, j, 0.0);
+        let properties = BondProperties::new(
+            material,
+            s.radius[i],
+            s.radius[j],
+            kinematics.displacement.norm(),
+            s.mass[i],
+            s.mass[j],
+            s.inertia[i],
+            s.inertia[j],
+        );
+        self.states.push(law.new_state(&properties, &kinematics));
+        self.properties.push(properties);
+        self.pairs.push((i as u32, j as u32));
+        self.broken.push(false);
+        self.loads.push(BondLoad::default());
+        let pair = (i.min(j) as u32, i.max(j) as u32);
+        let at = self.sorted_pairs.partition_point(|p| p.0 < pair);
+        self.sorted_pairs.insert(at, (pair, self.pairs.len() - 1));
+    }
+
+    /// Bonds every pair of consecutive spheres of every flexible body (a rod is a chain).
+    pub fn chain_flexible_bodies<S: Space>(law: &B, world: &World<S>, material: &BondMaterial) -> Self {
+        let mut bonds = Self::new();
+        for body in world.bodies.list.iter().filter(|b| b.kind == BodyKind::Flexible) {
+            for i in body.first..body.first + body.count.saturating_sub(1) {
+                bonds.add(law, world, i, i + 1, material);
+            }
+        }
+        bonds
+    }
+
+    /// True when an intact bond joins spheres `i` and `j`.
+    pub fn joins(&self, i: usize, j: usize) -> bool {
+        let pair = (i.min(j) as u32, i.max(j) as u32);
+        let at = self.sorted_pairs.partition_point(|p| p.0 < pair);
+        self.sorted_pairs[at..].iter().take_while(|p| p.0 == pair).any(|&(_, bond)| !self.broken[bond])
+    }
+
+    /// Evaluates every intact bond and adds its loads to the spheres, in bond order. Returns the bond
+    /// potential energy (Eq. 16) and the power dissipated by bond dampers.
+    pub(crate) fn apply<S: Space>(&mut self, law: &B, world: &mut World<S>, time_step: f64) -> (f64, f64) {
+        {
+            let world = &*world;
+            self.loads
+                .par_iter_mut()
+                .zip(self.states.par_iter_mut())
+                .zip(self.properties.par_iter())
+                .zip(self.pairs.par_iter().zip(self.broken.par_iter()))
+                .for_each(|(((load, state), properties), (&(i, j), &broken))| {
+                    if broken {
+                        *load = BondLoad { broken: true, ..BondLoad::default() };
+                        return;
+                    }
+                    let kinematics = bond_kinematics(world, i as usize, j as usize, time_step);
+                    let response = law.evaluate(properties, &kinematics, state);
+                    *load = BondLoad {
+                        force_on_i: response.force_on_i,
+                        moment_on_i: response.moment_on_i,
+                        moment_on_j: response.moment_on_j,
+                        potential_energy: response.potential_energy,
+                        dissipation_power: response.dissipation_power,
+                        broken: response.broken,
+                    };
+                });
+        }
+        let (mut potential, mut dissipation) = (0.0, 0.0);
+        let spheres = &mut world.spheres;
+        for (b, load) in self.loads.iter().enumerate() {
+            if load.broken {
+                self.broken[b] = true;
+                continue;
+            }
+            let (i, j) = (self.pairs[b].0 as usize, self.pairs[b].1 as usize);
+            spheres.force[i] += load.force_on_i;
+            spheres.force[j] -= load.force_on_i;
+            spheres.torque[i] += load.moment_on_i;
+            spheres.torque[j] += load.moment_on_j;
+            potential += load.potential_energy;
+            dissipation += load.dissipation_power;
+        }
+        (potential, dissipation)
+    }
+}

@@ -1,0 +1,203 @@
+//! Contacts between spheres: the Verlet list of candidates, the law's history per candidate (carried over
+//! rebuilds), and the per-step evaluation (parallel per pair, summed per sphere in pair order).
+
+use crate::bonds::Bonds;
+use crate::error::StepError;
+use crate::world::World;
+use dem_bond::BondLaw;
+use dem_contact::{ContactGeometry, ContactLaw};
+use dem_core::{BodyKind, Vec3};
+use dem_geometry::{Space, VerletList};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Whether spheres of the same flexible body may touch each other.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SelfContact {
+    /// Only spheres of different bodies touch (the paper's model).
+    #[default]
+    Exclude,
+    /// Spheres of one flexible body touch too, unless an intact bond joins them (so a broken bond's
+    /// spheres interact by contact).
+    Unbonded,
+}
+
+/// One touching pair in the last force evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ContactRecord {
+    /// First sphere.
+    pub i: u32,
+    /// Second sphere.
+    pub j: u32,
+    /// Minimum-image centre difference `x_i - x_j`, m.
+    pub displacement: Vec3,
+    /// Force on `i` (the force on `j` is its negative), N.
+    pub force: Vec3,
+    /// Torque on `i` about its centre, N m.
+    pub torque_i: Vec3,
+    /// Torque on `j` about its centre, N m.
+    pub torque_j: Vec3,
+    /// Elastic energy stored in the contact, J.
+    pub elastic_energy: f64,
+    /// Power dissipated in the contact, W.
+    pub dissipation_power: f64,
+    touching: bool,
+}
+
+/// The candidate pairs and what the law remembers about them.
+#[derive(Clone, Debug)]
+pub struct Contacts<C: ContactLaw> {
+    list: VerletList,
+    history: Vec<C::History>,
+    records: Vec<ContactRecord>,
+    old_pairs: Vec<(u32, u32)>,
+    old_history: Vec<C::History>,
+    /// Body mass of each sphere (for the contact's effective body mass).
+    body_mass: Vec<f64>,
+    self_contact: SelfContact,
+}
+
+impl<C: ContactLaw> Contacts<C> {
+    /// Contacts with a Verlet skin, m.
+    pub fn new(skin: f64, self_contact: SelfContact) -> Self {
+        Self {
+            list: VerletList::new(skin),
+            history: Vec::new(),
+            records: Vec::new(),
+            old_pairs: Vec::new(),
+            old_history: Vec::new(),
+            body_mass: Vec::new(),
+            self_contact,
+        }
+    }
+
+    /// The neighbour list.
+    pub fn list(&self) -> &VerletList {
+        &self.list
+    }
+
+    /// The pairs that touched in the last evaluation.
+    pub fn touching(&self) -> impl Iterator<Item = &ContactRecord> {
+        self.records.iter().filter(|r| r.touching)
+    }
+
+    /// Number of pairs touching in the last evaluation.
+    pub fn touching_count(&self) -> usize {
+        self.records.iter().filter(|r| r.touching).count()
+    }
+
+    /// Rebuilds the list if needed, carrying each surviving pair's history over.
+    fn update<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
+        if self.body_mass.len() != world.spheres.len() {
+            self.body_mass = world.body_mass_of_spheres();
+        }
+        let spheres = &world.spheres;
+        let self_contact = self.self_contact;
+        let may_touch = |i: usize, j: usize| {
+            let (bi, bj) = (spheres.body[i], spheres.body[j]);
+            if bi != bj {
+                return true;
+            }
+            self_contact == SelfContact::Unbonded
+                && world.bodies.list[bi as usize].kind == BodyKind::Flexible
+                && !bonds.joins(i, j)
+        };
+        if C::KEEPS_HISTORY {
+            self.old_pairs.clear();
+            self.old_pairs.extend_from_slice(self.list.pairs());
+            std::mem::swap(&mut self.old_history, &mut self.history);
+        }
+        let rebuilt = self
+            .list
+            .update(&world.space, &spheres.position, &spheres.radius, may_touch)
+            .map_err(|source| StepError::Geometry { step: world.step, source })?;
+        if !rebuilt {
+            if C::KEEPS_HISTORY {
+                std::mem::swap(&mut self.old_history, &mut self.history);
+            }
+            return Ok(());
+        }
+        let pairs = self.list.pairs();
+        self.records.clear();
+        self.records.resize(pairs.len(), ContactRecord::default());
+        self.history.clear();
+        self.history.resize(pairs.len(), C::History::default());
+        if C::KEEPS_HISTORY {
+            // Both lists are sorted: a merge carries each surviving pair's history to its new slot.
+            let mut old = 0;
+            for (new, pair) in pairs.iter().enumerate() {
+                while old < self.old_pairs.len() && self.old_pairs[old] < *pair {
+                    old += 1;
+                }
+                if old < self.old_pairs.len() && self.old_pairs[old] == *pair {
+                    self.history[new] = self.old_history[old];
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Evaluates every candidate pair and adds the loads of touching ones to the spheres, in pair order.
+    /// Returns the contact elastic energy and the power dissipated in contacts.
+    pub(crate) fn apply<S: Space, B: BondLaw>(
+        &mut self,
+        law: &C,
+        world: &mut World<S>,
+        bonds: &Bonds<B>,
+        time_step: f64,
+    ) -> Result<(f64, f64), StepError> {
+        self.update(world, bonds)?;
+        {
+            let spheres = &world.spheres;
+            let space = &world.space;
+            let body_mass = &self.body_mass;
+            self.records.par_iter_mut().zip(self.history.par_iter_mut()).zip(self.list.pairs().par_iter()).for_each(
+                |((record, history), &(i, j))| {
+                    let (i, j) = (i as usize, j as usize);
+                    let image = space.minimum_image(&spheres.position[i], &spheres.position[j]);
+                    let effective_mass = dem_core::reduced(body_mass[i], body_mass[j]);
+                    let geometry = ContactGeometry::new(
+                        image.displacement,
+                        spheres.radius[i],
+                        spheres.radius[j],
+                        effective_mass,
+                        spheres.velocity[i],
+                        spheres.angular_velocity[i],
+                        spheres.velocity[j] + space.velocity_jump(image.image),
+                        spheres.angular_velocity[j],
+                        time_step,
+                    );
+                    let Some(geometry) = geometry else {
+                        *history = C::History::default();
+                        record.touching = false;
+                        return;
+                    };
+                    let response = law.evaluate(&geometry, history);
+                    *record = ContactRecord {
+                        i: i as u32,
+                        j: j as u32,
+                        displacement: image.displacement,
+                        force: response.force,
+                        torque_i: response.torque_i(&geometry),
+                        torque_j: response.torque_j(&geometry),
+                        elastic_energy: response.elastic_energy,
+                        dissipation_power: response.dissipation_power,
+                        touching: true,
+                    };
+                },
+            );
+        }
+        let (mut elastic, mut dissipation) = (0.0, 0.0);
+        let spheres = &mut world.spheres;
+        for record in self.records.iter().filter(|r| r.touching) {
+            let (i, j) = (record.i as usize, record.j as usize);
+            spheres.force[i] += record.force;
+            spheres.force[j] -= record.force;
+            spheres.torque[i] += record.torque_i;
+            spheres.torque[j] += record.torque_j;
+            elastic += record.elastic_energy;
+            dissipation += record.dissipation_power;
+        }
+        Ok((elastic, dissipation))
+    }
+}

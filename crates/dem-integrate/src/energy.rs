@@ -1,0 +1,64 @@
+//! The energy ledger (paper Eqs. 13–16): global and local kinetic energy of each rod, bond potential,
+//! contact elastic energy, and the work dissipated so far by contact and bond dampers.
+//!
+//! `E_kin^glo = 1/2 m_p v_O^2` (Eq. 14), `E_kin^loc = sum 1/2 m_s |v_s - v_O|^2 + sum 1/2 J_s |w_s|^2`
+//! (Eq. 15). Dissipated work is `integral P dt`, summed once per force evaluation with the step `dt`
+//! (the two half kicks around an evaluation span one step). In a closed system
+//! `E_kin + E_pot + E_contact + W_dissipated` is conserved up to the integrator's error.
+
+use dem_core::{Body, Spheres};
+use serde::{Deserialize, Serialize};
+
+/// The kinetic energy of one rod split as in Eqs. 13–15.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RodEnergy {
+    /// `1/2 m_p v_O^2`, J.
+    pub global_kinetic: f64,
+    /// `sum 1/2 m_s |v_s - v_O|^2 + sum 1/2 J_s |w_s|^2`, J.
+    pub local_kinetic: f64,
+}
+
+/// Eqs. 14–15 for one body.
+pub fn rod_energy(spheres: &Spheres, body: &Body) -> RodEnergy {
+    let centre_velocity = body.velocity(spheres);
+    let mut local_kinetic = 0.0;
+    for s in body.spheres() {
+        local_kinetic += 0.5 * spheres.mass[s] * (spheres.velocity[s] - centre_velocity).norm_squared()
+            + 0.5 * spheres.inertia[s] * spheres.angular_velocity[s].norm_squared();
+    }
+    RodEnergy { global_kinetic: 0.5 * body.mass(spheres) * centre_velocity.norm_squared(), local_kinetic }
+}
+
+/// Where the energy of the whole scene is, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergyLedger {
+    /// Sum of the rods' global kinetic energies (Eq. 14).
+    pub global_kinetic: f64,
+    /// Sum of the rods' local kinetic energies (Eq. 15).
+    pub local_kinetic: f64,
+    /// Bond potential energy (Eq. 16).
+    pub bond_potential: f64,
+    /// Elastic energy stored in contacts.
+    pub contact_elastic: f64,
+    /// Work dissipated by contact dampers and sliding so far.
+    pub dissipated_contact: f64,
+    /// Work dissipated by bond dampers so far.
+    pub dissipated_bond: f64,
+}
+
+impl EnergyLedger {
+    /// Kinetic energy, `E_kin = E_kin^glo + E_kin^loc` (Eq. 13).
+    pub fn kinetic(&self) -> f64 {
+        self.global_kinetic + self.local_kinetic
+    }
+
+    /// Mechanical energy: kinetic + bond potential + contact elastic.
+    pub fn mechanical(&self) -> f64 {
+        self.kinetic() + self.bond_potential + self.contact_elastic
+    }
+
+    /// Mechanical energy plus all that was dissipated: constant in a closed system.
+    pub fn total(&self) -> f64 {
+        self.mechanical() + self.dissipated_contact + self.dissipated_bond
+    }
+}

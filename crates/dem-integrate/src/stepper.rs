@@ -1,0 +1,264 @@
+//! The step loop: velocity Verlet (kick–drift–kick) over flexible spheres and rigid clumps, generic over
+//! the contact law `C`, the bond law `B`, the space `S` and a hook `H`.
+//!
+//! ```text
+//! v += F/m dt/2,  w += T/J dt/2          clumps: V += F/M dt/2, L += T dt/2
+//! x += v dt,  q <- exp(w dt) q, wrap     clumps: X += V dt, free rotor, spheres placed
+//! t += dt;  hook.before_forces
+//! F, T <- contacts + bonds + m g         (damping sees the half-step velocities)
+//! v += F/m dt/2,  w += T/J dt/2          clumps likewise
+//! ```
+
+use crate::bonds::Bonds;
+use crate::clump::Clumps;
+use crate::contacts::{ContactRecord, Contacts, SelfContact};
+use crate::energy::{EnergyLedger, rod_energy};
+use crate::error::StepError;
+use crate::guard::Guard;
+use crate::hooks::{NoHook, StepHook};
+use crate::rotation::turn;
+use crate::world::World;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::{BodyKind, Vec3};
+use dem_geometry::Space;
+use rayon::prelude::*;
+
+/// A simulation: the caller's world, the laws, the bonds, and the stepper's own bookkeeping.
+pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHook> {
+    /// The state (spheres, bodies, space, clock).
+    pub world: World<S>,
+    /// The contact law between spheres of different bodies.
+    pub contact_law: C,
+    /// The bond law.
+    pub bond_law: B,
+    /// The bonds and their state.
+    pub bonds: Bonds<B>,
+    /// The rigid bodies.
+    pub clumps: Clumps,
+    /// The hook called every step.
+    pub hook: H,
+    /// When to stop as blown up.
+    pub guard: Guard,
+    contacts: Contacts<C>,
+    time_step: f64,
+    integrated_alone: Vec<bool>,
+    bond_potential: f64,
+    contact_elastic: f64,
+    dissipated_contact: f64,
+    dissipated_bond: f64,
+    forces_ready: bool,
+    initial_total: Option<f64>,
+}
+
+impl<S: Space, C: ContactLaw, B: BondLaw> Simulation<S, C, B, NoHook> {
+    /// A simulation without hooks. Rigid bodies become clumps; their spheres are placed rigidly.
+    pub fn new(world: World<S>, contact_law: C, bond_law: B, bonds: Bonds<B>, time_step: f64) -> Self {
+        Self::with_hook(world, contact_law, bond_law, bonds, time_step, NoHook)
+    }
+}
+
+impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H> {
+    /// A simulation with a hook.
+    pub fn with_hook(
+        mut world: World<S>,
+        contact_law: C,
+        bond_law: B,
+        bonds: Bonds<B>,
+        time_step: f64,
+        hook: H,
+    ) -> Self {
+        let clumps = Clumps::from_world(&mut world);
+        let mut integrated_alone = vec![true; world.spheres.len()];
+        for body in world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid) {
+            integrated_alone[body.spheres()].fill(false);
+        }
+        let skin = 0.1 * world.spheres.max_radius();
+        Self {
+            world,
+            contact_law,
+            bond_law,
+            bonds,
+            clumps,
+            hook,
+            guard: Guard::default(),
+            contacts: Contacts::new(skin, SelfContact::Exclude),
+            time_step,
+            integrated_alone,
+            bond_potential: 0.0,
+            contact_elastic: 0.0,
+            dissipated_contact: 0.0,
+            dissipated_bond: 0.0,
+            forces_ready: false,
+            initial_total: None,
+        }
+    }
+
+    /// Sets the Verlet skin (m) and whether spheres of one flexible body may touch.
+    pub fn with_contacts(mut self, skin: f64, self_contact: SelfContact) -> Self {
+        self.contacts = Contacts::new(skin, self_contact);
+        self.forces_ready = false;
+        self
+    }
+
+    /// Sets the blow-up guard.
+    pub fn with_guard(mut self, guard: Guard) -> Self {
+        self.guard = guard;
+        self
+    }
+
+    /// The time step, s.
+    pub fn time_step(&self) -> f64 {
+        self.time_step
+    }
+
+    /// The contacts of the last force evaluation.
+    pub fn contacts(&self) -> &Contacts<C> {
+        &self.contacts
+    }
+
+    /// The touching pairs of the last force evaluation.
+    pub fn touching(&self) -> impl Iterator<Item = &ContactRecord> {
+        self.contacts.touching()
+    }
+
+    /// The energy ledger now.
+    pub fn energy(&self) -> EnergyLedger {
+        let s = &self.world.spheres;
+        let (mut global_kinetic, mut local_kinetic) = (0.0, 0.0);
+        for body in &self.world.bodies.list {
+            let energy = rod_energy(s, body);
+            global_kinetic += energy.global_kinetic;
+            local_kinetic += energy.local_kinetic;
+        }
+        EnergyLedger {
+            global_kinetic,
+            local_kinetic,
+            bond_potential: self.bond_potential,
+            contact_elastic: self.contact_elastic,
+            dissipated_contact: self.dissipated_contact,
+            dissipated_bond: self.dissipated_bond,
+        }
+    }
+
+    /// Advances the world by `steps` steps; stops at the first error.
+    pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        (0..steps).try_for_each(|_| self.step())
+    }
+
+    /// Evaluates the loads at the present state (done once before the first step).
+    pub fn prepare(&mut self) -> Result<(), StepError> {
+        if !self.forces_ready {
+            self.compute_forces()?;
+            self.forces_ready = true;
+            self.initial_total = Some(self.energy().total());
+        }
+        Ok(())
+    }
+
+    /// One velocity-Verlet step.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        self.prepare()?;
+        let dt = self.time_step;
+        self.kick(0.5 * dt);
+        self.drift(dt);
+        self.world.time += dt;
+        self.world.step += 1;
+        self.hook.before_forces(&mut self.world);
+        let (contact_power, bond_power) = self.compute_forces()?;
+        self.kick(0.5 * dt);
+        self.clumps.place(&mut self.world);
+        self.dissipated_contact += contact_power * dt;
+        self.dissipated_bond += bond_power * dt;
+        self.check()
+    }
+
+    fn kick(&mut self, h: f64) {
+        let s = &mut self.world.spheres;
+        s.velocity
+            .par_iter_mut()
+            .zip(s.angular_velocity.par_iter_mut())
+            .zip(s.force.par_iter().zip(s.torque.par_iter()))
+            .zip(s.mass.par_iter().zip(s.inertia.par_iter()))
+            .zip(self.integrated_alone.par_iter())
+            .for_each(|((((v, w), (f, t)), (m, j)), &alone)| {
+                if alone {
+                    *v += f * (h / m);
+                    *w += t * (h / j);
+                }
+            });
+        self.clumps.kick(h);
+    }
+
+    fn drift(&mut self, dt: f64) {
+        let space = &self.world.space;
+        let s = &mut self.world.spheres;
+        s.position
+            .par_iter_mut()
+            .zip(s.velocity.par_iter_mut())
+            .zip(s.orientation.par_iter_mut().zip(s.angular_velocity.par_iter()))
+            .zip(self.integrated_alone.par_iter())
+            .for_each(|(((x, v), (q, w)), &alone)| {
+                if alone {
+                    *x += *v * dt;
+                    space.wrap(x, v);
+                    *q = turn(q, w, dt);
+                }
+            });
+        self.clumps.drift(&mut self.world, dt);
+    }
+
+    /// Loads at the present state; returns the power dissipated in contacts and in bonds.
+    fn compute_forces(&mut self) -> Result<(f64, f64), StepError> {
+        self.world.spheres.clear_loads();
+        let (elastic, contact_power) =
+            self.contacts.apply(&self.contact_law, &mut self.world, &self.bonds, self.time_step)?;
+        let (potential, bond_power) = self.bonds.apply(&self.bond_law, &mut self.world, self.time_step);
+        if let Some(g) = self.world.gravity {
+            let s = &mut self.world.spheres;
+            s.force.par_iter_mut().zip(s.mass.par_iter()).for_each(|(f, m)| *f += g * *m);
+        }
+        self.clumps.gather(&self.world);
+        self.contact_elastic = elastic;
+        self.bond_potential = potential;
+        Ok((contact_power, bond_power))
+    }
+
+    fn check(&self) -> Result<(), StepError> {
+        let s = &self.world.spheres;
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        if let Some(sphere) = s.first_non_finite() {
+            let quantity = if !finite(&s.position[sphere]) {
+                "position"
+            } else if !finite(&s.velocity[sphere]) {
+                "velocity"
+            } else {
+                "angular velocity"
+            };
+            return Err(StepError::NonFinite {
+                step: self.world.step,
+                time: self.world.time,
+                sphere,
+                body: s.body[sphere],
+                quantity,
+            });
+        }
+        if let (Some(factor), Some(initial)) = (self.guard.energy_growth_factor, self.initial_total)
+            && self.world.step.is_multiple_of(self.guard.energy_check_interval.max(1))
+            && initial > 0.0
+        {
+            let energy = self.energy().total();
+            let bound = factor * initial;
+            if energy.is_nan() || energy > bound {
+                return Err(StepError::EnergyGrowth {
+                    step: self.world.step,
+                    time: self.world.time,
+                    energy,
+                    bound,
+                    initial,
+                });
+            }
+        }
+        Ok(())
+    }
+}
