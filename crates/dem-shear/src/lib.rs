@@ -1,1 +1,19 @@
-//! placeholder
+//! Scenes and analysis: rods built from spheres, the two-rod collision study, the Lees–Edwards driver of a
+//! sheared box, and what is measured (energies, restitution), plus VTK snapshots for ParaView.
+//!
+//! Scene descriptions are plain serde structs (the CLI reads them from RON files); building and running a
+//! scene is generic over the contact and bond laws, so a researcher's own law runs through the same path.
+
+pub mod collision;
+pub mod lees_edwards;
+pub mod restitution;
+pub mod rods;
+pub mod vtk;
+
+pub use collision::{
+    CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision, calibrate_contact_damping,
+    run_collision,
+};
+pub use lees_edwards::LeesEdwards;
+pub use restitution::RestitutionMeter;
+pub use rods::{RodGeometry, push_rod};

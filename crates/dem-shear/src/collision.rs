@@ -1,0 +1,314 @@
+//! The two-rod collision study (paper Figs. 1–3): rod A, axis along y, flies along x at `v0` into rod B,
+//! axis along z, at rest; their centres lie on the x axis. Measured: the coefficient of restitution of the
+//! centres of mass and the energy history (Eqs. 13–16), normalised by the initial total energy.
+//!
+//! With even `n` the rods meet where four spheres touch, symmetrically about the x axis, so the centres of
+//! mass gain no sideways motion and the rods no spin (a test checks it).
+
+use crate::restitution::RestitutionMeter;
+use crate::rods::{RodGeometry, push_rod};
+use dem_bond::BondLaw;
+use dem_contact::{Calibration, CalibrationError, ContactLaw, calibrate_damping};
+use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, MaterialError, Spheres, Vec3};
+use dem_geometry::OpenSpace;
+use dem_integrate::timestep::TimeStepInputs;
+use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World, advise_time_step};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// How the rods are modelled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RodModel {
+    /// Rigid clumps: the limit of infinitely stiff bonds.
+    Rigid,
+    /// Spheres joined by bonds of this material.
+    Flexible(BondMaterial),
+}
+
+fn default_separation() -> f64 {
+    0.5e-3
+}
+
+fn default_max_time() -> f64 {
+    0.02
+}
+
+fn default_sample_interval() -> f64 {
+    1e-5
+}
+
+/// A two-rod collision, as read from a scene file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionScene {
+    /// Both rods' shape and density.
+    pub rod: RodGeometry,
+    /// Rigid or flexible rods.
+    pub model: RodModel,
+    /// Contact material; its `damping_ratio` is `beta_c` unless calibrated.
+    pub contact: ContactMaterial,
+    /// If set, `beta_c` is calibrated so that two rigid rods of this scene collide with this COR.
+    #[serde(default)]
+    pub calibrate_rigid_cor: Option<f64>,
+    /// Speed of rod A, m/s.
+    pub impact_speed: f64,
+    /// Gap between the surfaces at the start, m.
+    pub gap: f64,
+    /// Time step.
+    #[serde(default)]
+    pub time_step: TimeStep,
+    /// Allow a time step above the stable limit (stability studies only).
+    #[serde(default)]
+    pub allow_unstable_time_step: bool,
+    /// Relative travel without contact after which the collision is over, m.
+    #[serde(default = "default_separation")]
+    pub separation_distance: f64,
+    /// Simulated time after which the run stops even if the rods still touch, s.
+    #[serde(default = "default_max_time")]
+    pub max_time: f64,
+    /// Interval between energy samples, s.
+    #[serde(default = "default_sample_interval")]
+    pub sample_interval: f64,
+}
+
+/// Why a collision could not be run.
+#[derive(Debug, Error)]
+pub enum CollisionError {
+    /// A material value is out of range.
+    #[error("{section}: {source}")]
+    Material {
+        /// `contact` or `model`.
+        section: &'static str,
+        /// What is wrong.
+        source: MaterialError,
+    },
+    /// A scene value is out of range.
+    #[error("`{field}` is {value}, but it must be {allowed}")]
+    Invalid {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The time step cannot be used.
+    #[error(transparent)]
+    TimeStep(#[from] TimeStepError),
+    /// The run blew up.
+    #[error(transparent)]
+    Step(#[from] StepError),
+    /// The rods were still touching (or had not separated far enough) at `max_time`.
+    #[error("the rods had not separated by max_time = {max_time:e} s ({episodes} contact episodes so far); raise `max_time`")]
+    Unfinished {
+        /// The limit, s.
+        max_time: f64,
+        /// Episodes seen.
+        episodes: usize,
+    },
+    /// The contact damping calibration failed.
+    #[error("calibrating beta_c: {0}")]
+    Calibration(String),
+}
+
+/// One point of the energy history, each energy divided by the initial total energy.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergySample {
+    /// Time, s.
+    pub time: f64,
+    /// Global kinetic energy (Eq. 14).
+    pub global_kinetic: f64,
+    /// Local kinetic energy (Eq. 15).
+    pub local_kinetic: f64,
+    /// Bond potential energy (Eq. 16).
+    pub bond_potential: f64,
+    /// Contact elastic energy.
+    pub contact_elastic: f64,
+    /// Work dissipated so far (contacts and bonds).
+    pub dissipated: f64,
+}
+
+/// What a collision gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CollisionResult {
+    /// COR after the last contact episode.
+    pub cor: f64,
+    /// COR at the end of the first episode.
+    pub cor_first_episode: f64,
+    /// Number of contact episodes.
+    pub episodes: usize,
+    /// The contact damping ratio used.
+    pub contact_damping_ratio: f64,
+    /// The time step used, s.
+    pub time_step: f64,
+    /// The advisor's stable limit, s.
+    pub stable_time_step: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Largest sideways speed of either centre of mass, relative to the impact speed (0 by symmetry).
+    pub max_sideways_velocity: f64,
+    /// The energy history.
+    pub series: Vec<EnergySample>,
+}
+
+impl CollisionScene {
+    /// Checks every value of the scene.
+    pub fn validate(&self) -> Result<(), CollisionError> {
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 {
+                Ok(())
+            } else {
+                Err(CollisionError::Invalid { field, value, allowed: "a finite number > 0" })
+            }
+        };
+        positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
+        positive("rod.density", self.rod.density)?;
+        if self.rod.spheres == 0 {
+            return Err(CollisionError::Invalid { field: "rod.spheres", value: 0.0, allowed: "at least 1" });
+        }
+        self.contact.validate().map_err(|source| CollisionError::Material { section: "contact", source })?;
+        if let RodModel::Flexible(bond) = &self.model {
+            bond.validate().map_err(|source| CollisionError::Material { section: "model", source })?;
+        }
+        if let Some(target) = self.calibrate_rigid_cor
+            && !(target > 0.0 && target < 1.0)
+        {
+            return Err(CollisionError::Invalid { field: "calibrate_rigid_cor", value: target, allowed: "in (0, 1)" });
+        }
+        positive("impact_speed", self.impact_speed)?;
+        positive("gap", self.gap)?;
+        positive("separation_distance", self.separation_distance)?;
+        positive("max_time", self.max_time)?;
+        positive("sample_interval", self.sample_interval)
+    }
+
+    /// The same scene with rigid rods.
+    pub fn rigid(&self) -> Self {
+        Self { model: RodModel::Rigid, ..self.clone() }
+    }
+}
+
+/// The world of the scene: two rods a gap apart, A moving toward B.
+pub fn build_collision(scene: &CollisionScene) -> World<OpenSpace> {
+    let kind = match scene.model {
+        RodModel::Rigid => BodyKind::Rigid,
+        RodModel::Flexible(_) => BodyKind::Flexible,
+    };
+    let mut spheres = Spheres::with_capacity(2 * scene.rod.spheres);
+    let mut bodies = Bodies::default();
+    let radius = 0.5 * scene.rod.sphere_diameter;
+    // With even n the nearest spheres sit at ±r off the x axis, so they first touch at a centre distance
+    // sqrt(4 r^2 - 2 r^2) = sqrt(2) r; with odd n a sphere sits on the axis and touches at 2 r.
+    let touching = if scene.rod.spheres % 2 == 0 { 2f64.sqrt() * radius } else { 2.0 * radius };
+    let separation = touching + scene.gap;
+    let velocity = Vec3::new(scene.impact_speed, 0.0, 0.0);
+    push_rod(&mut spheres, &mut bodies, &scene.rod, kind, Vec3::new(-0.5 * separation, 0.0, 0.0), Vec3::y(), velocity);
+    push_rod(&mut spheres, &mut bodies, &scene.rod, kind, Vec3::new(0.5 * separation, 0.0, 0.0), Vec3::z(), Vec3::zeros());
+    World::new(spheres, bodies, OpenSpace)
+}
+
+/// The advisor's view of a world with bonds.
+pub fn advise<B: BondLaw>(
+    world: &World<OpenSpace>,
+    bonds: &Bonds<B>,
+    contact: &ContactMaterial,
+    impact_speed: f64,
+) -> TimeStepAdvice {
+    let bond_list: Vec<_> = bonds.pairs.iter().copied().zip(bonds.properties.iter().copied()).collect();
+    advise_time_step(&TimeStepInputs {
+        spheres: &world.spheres,
+        bodies: &world.bodies,
+        bonds: &bond_list,
+        contact: Some(contact),
+        impact_speed,
+    })
+}
+
+/// Runs one collision with the contact law `make_contact(material)` and the bond law `bond_law`.
+/// `observe` is called at every energy sample with the world and the bond pairs (for snapshots).
+pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &CollisionScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    observe: &mut dyn FnMut(&World<OpenSpace>, &[(u32, u32)]),
+) -> Result<CollisionResult, CollisionError> {
+    scene.validate()?;
+    let mut contact = scene.contact;
+    if let Some(target) = scene.calibrate_rigid_cor {
+        contact.damping_ratio = calibrate_contact_damping(scene, target, make_contact, bond_law)?.damping_ratio;
+    }
+    let scene = CollisionScene { contact, calibrate_rigid_cor: None, ..scene.clone() };
+    let world = build_collision(&scene);
+    let bonds = match &scene.model {
+        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
+        RodModel::Rigid => Bonds::new(),
+    };
+    let advice = advise(&world, &bonds, &contact, scene.impact_speed);
+    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    let mut simulation = Simulation::new(world, make_contact(&contact), bond_law.clone(), bonds, dt);
+    simulation.prepare()?;
+    let initial = simulation.energy().total();
+    let mut meter = RestitutionMeter::new(-scene.impact_speed, scene.separation_distance);
+    let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
+    let mut series = Vec::new();
+    let mut max_sideways: f64 = 0.0;
+    let sample = |simulation: &Simulation<OpenSpace, C, B>, series: &mut Vec<EnergySample>| {
+        let energy = simulation.energy();
+        series.push(EnergySample {
+            time: simulation.world.time,
+            global_kinetic: energy.global_kinetic / initial,
+            local_kinetic: energy.local_kinetic / initial,
+            bond_potential: energy.bond_potential / initial,
+            contact_elastic: energy.contact_elastic / initial,
+            dissipated: (energy.dissipated_contact + energy.dissipated_bond) / initial,
+        });
+    };
+    sample(&simulation, &mut series);
+    observe(&simulation.world, &simulation.bonds.pairs);
+    while !meter.finished() {
+        if simulation.world.time > scene.max_time {
+            return Err(CollisionError::Unfinished { max_time: scene.max_time, episodes: meter.episodes });
+        }
+        simulation.step()?;
+        let s = &simulation.world.spheres;
+        let bodies = &simulation.world.bodies.list;
+        let (velocity_a, velocity_b) = (bodies[0].velocity(s), bodies[1].velocity(s));
+        max_sideways = max_sideways.max(velocity_a.yz().norm()).max(velocity_b.yz().norm());
+        let touching = simulation.contacts().touching_count() > 0;
+        meter.record(touching, velocity_b.x - velocity_a.x, dt);
+        if simulation.world.step.is_multiple_of(sample_every) {
+            sample(&simulation, &mut series);
+            observe(&simulation.world, &simulation.bonds.pairs);
+        }
+    }
+    sample(&simulation, &mut series);
+    Ok(CollisionResult {
+        cor: meter.latest.unwrap_or(f64::NAN),
+        cor_first_episode: meter.first_episode.unwrap_or(f64::NAN),
+        episodes: meter.episodes,
+        contact_damping_ratio: contact.damping_ratio,
+        time_step: dt,
+        stable_time_step: advice.stable.limit,
+        steps: simulation.world.step,
+        max_sideways_velocity: max_sideways / scene.impact_speed,
+        series,
+    })
+}
+
+/// `beta_c` such that two rigid rods of this scene collide with COR `target` (Brent's method over whole
+/// collisions, to 1e-6 in `beta_c`).
+pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &CollisionScene,
+    target: f64,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<Calibration, CollisionError> {
+    let rigid = CollisionScene { calibrate_rigid_cor: None, sample_interval: 1.0, ..scene.rigid() };
+    let restitution = |beta: f64| -> Result<f64, CollisionError> {
+        let scene = CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
+        Ok(run_collision(&scene, make_contact, bond_law, &mut |_, _| {})?.cor)
+    };
+    calibrate_damping(target, (0.0, 0.5), 1e-6, restitution).map_err(|e: CalibrationError<CollisionError>| {
+        CollisionError::Calibration(e.to_string())
+    })
+}
