@@ -1,0 +1,159 @@
+//! Tangential laws alone, against Mindlin's and Masing's closed forms and rigid motions of the pair.
+
+use dem_contact::{ContactGeometry, ContactLaw, ContactModel, Hertz, Mindlin, NormalLaw, ThorntonYin, ViscousDamping};
+use dem_core::{Quat, Vec3};
+
+const RADIUS: f64 = 0.5e-3;
+const OVERLAP: f64 = 5e-6;
+const SHEAR_MODULUS: f64 = 1.131e7; // G* of E = 1e8, nu = 0.3
+const MU: f64 = 0.3;
+
+fn hertz() -> Hertz {
+    Hertz { effective_modulus: 5.4945e7 }
+}
+
+fn model<T>(tangential: T) -> ContactModel<Hertz, ViscousDamping, T> {
+    ContactModel { normal: hertz(), damping: ViscousDamping { damping_ratio: 0.0 }, tangential }
+}
+
+/// Spheres at overlap `overlap` along x, `i` sliding at `speed` along y relative to `j`.
+fn sliding(overlap: f64, speed: f64, dt: f64) -> ContactGeometry {
+    let zero = Vec3::zeros();
+    let d = Vec3::new(2.0 * RADIUS - overlap, 0.0, 0.0);
+    ContactGeometry::new(d, RADIUS, RADIUS, 1e-6, Vec3::new(0.0, speed, 0.0), zero, zero, zero, dt).unwrap()
+}
+
+fn normal_force(overlap: f64) -> f64 {
+    hertz().evaluate(overlap, 0.5 * RADIUS).force
+}
+
+/// Mindlin's no-slip stiffness `8 G* a` at `OVERLAP`.
+fn no_slip_stiffness() -> f64 {
+    8.0 * SHEAR_MODULUS * (0.5 * RADIUS * OVERLAP).sqrt()
+}
+
+#[test]
+fn mindlin_spring_is_linear_until_the_coulomb_cap_then_slides_at_it() {
+    let law = model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    let (speed, dt) = (1e-3, 1e-6);
+    let slip_displacement = MU * normal_force(OVERLAP) / no_slip_stiffness();
+    let mut history = Default::default();
+    for step in 1..=2000 {
+        let response = law.evaluate(&sliding(OVERLAP, speed, dt), &mut history);
+        let displacement = speed * dt * step as f64;
+        let expected = (no_slip_stiffness() * displacement).min(MU * normal_force(OVERLAP));
+        // Linear spring and cap, no dashpot: exact to rounding.
+        assert!((-response.force.y / expected - 1.0).abs() < 1e-9, "step {step}: {} vs {expected}", response.force.y);
+        if displacement > slip_displacement + speed * dt {
+            assert!(response.dissipation_power > 0.0, "sliding must dissipate");
+        }
+    }
+    assert!(2000.0 * speed * dt > 1.5 * slip_displacement, "the test must reach sliding");
+}
+
+#[test]
+fn mindlin_unloading_scales_the_spring_with_the_contact_radius() {
+    let law = model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    let mut history = Default::default();
+    let (speed, dt) = (1.0, 1e-7);
+    let loaded = law.evaluate(&sliding(OVERLAP, speed, dt), &mut history);
+    let unloaded = law.evaluate(&sliding(0.5 * OVERLAP, 0.0, dt), &mut history);
+    // xi *= a/a_prev and K_t *= a/a_prev: the force scales with (a/a_prev)^2 = delta/delta_prev = 1/2.
+    assert!((unloaded.force.y / loaded.force.y - 0.5).abs() < 1e-12);
+    // The stored energy K_t xi^2/2 scales with (a/a_prev)^3; the loss is booked as dissipated.
+    let loaded_energy = 0.5 * no_slip_stiffness() * (speed * dt).powi(2);
+    let lost = loaded_energy * (1.0 - 0.5_f64.powf(1.5));
+    assert!((unloaded.dissipation_power * dt / lost - 1.0).abs() < 1e-9, "{unloaded:?}");
+    let normal_energy = hertz().evaluate(0.5 * OVERLAP, 0.5 * RADIUS).elastic_energy;
+    assert!((unloaded.elastic_energy - normal_energy - (loaded_energy - lost)).abs() < 1e-6 * loaded_energy);
+}
+
+/// A pair rotating rigidly about the origin at angular velocity `omega`, at time `t`.
+fn rigid_rotation(omega: Vec3, t: f64, dt: f64) -> ContactGeometry {
+    let rotation = Quat::from_scaled_axis(omega * t);
+    let (x_i, x_j) = (rotation * Vec3::new(2.0 * RADIUS - OVERLAP, 0.0, 0.0), Vec3::zeros());
+    let (v_i, v_j) = (omega.cross(&x_i), omega.cross(&x_j));
+    ContactGeometry::new(x_i - x_j, RADIUS, RADIUS, 1e-6, v_i, omega, v_j, omega, dt).unwrap()
+}
+
+#[test]
+fn the_stored_spring_turns_with_the_pair_when_it_tumbles_or_spins() {
+    let law = model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    // About z the normal tumbles; about x the pair spins about its own normal.
+    for omega in [Vec3::new(0.0, 0.0, 1000.0), Vec3::new(1000.0, 0.0, 0.0), Vec3::new(300.0, -400.0, 500.0)] {
+        let mut history = Default::default();
+        let first = law.evaluate(&sliding(OVERLAP, 0.3, 1e-8), &mut history);
+        let dt = 1e-6;
+        let steps = 1571; // a quarter turn at 1000 rad/s
+        let mut last = first;
+        for step in 1..=steps {
+            last = law.evaluate(&rigid_rotation(omega, step as f64 * dt, dt), &mut history);
+        }
+        let expected = Quat::from_scaled_axis(omega * steps as f64 * dt) * first.force;
+        // First-order turning per step (1e-3 rad) with the magnitude restored: angle error ~ 1e-6 per step.
+        assert!(
+            (last.force - expected).norm() < 2e-3 * first.force.norm(),
+            "omega {omega}: {} vs {expected}",
+            last.force
+        );
+        assert!((last.force.norm() / first.force.norm() - 1.0).abs() < 1e-9, "a rotation keeps the magnitude");
+    }
+}
+
+/// Mindlin's constant-normal-load loading curve, `T = mu N [1 - (1 - 16 G* a u / (3 mu N))^(3/2)]`.
+fn mindlin_curve(displacement: f64) -> f64 {
+    let cap = MU * normal_force(OVERLAP);
+    cap * (1.0 - (1.0 - 2.0 * no_slip_stiffness() * displacement / (3.0 * cap)).max(0.0).powf(1.5))
+}
+
+#[test]
+fn thornton_yin_follows_mindlins_curve_and_masings_rule() {
+    let law = model(ThorntonYin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    let slip_displacement = 1.5 * MU * normal_force(OVERLAP) / no_slip_stiffness();
+    let steps = 20_000;
+    let (dt, speed) = (1e-6, 0.8 * slip_displacement / (steps as f64 * 1e-6));
+    let mut history = Default::default();
+    let mut load = 0.0;
+    for step in 1..=steps {
+        load = -law.evaluate(&sliding(OVERLAP, speed, dt), &mut history).force.y;
+        if step % 1000 == 0 {
+            let expected = mindlin_curve(speed * dt * step as f64);
+            // Explicit stiffness update: first-order error ~ 1/steps near slip; 1e-3 at 20 000 steps.
+            assert!((load / expected - 1.0).abs() < 1e-3, "loading step {step}: {load} vs {expected}");
+        }
+    }
+    let turning_load = load;
+    for step in 1..=steps {
+        let unloading = -law.evaluate(&sliding(OVERLAP, -speed, dt), &mut history).force.y;
+        if step % 1000 == 0 {
+            // Masing: the unloading branch is the loading curve doubled in both axes.
+            let expected = turning_load - 2.0 * mindlin_curve(0.5 * speed * dt * step as f64);
+            assert!(
+                (unloading - expected).abs() < 1e-3 * turning_load,
+                "unloading step {step}: {unloading} vs {expected}"
+            );
+        }
+    }
+    for _ in 1..=steps {
+        load = -law.evaluate(&sliding(OVERLAP, speed, dt), &mut history).force.y;
+    }
+    // Reloading by the same displacement closes the hysteresis loop at the turning point.
+    assert!((load / turning_load - 1.0).abs() < 2e-3, "reloaded to {load}, turned at {turning_load}");
+}
+
+#[test]
+fn frictionless_tangential_laws_keep_no_spring() {
+    let mut mindlin_history = Default::default();
+    let mut thornton_yin_history = Default::default();
+    for _ in 0..10 {
+        let g = sliding(OVERLAP, 1.0, 1e-7);
+        let f =
+            model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: 0.0 }).evaluate(&g, &mut mindlin_history);
+        assert_eq!(f.force.y, 0.0);
+        let f = model(ThorntonYin { effective_shear_modulus: SHEAR_MODULUS, friction: 0.0 })
+            .evaluate(&g, &mut thornton_yin_history);
+        assert_eq!(f.force.y, 0.0);
+    }
+    assert_eq!(mindlin_history.displacement, Vec3::zeros());
+    assert_eq!(thornton_yin_history.load, Vec3::zeros());
+}
