@@ -1,1 +1,75 @@
-fn main() {}
+//! `dem`: runs RON scenes of the engine from the command line.
+//!
+//! - `dem run [SCENE.ron] [--out DIR]`: one scene (no argument: the embedded two-rod collision);
+//! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts;
+//! - `dem bench`: throughput in sphere-steps per second on named scenes.
+
+mod bench;
+mod chart;
+mod laws;
+mod output;
+mod run;
+mod scene;
+mod sweep;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "dem", version, about = "DEM engine for granular flows of flexible rod-like particles")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run one scene; without a file, the embedded two-rod collision.
+    Run {
+        /// Scene file (RON).
+        scene: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "out/run")]
+        out: PathBuf,
+        /// Write a VTK snapshot every this many energy samples (0: none).
+        #[arg(long, default_value_t = 10)]
+        snapshot_every: usize,
+    },
+    /// Run a sweep of scenes in parallel and chart the results.
+    Sweep {
+        /// Sweep file (RON).
+        sweep: PathBuf,
+        /// Output folder.
+        #[arg(long, default_value = "out/sweep")]
+        out: PathBuf,
+    },
+    /// Load and validate scene or sweep files without running them.
+    Check {
+        /// Files to check.
+        files: Vec<PathBuf>,
+    },
+    /// Measure throughput (sphere-steps per second) on the benchmark scenes.
+    Bench {
+        /// Steps per scene.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Run { scene, out, snapshot_every } => run::run(scene.as_deref(), &out, snapshot_every),
+        Command::Sweep { sweep, out } => sweep::sweep(&sweep, &out),
+        Command::Check { files } => files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display()))),
+        Command::Bench { steps } => bench::bench(steps),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

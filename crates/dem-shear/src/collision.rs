@@ -25,6 +25,16 @@ pub enum RodModel {
     Flexible(BondMaterial),
 }
 
+/// Which bond law joins the spheres of a flexible rod.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondLawChoice {
+    /// The paper's incremental bonded-particle model (Potyondy & Cundall 2004).
+    #[default]
+    PotyondyCundall,
+    /// The total formulation from stored reference orientations.
+    TotalRotation,
+}
+
 fn default_separation() -> f64 {
     0.5e-3
 }
@@ -45,6 +55,9 @@ pub struct CollisionScene {
     pub rod: RodGeometry,
     /// Rigid or flexible rods.
     pub model: RodModel,
+    /// The bond law of flexible rods.
+    #[serde(default)]
+    pub bond_law: BondLawChoice,
     /// Contact material; its `damping_ratio` is `beta_c` unless calibrated.
     pub contact: ContactMaterial,
     /// If set, `beta_c` is calibrated so that two rigid rods of this scene collide with this COR.
@@ -303,12 +316,26 @@ pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
 ) -> Result<Calibration, CollisionError> {
-    let rigid = CollisionScene { calibrate_rigid_cor: None, sample_interval: 1.0, ..scene.rigid() };
+    // Rigid rods cannot touch again once they part: a short separation ends each collision, and a low
+    // restitution near the top of the bracket needs time to part.
+    let rigid = CollisionScene {
+        calibrate_rigid_cor: None,
+        sample_interval: 1.0,
+        separation_distance: 0.1 * scene.rod.sphere_diameter,
+        max_time: 1.0,
+        ..scene.rigid()
+    };
     let restitution = |beta: f64| -> Result<f64, CollisionError> {
         let scene = CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
         Ok(run_collision(&scene, make_contact, bond_law, &mut |_, _| {})?.cor)
     };
     calibrate_damping(target, (0.0, 0.5), 1e-6, restitution).map_err(|e: CalibrationError<CollisionError>| {
-        CollisionError::Calibration(e.to_string())
+        let mut message = e.to_string();
+        let mut cause = std::error::Error::source(&e);
+        while let Some(inner) = cause {
+            message = format!("{message}: {inner}");
+            cause = inner.source();
+        }
+        CollisionError::Calibration(message)
     })
 }

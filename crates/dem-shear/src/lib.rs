@@ -11,7 +11,7 @@ pub mod rods;
 pub mod vtk;
 
 pub use collision::{
-    CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision, calibrate_contact_damping,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision, calibrate_contact_damping,
     run_collision,
 };
 pub use lees_edwards::LeesEdwards;

@@ -9,6 +9,7 @@ fn scene(model: RodModel, contact_damping: f64) -> CollisionScene {
     CollisionScene {
         rod: RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 },
         model,
+        bond_law: Default::default(),
         contact: ContactMaterial::new(1e8, 0.3, 0.0, contact_damping).unwrap(),
         calibrate_rigid_cor: None,
         impact_speed: 1.0,

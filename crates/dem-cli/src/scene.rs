@@ -1,0 +1,158 @@
+//! Scene files: RON with serde, unknown fields rejected, every value validated before any work. Errors
+//! name the file, the line and column, and what would be valid.
+
+use anyhow::{Context, Result, bail};
+use dem_shear::{CollisionError, CollisionScene};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The scene kinds a file can hold.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub enum SceneFile {
+    /// One two-rod collision.
+    TwoRodCollision(CollisionScene),
+    /// A grid of two-rod collisions (paper Figs. 2–3).
+    CollisionSweep(CollisionSweep),
+}
+
+/// A sweep over bond stiffness and damping of a base collision scene.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionSweep {
+    /// The scene every case starts from (its `model` is replaced per case).
+    pub base: CollisionScene,
+    /// Bond Poisson ratio `xi` of every case.
+    pub bond_poisson_ratio: f64,
+    /// Bond Young's moduli `E_b`, Pa.
+    pub bond_youngs_moduli: Vec<f64>,
+    /// Bond damping ratios `beta_b`.
+    pub bond_damping_ratios: Vec<f64>,
+    /// `E_b` of the energy-history cases (Fig. 2), Pa.
+    pub energy_history_youngs_modulus: f64,
+    /// `beta_b` of the energy-history cases.
+    pub energy_history_damping_ratios: Vec<f64>,
+}
+
+/// The embedded default scene: the two-rod collision of `configs/two_rod_collision.ron`.
+pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision.ron");
+
+/// Parses and validates `text` read from `origin`.
+pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
+    let scene: SceneFile = ron::from_str(text).map_err(|e| {
+        anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code)
+    })?;
+    let check = |scene: &CollisionScene| -> Result<()> {
+        scene.validate().map_err(|e| locate(text, origin, &e))
+    };
+    match &scene {
+        SceneFile::TwoRodCollision(scene) => check(scene)?,
+        SceneFile::CollisionSweep(sweep) => {
+            check(&sweep.base)?;
+            for (i, &e) in sweep.bond_youngs_moduli.iter().enumerate() {
+                if !(e.is_finite() && e > 0.0) {
+                    bail!("{origin}: `bond_youngs_moduli[{i}]` is {e}, but every modulus must be a finite number > 0");
+                }
+            }
+            for (i, &b) in sweep.bond_damping_ratios.iter().chain(&sweep.energy_history_damping_ratios).enumerate() {
+                if !(b.is_finite() && b >= 0.0) {
+                    bail!("{origin}: damping ratio #{i} is {b}, but damping ratios must be finite numbers >= 0");
+                }
+            }
+            if sweep.bond_youngs_moduli.is_empty() || sweep.bond_damping_ratios.is_empty() {
+                bail!("{origin}: `bond_youngs_moduli` and `bond_damping_ratios` must each list at least one value");
+            }
+            dem_core::BondMaterial::new(sweep.energy_history_youngs_modulus, sweep.bond_poisson_ratio, 0.0)
+                .map_err(|e| anyhow::anyhow!("{origin}: bond: {e}"))?;
+        }
+    }
+    Ok(scene)
+}
+
+/// Reads, parses and validates a scene file.
+pub fn load(path: &Path) -> Result<SceneFile> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    parse(&text, &path.display().to_string())
+}
+
+/// Adds the file, line and column of the offending field to a validation error.
+fn locate(text: &str, origin: &str, error: &CollisionError) -> anyhow::Error {
+    let field = match error {
+        CollisionError::Material { section, source } => Some(format!("{section}.{}", source.field)),
+        CollisionError::Invalid { field, .. } => Some((*field).to_string()),
+        _ => None,
+    };
+    let position = field.as_deref().and_then(|field| find_field(text, field));
+    match position {
+        Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),
+        None => anyhow::anyhow!("{origin}: {error}"),
+    }
+}
+
+/// Line and column (1-based) of `a.b.c: ` in RON text: the last name, searched after the first's.
+fn find_field(text: &str, path: &str) -> Option<(usize, usize)> {
+    let mut from = 0;
+    let mut found = None;
+    for name in path.split('.') {
+        let needle = format!("{name}:");
+        let at = text[from..].match_indices(&needle).map(|(i, _)| from + i).find(|&i| {
+            i == 0 || !text[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_')
+        })?;
+        found = Some(at);
+        from = at + needle.len();
+    }
+    let at = found?;
+    let line = text[..at].matches('\n').count() + 1;
+    let column = at - text[..at].rfind('\n').map_or(0, |i| i + 1) + 1;
+    Some((line, column))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_config_file_loads_and_validates() {
+        let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+        let mut count = 0;
+        for entry in std::fs::read_dir(folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "ron") {
+                load(&path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                count += 1;
+            }
+        }
+        assert!(count >= 2, "found {count} configs");
+        parse(DEFAULT_SCENE, "embedded").unwrap();
+    }
+
+    #[test]
+    fn an_invalid_value_is_reported_with_its_line_and_column() {
+        let text = DEFAULT_SCENE.replace("poisson_ratio: 0.3, friction", "poisson_ratio: 0.7, friction");
+        let error = parse(&text, "scene.ron").unwrap_err().to_string();
+        let line = text.lines().position(|l| l.contains("poisson_ratio: 0.7")).unwrap() + 1;
+        assert!(error.starts_with(&format!("scene.ron:{line}:")), "{error}");
+        assert!(error.contains("`poisson_ratio` is 0.7, but it must be in (-1, 0.5)"), "{error}");
+    }
+
+    #[test]
+    fn an_unknown_field_is_refused_with_its_position() {
+        let text = DEFAULT_SCENE.replace("impact_speed: 1.0,", "impact_sped: 1.0,");
+        let error = parse(&text, "scene.ron").unwrap_err().to_string();
+        let line = text.lines().position(|l| l.contains("impact_sped")).unwrap() + 1;
+        assert!(error.starts_with(&format!("scene.ron:{line}:")), "{error}");
+        assert!(error.contains("impact_sped"), "{error}");
+    }
+
+    #[test]
+    fn a_malformed_file_is_refused_with_its_position() {
+        let error = parse("TwoRodCollision((rod: (spheres: 6,", "bad.ron").unwrap_err().to_string();
+        assert!(error.starts_with("bad.ron:1:"), "{error}");
+    }
+
+    #[test]
+    fn a_nested_field_is_located_after_its_section() {
+        let text = "a: (x: 1),\nmodel: (\n  x: 2)";
+        assert_eq!(find_field(text, "model.x"), Some((3, 3)));
+        assert_eq!(find_field(text, "x"), Some((1, 5)));
+    }
+}
