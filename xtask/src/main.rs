@@ -1,1 +1,64 @@
-fn main() {}
+//! `cargo xtask <task>`: project chores that chain several commands.
+//!
+//! - `figures`: runs the Fig. 2–3 sweep in release mode and copies its CSV and charts to `figures/`;
+//! - `bench`: runs the criterion benches and `dem bench`;
+//! - `ci`: runs `.ci/run` (format, lint, tests).
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TASKS: [(&str, &str); 3] = [
+    ("figures", "run the Fig. 2-3 sweep and copy its CSV and charts to figures/"),
+    ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
+    ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("xtask sits in the workspace").to_path_buf()
+}
+
+fn run(program: &str, args: &[&str]) -> Result<()> {
+    eprintln!("$ {program} {}", args.join(" "));
+    let status = Command::new(program).args(args).current_dir(root()).status().with_context(|| format!("cannot run {program}"))?;
+    if !status.success() {
+        bail!("{program} {} failed with {status}", args.join(" "));
+    }
+    Ok(())
+}
+
+fn figures() -> Result<()> {
+    let out = "out/fig3";
+    run("cargo", &["run", "--release", "--quiet", "-p", "dem-cli", "--", "sweep", "configs/fig3_cor_sweep.ron", "--out", out])?;
+    let target = root().join("figures");
+    std::fs::create_dir_all(&target)?;
+    for entry in std::fs::read_dir(root().join(out))? {
+        let path = entry?.path();
+        if path.extension().is_some_and(|e| e == "svg" || e == "csv" || e == "txt") {
+            std::fs::copy(&path, target.join(path.file_name().expect("a file")))?;
+        }
+    }
+    eprintln!("figures written to {}", target.display());
+    Ok(())
+}
+
+fn main() -> Result<()> {
+    match std::env::args().nth(1).as_deref() {
+        Some("figures") => figures(),
+        Some("bench") => {
+            run("cargo", &["bench", "--workspace", "--", "--warm-up-time", "1", "--measurement-time", "3"])?;
+            run("cargo", &["run", "--release", "--quiet", "-p", "dem-cli", "--", "bench"])
+        }
+        Some("ci") => run("bash", &[".ci/run"]),
+        other => {
+            if let Some(task) = other {
+                eprintln!("unknown task `{task}`\n");
+            }
+            eprintln!("usage: cargo xtask <task>\n\ntasks:");
+            for (name, what) in TASKS {
+                eprintln!("  {name:<10} {what}");
+            }
+            if other.is_some() { bail!("unknown task") } else { Ok(()) }
+        }
+    }
+}
