@@ -10,7 +10,10 @@
 //!   `sqrt(2) beta_b` for equal spheres); twisting `omega^2 = 4 K_tor / J`; shear and bending are coupled
 //!   through the lever arm `r = l_b / 2`, and their highest frequency is bounded (Gershgorin, on the
 //!   mass-normalised stiffness rows) by `4 K_t / m + 4 K_t r / sqrt(m J)` and
-//!   `(2 K_t r^2 + 2 K_ben + 2 |K_t r^2 - K_ben|) / J + 4 K_t r / sqrt(m J)`.
+//!   `(2 K_t r^2 + 2 K_ben + 2 |K_t r^2 - K_ben|) / J + 4 K_t r / sqrt(m J)`. A mode's damping ratio is at
+//!   most `(c/K)_max omega / 2` over the springs it works; for the shear–bending modes `omega` is far
+//!   above `sqrt(4 K_t / m)`, so their `zeta` is about twice the axial one (taking `sqrt(2) beta_b` there
+//!   let a run at 0.95 of the limit blow up at `beta_b = 0.676`).
 //! - Contacts: the Hertz tangent stiffness at the peak overlap of an impact at the expected speed,
 //!   `K = 2 E* sqrt(R* delta_max)`, acting on the pair mass at the contact; the contact time `t_c` at that
 //!   speed must also be resolved (the recommended step is at most `t_c / 50`).
@@ -145,39 +148,47 @@ pub fn oscillator_limit(omega_squared: f64, zeta: f64) -> f64 {
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega_squared.sqrt()
 }
 
+/// Largest stable step of a mode of `omega^2` whose dampers have damping times `c/K` of at most
+/// `damping_time`: the mode's damping ratio is `zeta = (phi^T C phi) omega / (2 phi^T K phi)`, at most
+/// `damping_time omega / 2`, and the limit falls as `omega` and `zeta` grow, so bounds on both bound it.
+fn mode_limit(omega_squared: f64, damping_time: f64) -> f64 {
+    oscillator_limit(omega_squared, 0.5 * damping_time * omega_squared.sqrt())
+}
+
 /// The stability limits of one bond's four modes, for end masses `m` and inertias `J` (the smaller ones).
+///
+/// Each mode's damping ratio is bounded by `zeta <= (c/K)_max omega / 2` over the springs the mode works
+/// ([`mode_limit`]): for the axial and twisting modes this is `c / sqrt(K m)` (`sqrt(2) beta_b` for equal
+/// spheres); the shear–rotation modes work the soft shear spring through the lever arm at a frequency far
+/// above `sqrt(4 K_t / m)`, so their damping ratio is larger (about `2.9 beta_b` for the paper's bonds) and
+/// their limit shorter than `sqrt(2) beta_b` would give.
 pub fn bond_limits(properties: &BondProperties, bond: usize, mass: f64, inertia: f64) -> [StabilityLimit; 4] {
     let p = properties;
     let lever = 0.5 * p.rest_length;
     let coupling = 4.0 * p.shear_stiffness * lever / (mass * inertia).sqrt();
-    let zeta = |damping: f64, stiffness: f64, m: f64| damping / (stiffness * m).sqrt();
     let shear_rotation = p.shear_stiffness * lever * lever;
+    // The shear and bending modes are coupled: both see the slower of the two dampers.
+    let bending_shear_damping_time = (p.shear_damping / p.shear_stiffness).max(p.bending_damping / p.bending_stiffness);
     [
         StabilityLimit {
-            limit: oscillator_limit(4.0 * p.normal_stiffness / mass, zeta(p.normal_damping, p.normal_stiffness, mass)),
+            limit: mode_limit(4.0 * p.normal_stiffness / mass, p.normal_damping / p.normal_stiffness),
             source: LimitSource::BondAxial { bond },
         },
         StabilityLimit {
-            limit: oscillator_limit(
-                4.0 * p.shear_stiffness / mass + coupling,
-                zeta(p.shear_damping, p.shear_stiffness, mass),
-            ),
+            limit: mode_limit(4.0 * p.shear_stiffness / mass + coupling, bending_shear_damping_time),
             source: LimitSource::BondShear { bond },
         },
         StabilityLimit {
-            limit: oscillator_limit(
+            limit: mode_limit(
                 (2.0 * shear_rotation + 2.0 * p.bending_stiffness + 2.0 * (shear_rotation - p.bending_stiffness).abs())
                     / inertia
                     + coupling,
-                zeta(p.bending_damping, p.bending_stiffness, inertia),
+                bending_shear_damping_time,
             ),
             source: LimitSource::BondBending { bond },
         },
         StabilityLimit {
-            limit: oscillator_limit(
-                4.0 * p.twist_stiffness / inertia,
-                zeta(p.twist_damping, p.twist_stiffness, inertia),
-            ),
+            limit: mode_limit(4.0 * p.twist_stiffness / inertia, p.twist_damping / p.twist_stiffness),
             source: LimitSource::BondTwisting { bond },
         },
     ]

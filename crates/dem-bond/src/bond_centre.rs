@@ -1,0 +1,119 @@
+//! Kinematics at the bond centre and the loads the bond puts on its spheres (paper Eqs. 1–4, 9–12, 16).
+//!
+//! With `d = x_j - x_i`, axis `n = d/|d|` and centre `c = x_i + d/2`:
+//!
+//! - relative velocity at `c`: `v_rel = (v_j + w_j x (c - x_j)) - (v_i + w_i x (c - x_i))
+//!   = (v_j - v_i) - (w_i + w_j) x d/2`, split into `v_n = v_rel . n` and `v_t = v_rel - v_n n`;
+//! - relative angular velocity `w_rel = w_j - w_i`, split into twist `w_n = w_rel . n` and bending
+//!   `w_t = w_rel - w_n n`.
+//!
+//! Loads are applied at `c`: sphere `i` gets `F_i` and the couple `M_i`, sphere `j` gets `-F_i` and `-M_i`,
+//! so the moments about the centres are `(d/2) x F_i + M_i` and `(d/2) x F_i - M_i` and the pair's total
+//! moment about any point vanishes. Damping (Eqs. 9–12) adds `c_n v_n n + c_t v_t` to `F_i` and
+//! `c_tor w_n n + c_ben w_t` to `M_i`; it is not stored.
+//!
+//! Every expression is odd or even under `(i, j) -> (j, i)` operation by operation (`d -> -d` negates
+//! `n`, `v_rel`, `w_rel` exactly and leaves `v_n`, `w_n` unchanged), so the swapped evaluation gives the
+//! same loads bit for bit.
+
+use crate::breakage::BondFailure;
+use crate::{BondKinematics, BondProperties, BondResponse};
+use dem_core::Vec3;
+
+/// Geometry and relative motion of the two spheres, seen from the bond centre.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BondCentre {
+    /// `d/2`, from `x_i` to the centre `c`.
+    pub half_displacement: Vec3,
+    /// `|d|`, m.
+    pub length: f64,
+    /// Axis `n = d/|d|`, from `i` to `j`.
+    pub axis: Vec3,
+    /// `v_n = v_rel . n`, m/s (positive when stretching).
+    pub normal_velocity: f64,
+    /// `v_t = v_rel - v_n n`, m/s.
+    pub shear_velocity: Vec3,
+    /// `w_n = (w_j - w_i) . n`, rad/s.
+    pub twist_rate: f64,
+    /// `w_t = (w_j - w_i) - w_n n`, rad/s.
+    pub bending_rate: Vec3,
+}
+
+impl BondCentre {
+    pub fn new(kinematics: &BondKinematics) -> Self {
+        let d = kinematics.displacement;
+        let length = d.norm();
+        let axis = d * (1.0 / length);
+        let half_displacement = d * 0.5;
+        let spin_sum = kinematics.angular_velocity_i + kinematics.angular_velocity_j;
+        let relative_velocity = (kinematics.velocity_j - kinematics.velocity_i) - spin_sum.cross(&half_displacement);
+        let normal_velocity = relative_velocity.dot(&axis);
+        let relative_spin = kinematics.angular_velocity_j - kinematics.angular_velocity_i;
+        let twist_rate = relative_spin.dot(&axis);
+        Self {
+            half_displacement,
+            length,
+            axis,
+            normal_velocity,
+            shear_velocity: relative_velocity - axis * normal_velocity,
+            twist_rate,
+            bending_rate: relative_spin - axis * twist_rate,
+        }
+    }
+}
+
+/// The elastic loads a bond carries, as felt by sphere `i`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ElasticLoads {
+    /// `F_n`, positive in tension (pulls `i` towards `j`), N.
+    pub normal_force: f64,
+    /// `F_t` on `i`, perpendicular to `n`, N.
+    pub shear_force: Vec3,
+    /// `M_n`, the twisting moment on `i` about `n`, N m.
+    pub twist_moment: f64,
+    /// `M_t` on `i`, perpendicular to `n`, N m.
+    pub bending_moment: Vec3,
+}
+
+impl ElasticLoads {
+    /// The failure, if the bond has a strength and these loads exceed it.
+    pub fn failure(&self, properties: &BondProperties) -> Option<BondFailure> {
+        properties.strength.and_then(|strength| {
+            strength.failure(
+                properties,
+                self.normal_force,
+                self.shear_force.norm(),
+                self.twist_moment.abs(),
+                self.bending_moment.norm(),
+            )
+        })
+    }
+
+    /// Adds the dampers of Eqs. 9–12 and applies everything at the bond centre.
+    pub fn response(&self, properties: &BondProperties, centre: &BondCentre) -> BondResponse {
+        let n = centre.axis;
+        let force_on_i = n * (self.normal_force + properties.normal_damping * centre.normal_velocity)
+            + self.shear_force
+            + centre.shear_velocity * properties.shear_damping;
+        let couple_on_i = n * (self.twist_moment + properties.twist_damping * centre.twist_rate)
+            + self.bending_moment
+            + centre.bending_rate * properties.bending_damping;
+        let moment_of_force = centre.half_displacement.cross(&force_on_i);
+        BondResponse {
+            force_on_i,
+            moment_on_i: moment_of_force + couple_on_i,
+            moment_on_j: moment_of_force - couple_on_i,
+            potential_energy: properties.potential_energy(
+                self.normal_force,
+                self.shear_force.norm_squared(),
+                self.twist_moment,
+                self.bending_moment.norm_squared(),
+            ),
+            dissipation_power: properties.normal_damping * centre.normal_velocity * centre.normal_velocity
+                + properties.shear_damping * centre.shear_velocity.norm_squared()
+                + properties.twist_damping * centre.twist_rate * centre.twist_rate
+                + properties.bending_damping * centre.bending_rate.norm_squared(),
+            broken: false,
+        }
+    }
+}
