@@ -20,7 +20,11 @@ fn root() -> PathBuf {
 
 fn run(program: &str, args: &[&str]) -> Result<()> {
     eprintln!("$ {program} {}", args.join(" "));
-    let status = Command::new(program).args(args).current_dir(root()).status().with_context(|| format!("cannot run {program}"))?;
+    let status = Command::new(program)
+        .args(args)
+        .current_dir(root())
+        .status()
+        .with_context(|| format!("cannot run {program}"))?;
     if !status.success() {
         bail!("{program} {} failed with {status}", args.join(" "));
     }
@@ -29,7 +33,10 @@ fn run(program: &str, args: &[&str]) -> Result<()> {
 
 fn figures() -> Result<()> {
     let out = "out/fig3";
-    run("cargo", &["run", "--release", "--quiet", "-p", "dem-cli", "--", "sweep", "configs/fig3_cor_sweep.ron", "--out", out])?;
+    run(
+        "cargo",
+        &["run", "--release", "--quiet", "-p", "dem-cli", "--", "sweep", "configs/fig3_cor_sweep.ron", "--out", out],
+    )?;
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;
     for entry in std::fs::read_dir(root().join(out))? {

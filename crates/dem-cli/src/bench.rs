@@ -28,8 +28,13 @@ fn rod_gas(kind: BodyKind) -> World<PeriodicBox> {
     for i in 0..per_side {
         for j in 0..per_side {
             for k in 0..per_side {
-                let centre = Vec3::new((i as f64 + 0.5) * spacing_x, (j as f64 + 0.5) * spacing_yz, (k as f64 + 0.5) * spacing_yz);
-                let velocity = Vec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
+                let centre = Vec3::new(
+                    (i as f64 + 0.5) * spacing_x,
+                    (j as f64 + 0.5) * spacing_yz,
+                    (k as f64 + 0.5) * spacing_yz,
+                );
+                let velocity =
+                    Vec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
                 push_rod(&mut spheres, &mut bodies, &ROD, kind, centre, Vec3::x(), velocity);
             }
         }

@@ -49,7 +49,8 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         } else {
             bounds(xs)
         };
-        let ys = chart.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(chart.reference.iter().map(|r| r.1));
+        let ys =
+            chart.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(chart.reference.iter().map(|r| r.1));
         let (y_lo, y_hi) = bounds(ys);
         let palette = [&BLUE, &RED, &GREEN, &MAGENTA, &BLACK, &CYAN];
         let mut builder = ChartBuilder::on(&root);
@@ -57,11 +58,7 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         macro_rules! finish {
             ($chart:expr) => {{
                 let mut plot = $chart;
-                plot.configure_mesh()
-                    .x_desc(chart.x_label)
-                    .y_desc(chart.y_label)
-                    .draw()
-                    .map_err(|e| anyhow!("{e}"))?;
+                plot.configure_mesh().x_desc(chart.x_label).y_desc(chart.y_label).draw().map_err(|e| anyhow!("{e}"))?;
                 for (k, curve) in chart.curves.iter().enumerate() {
                     let color = palette[k % palette.len()];
                     plot.draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(2)))
@@ -76,7 +73,11 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
                         .filter(|k| k % 2 == 0)
                         .flat_map(|k| {
                             let at = |k: f64| {
-                                if chart.log_x { x_lo * (x_hi / x_lo).powf(k / 60.0) } else { x_lo + (x_hi - x_lo) * k / 60.0 }
+                                if chart.log_x {
+                                    x_lo * (x_hi / x_lo).powf(k / 60.0)
+                                } else {
+                                    x_lo + (x_hi - x_lo) * k / 60.0
+                                }
                             };
                             [(at(k as f64), *value), (at(k as f64 + 1.0), *value)]
                         })

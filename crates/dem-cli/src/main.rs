@@ -62,7 +62,9 @@ fn main() -> ExitCode {
     let outcome = match cli.command {
         Command::Run { scene, out, snapshot_every } => run::run(scene.as_deref(), &out, snapshot_every),
         Command::Sweep { sweep, out } => sweep::sweep(&sweep, &out),
-        Command::Check { files } => files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display()))),
+        Command::Check { files } => {
+            files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))
+        }
         Command::Bench { steps } => bench::bench(steps),
     };
     match outcome {

@@ -11,10 +11,8 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::
     if let Some(parent) = path.parent() {
         fs::create_dir_all(parent).with_context(|| format!("cannot create {}", parent.display()))?;
     }
-    let temporary = path.with_extension(format!(
-        "{}.tmp",
-        path.extension().and_then(|e| e.to_str()).unwrap_or_default()
-    ));
+    let temporary =
+        path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or_default()));
     {
         let file = fs::File::create(&temporary).with_context(|| format!("cannot create {}", temporary.display()))?;
         let mut out = BufWriter::new(file);

@@ -78,7 +78,9 @@ pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize) -> Result<()
     let mut observe = |world: &dem_integrate::World<dem_geometry::OpenSpace>, bonds: &[(u32, u32)]| {
         if snapshot_every > 0 && sample.is_multiple_of(snapshot_every) && snapshot_error.is_none() {
             let path = snapshots.join(format!("collision_{:05}.vtk", sample / snapshot_every));
-            if let Err(e) = write_atomically(&path, |out| dem_shear::vtk::write_snapshot(out, &world.spheres, bonds, world.time)) {
+            if let Err(e) =
+                write_atomically(&path, |out| dem_shear::vtk::write_snapshot(out, &world.spheres, bonds, world.time))
+            {
                 snapshot_error = Some(e);
             }
         }

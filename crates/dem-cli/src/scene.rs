@@ -38,12 +38,9 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision
 
 /// Parses and validates `text` read from `origin`.
 pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
-    let scene: SceneFile = ron::from_str(text).map_err(|e| {
-        anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code)
-    })?;
-    let check = |scene: &CollisionScene| -> Result<()> {
-        scene.validate().map_err(|e| locate(text, origin, &e))
-    };
+    let scene: SceneFile = ron::from_str(text)
+        .map_err(|e| anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code))?;
+    let check = |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, &e)) };
     match &scene {
         SceneFile::TwoRodCollision(scene) => check(scene)?,
         SceneFile::CollisionSweep(sweep) => {
@@ -94,9 +91,10 @@ fn find_field(text: &str, path: &str) -> Option<(usize, usize)> {
     let mut found = None;
     for name in path.split('.') {
         let needle = format!("{name}:");
-        let at = text[from..].match_indices(&needle).map(|(i, _)| from + i).find(|&i| {
-            i == 0 || !text[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_')
-        })?;
+        let at = text[from..]
+            .match_indices(&needle)
+            .map(|(i, _)| from + i)
+            .find(|&i| i == 0 || !text[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_'))?;
         found = Some(at);
         from = at + needle.len();
     }

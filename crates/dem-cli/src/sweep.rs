@@ -16,7 +16,15 @@ use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
-fn flexible(base: &CollisionScene, sweep: &CollisionSweep, youngs_modulus: f64, damping_ratio: f64) -> Result<CollisionScene> {
+/// A case's bond modulus and damping, and its result with the wall time it took.
+type CaseOutcome = (f64, f64, Result<(CollisionResult, f64)>);
+
+fn flexible(
+    base: &CollisionScene,
+    sweep: &CollisionSweep,
+    youngs_modulus: f64,
+    damping_ratio: f64,
+) -> Result<CollisionScene> {
     let bond = BondMaterial::new(youngs_modulus, sweep.bond_poisson_ratio, damping_ratio)?;
     Ok(CollisionScene { model: RodModel::Flexible(bond), ..base.clone() })
 }
@@ -44,7 +52,7 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
     progress.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, ETA {eta}").expect("a valid template"),
     );
-    let results: Vec<(f64, f64, Result<(CollisionResult, f64)>)> = cases
+    let results: Vec<CaseOutcome> = cases
         .par_iter()
         .map(|(e, b, scene)| {
             let t = Instant::now();
@@ -61,7 +69,16 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
         let (r, wall) = result?;
         rows.push(vec![e, b, r.cor, r.cor_first_episode, r.episodes as f64, r.time_step, r.steps as f64, wall]);
     }
-    let header = ["bond_youngs_modulus_pa", "bond_damping_ratio", "cor", "cor_first_episode", "episodes", "time_step_s", "steps", "wall_s"];
+    let header = [
+        "bond_youngs_modulus_pa",
+        "bond_damping_ratio",
+        "cor",
+        "cor_first_episode",
+        "episodes",
+        "time_step_s",
+        "steps",
+        "wall_s",
+    ];
     write_csv(&out.join("cor_sweep.csv"), &header, &rows)?;
     let curves = |column: usize| -> Vec<Curve> {
         sweep
@@ -102,7 +119,10 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
         let result = collide(&scene, &mut |_, _| {})?;
         let name = format!("energy_beta_b_{b}");
         write_csv(&out.join(format!("{name}.csv")), &ENERGY_HEADER, &energy_rows(&result.series))?;
-        let title = format!("Energy history, E_b = {:e} Pa, beta_b = {b} (COR {:.3})", sweep.energy_history_youngs_modulus, result.cor);
+        let title = format!(
+            "Energy history, E_b = {:e} Pa, beta_b = {b} (COR {:.3})",
+            sweep.energy_history_youngs_modulus, result.cor
+        );
         energy_chart(&out.join(format!("fig2_{name}.svg")), &title, &result.series)?;
     }
     let wall = start.elapsed().as_secs_f64();

@@ -1,7 +1,7 @@
 //! One contact evaluation, frictionless and with Mindlin history (ns per call).
 
-use criterion::{criterion_group, criterion_main, Criterion};
-use dem_contact::{frictionless_hertz, hertz_mindlin, ContactGeometry, ContactLaw};
+use criterion::{Criterion, criterion_group, criterion_main};
+use dem_contact::{ContactGeometry, ContactLaw, frictionless_hertz, hertz_mindlin};
 use dem_core::{ContactMaterial, Vec3};
 use std::hint::black_box;
 

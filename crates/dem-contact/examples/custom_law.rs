@@ -5,8 +5,8 @@
 //! Run with `cargo run -p dem-contact --example custom_law`.
 
 use dem_contact::{
-    calibrate_damping, collide_two_spheres, ContactLaw, ContactModel, NoTangential, NormalLaw, NormalResponse,
-    TwoSphereCollision, ViscousDamping,
+    ContactLaw, ContactModel, NoTangential, NormalLaw, NormalResponse, TwoSphereCollision, ViscousDamping,
+    calibrate_damping, collide_two_spheres,
 };
 
 /// Power-law normal spring `F_n = k delta^p`, `K_n = p k delta^(p-1)`, `U_n = k delta^(p+1) / (p + 1)`.

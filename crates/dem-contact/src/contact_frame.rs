@@ -22,9 +22,5 @@ pub(crate) fn follow_contact_frame(stored: Vec3, previous_normal: Vec3, geometry
     turned -= turned.cross(&spin);
     turned -= normal * turned.dot(&normal);
     let turned_magnitude = turned.norm();
-    if turned_magnitude > 0.0 {
-        turned * (magnitude / turned_magnitude)
-    } else {
-        Vec3::zeros()
-    }
+    if turned_magnitude > 0.0 { turned * (magnitude / turned_magnitude) } else { Vec3::zeros() }
 }

@@ -41,11 +41,11 @@ pub mod restitution_damping;
 pub mod thornton_yin;
 pub mod viscous_damping;
 
-pub use calibration::{calibrate_damping, Calibration, CalibrationError};
-pub use collision::{collide_two_spheres, CollisionError, CollisionOutcome, TwoSphereCollision};
+pub use calibration::{Calibration, CalibrationError, calibrate_damping};
+pub use collision::{CollisionError, CollisionOutcome, TwoSphereCollision, collide_two_spheres};
 pub use geometry::ContactGeometry;
-pub use hertz::{hertz_contact_time, hertz_peak_overlap, Hertz};
-pub use hooke::{linear_restitution, Hooke};
+pub use hertz::{Hertz, hertz_contact_time, hertz_peak_overlap};
+pub use hooke::{Hooke, linear_restitution};
 pub use law::{ContactLaw, ContactResponse};
 pub use mindlin::{Mindlin, MindlinHistory};
 pub use model::{ContactModel, DampingLaw, NoTangential, NormalLaw, NormalResponse, TangentialLaw, TangentialResponse};

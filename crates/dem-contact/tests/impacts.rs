@@ -3,9 +3,9 @@
 //! `beta_c` for a restitution of 0.95.
 
 use dem_contact::{
-    calibrate_damping, collide_two_spheres, hertz_contact_time, hertz_peak_overlap, linear_restitution, ContactLaw,
-    ContactModel, FrictionlessHertz, Hertz, Hooke, Mindlin, RestitutionDamping, RestitutionSpring, TwoSphereCollision,
-    ViscousDamping,
+    ContactLaw, ContactModel, FrictionlessHertz, Hertz, Hooke, Mindlin, RestitutionDamping, RestitutionSpring,
+    TwoSphereCollision, ViscousDamping, calibrate_damping, collide_two_spheres, hertz_contact_time, hertz_peak_overlap,
+    linear_restitution,
 };
 use dem_core::ContactMaterial;
 

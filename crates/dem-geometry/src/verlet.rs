@@ -64,6 +64,7 @@ impl VerletList {
         let (first, second) = positions
             .par_iter()
             .zip(&self.reference_positions)
+            .with_min_len(4096)
             .map(|(x, x0)| (space.displacement(x, x0).norm(), 0.0))
             .reduce(|| (0.0, 0.0), top_two);
         let shift_change = match space.periodic_lengths()[0] {

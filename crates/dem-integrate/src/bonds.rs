@@ -132,6 +132,7 @@ impl<B: BondLaw> Bonds<B> {
                 .zip(self.states.par_iter_mut())
                 .zip(self.properties.par_iter())
                 .zip(self.pairs.par_iter().zip(self.broken.par_iter()))
+                .with_min_len(256)
                 .for_each(|(((load, state), properties), (&(i, j), &broken))| {
                     if broken {
                         *load = BondLoad { broken: true, ..BondLoad::default() };

@@ -151,8 +151,12 @@ impl<C: ContactLaw> Contacts<C> {
             let spheres = &world.spheres;
             let space = &world.space;
             let body_mass = &self.body_mass;
-            self.records.par_iter_mut().zip(self.history.par_iter_mut()).zip(self.list.pairs().par_iter()).for_each(
-                |((record, history), &(i, j))| {
+            self.records
+                .par_iter_mut()
+                .zip(self.history.par_iter_mut())
+                .zip(self.list.pairs().par_iter())
+                .with_min_len(256)
+                .for_each(|((record, history), &(i, j))| {
                     let (i, j) = (i as usize, j as usize);
                     let image = space.minimum_image(&spheres.position[i], &spheres.position[j]);
                     let effective_mass = dem_core::reduced(body_mass[i], body_mass[j]);
@@ -184,8 +188,7 @@ impl<C: ContactLaw> Contacts<C> {
                         dissipation_power: response.dissipation_power,
                         touching: true,
                     };
-                },
-            );
+                });
         }
         let (mut elastic, mut dissipation) = (0.0, 0.0);
         let spheres = &mut world.spheres;

@@ -24,6 +24,9 @@ use dem_core::{BodyKind, Vec3};
 use dem_geometry::Space;
 use rayon::prelude::*;
 
+/// Spheres per parallel task in the kicks and drifts: below this, splitting costs more than it saves.
+const PARALLEL_GRAIN: usize = 1024;
+
 /// A simulation: the caller's world, the laws, the bonds, and the stepper's own bookkeeping.
 pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHook> {
     /// The state (spheres, bodies, space, clock).
@@ -181,6 +184,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             .zip(s.force.par_iter().zip(s.torque.par_iter()))
             .zip(s.mass.par_iter().zip(s.inertia.par_iter()))
             .zip(self.integrated_alone.par_iter())
+            .with_min_len(PARALLEL_GRAIN)
             .for_each(|((((v, w), (f, t)), (m, j)), &alone)| {
                 if alone {
                     *v += f * (h / m);
@@ -198,6 +202,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             .zip(s.velocity.par_iter_mut())
             .zip(s.orientation.par_iter_mut().zip(s.angular_velocity.par_iter()))
             .zip(self.integrated_alone.par_iter())
+            .with_min_len(PARALLEL_GRAIN)
             .for_each(|(((x, v), (q, w)), &alone)| {
                 if alone {
                     *x += *v * dt;

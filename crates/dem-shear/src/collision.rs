@@ -16,6 +16,9 @@ use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepAdvice, Time
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+/// Called at every energy sample with the world and the bond pairs (for snapshots).
+pub type Observer<'a> = dyn FnMut(&World<OpenSpace>, &[(u32, u32)]) + 'a;
+
 /// How the rods are modelled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum RodModel {
@@ -112,7 +115,9 @@ pub enum CollisionError {
     #[error(transparent)]
     Step(#[from] StepError),
     /// The rods were still touching (or had not separated far enough) at `max_time`.
-    #[error("the rods had not separated by max_time = {max_time:e} s ({episodes} contact episodes so far); raise `max_time`")]
+    #[error(
+        "the rods had not separated by max_time = {max_time:e} s ({episodes} contact episodes so far); raise `max_time`"
+    )]
     Unfinished {
         /// The limit, s.
         max_time: f64,
@@ -212,11 +217,19 @@ pub fn build_collision(scene: &CollisionScene) -> World<OpenSpace> {
     let radius = 0.5 * scene.rod.sphere_diameter;
     // With even n the nearest spheres sit at ±r off the x axis, so they first touch at a centre distance
     // sqrt(4 r^2 - 2 r^2) = sqrt(2) r; with odd n a sphere sits on the axis and touches at 2 r.
-    let touching = if scene.rod.spheres % 2 == 0 { 2f64.sqrt() * radius } else { 2.0 * radius };
+    let touching = if scene.rod.spheres.is_multiple_of(2) { 2f64.sqrt() * radius } else { 2.0 * radius };
     let separation = touching + scene.gap;
     let velocity = Vec3::new(scene.impact_speed, 0.0, 0.0);
     push_rod(&mut spheres, &mut bodies, &scene.rod, kind, Vec3::new(-0.5 * separation, 0.0, 0.0), Vec3::y(), velocity);
-    push_rod(&mut spheres, &mut bodies, &scene.rod, kind, Vec3::new(0.5 * separation, 0.0, 0.0), Vec3::z(), Vec3::zeros());
+    push_rod(
+        &mut spheres,
+        &mut bodies,
+        &scene.rod,
+        kind,
+        Vec3::new(0.5 * separation, 0.0, 0.0),
+        Vec3::z(),
+        Vec3::zeros(),
+    );
     World::new(spheres, bodies, OpenSpace)
 }
 
@@ -243,7 +256,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
     scene: &CollisionScene,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
-    observe: &mut dyn FnMut(&World<OpenSpace>, &[(u32, u32)]),
+    observe: &mut Observer<'_>,
 ) -> Result<CollisionResult, CollisionError> {
     scene.validate()?;
     let mut contact = scene.contact;
@@ -326,7 +339,8 @@ pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
         ..scene.rigid()
     };
     let restitution = |beta: f64| -> Result<f64, CollisionError> {
-        let scene = CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
+        let scene =
+            CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
         Ok(run_collision(&scene, make_contact, bond_law, &mut |_, _| {})?.cor)
     };
     calibrate_damping(target, (0.0, 0.5), 1e-6, restitution).map_err(|e: CalibrationError<CollisionError>| {

@@ -11,8 +11,8 @@ pub mod rods;
 pub mod vtk;
 
 pub use collision::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision, calibrate_contact_damping,
-    run_collision,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision,
+    calibrate_contact_damping, run_collision,
 };
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;

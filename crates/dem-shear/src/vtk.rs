@@ -7,7 +7,12 @@ use dem_core::Spheres;
 use std::io::{self, Write};
 
 /// Writes one snapshot of `spheres` and the bond lines `bonds` to `out`.
-pub fn write_snapshot(out: &mut (impl Write + ?Sized), spheres: &Spheres, bonds: &[(u32, u32)], time: f64) -> io::Result<()> {
+pub fn write_snapshot(
+    out: &mut (impl Write + ?Sized),
+    spheres: &Spheres,
+    bonds: &[(u32, u32)],
+    time: f64,
+) -> io::Result<()> {
     let n = spheres.len();
     writeln!(out, "# vtk DataFile Version 3.0")?;
     writeln!(out, "dem snapshot t = {time:e} s")?;
