@@ -8,8 +8,7 @@ use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{PeriodicBox, Space};
-use dem_integrate::timestep::TimeStepInputs;
-use dem_integrate::{Bonds, Simulation, World, advise_time_step};
+use dem_integrate::{Bonds, Simulation, World};
 use dem_shear::{RodGeometry, push_rod};
 use rand::{RngExt, SeedableRng};
 use std::time::Instant;
@@ -47,14 +46,7 @@ fn measure<S: Space>(name: &str, world: World<S>, steps: u64) -> Result<()> {
     let bond = BondMaterial::new(1e8, 0.3, 0.3)?;
     let law = PotyondyCundall;
     let bonds = Bonds::chain_flexible_bodies(&law, &world, &bond);
-    let bond_list: Vec<_> = bonds.pairs.iter().copied().zip(bonds.properties.iter().copied()).collect();
-    let advice = advise_time_step(&TimeStepInputs {
-        spheres: &world.spheres,
-        bodies: &world.bodies,
-        bonds: &bond_list,
-        contact: Some(&contact),
-        impact_speed: 1.0,
-    });
+    let advice = bonds.time_step_advice(&world, Some(&contact), 1.0);
     let spheres = world.spheres.len();
     let mut simulation = Simulation::new(world, frictionless_hertz(&contact), law, bonds, advice.recommended);
     simulation.prepare()?;

@@ -1,9 +1,10 @@
 //! The bonds of a scene: which spheres each joins, its constants, its law's state, and the per-step
 //! evaluation (parallel per bond, summed per sphere in bond order).
 
+use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
 use dem_bond::{BondKinematics, BondLaw, BondProperties};
-use dem_core::{BodyKind, BondMaterial, Vec3};
+use dem_core::{BodyKind, BondMaterial, ContactMaterial, Vec3};
 use dem_geometry::Space;
 use rayon::prelude::*;
 
@@ -113,6 +114,24 @@ impl<B: BondLaw> Bonds<B> {
             }
         }
         bonds
+    }
+
+    /// The time-step advisor's answer for `world` with these bonds, contacts of `contact` (if any) and
+    /// impacts up to `impact_speed`.
+    pub fn time_step_advice<S: Space>(
+        &self,
+        world: &World<S>,
+        contact: Option<&ContactMaterial>,
+        impact_speed: f64,
+    ) -> TimeStepAdvice {
+        advise_time_step(&TimeStepInputs {
+            spheres: &world.spheres,
+            bodies: &world.bodies,
+            bond_pairs: &self.pairs,
+            bond_properties: &self.properties,
+            contact,
+            impact_speed,
+        })
     }
 
     /// True when an intact bond joins spheres `i` and `j`.

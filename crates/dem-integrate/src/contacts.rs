@@ -102,21 +102,18 @@ impl<C: ContactLaw> Contacts<C> {
                 && world.bodies.list[bi as usize].kind == BodyKind::Flexible
                 && !bonds.joins(i, j)
         };
+        if !self.list.needs_rebuild(&world.space, &spheres.position) {
+            return Ok(());
+        }
         if C::KEEPS_HISTORY {
+            // Keep the old pairs and their history only when the list is about to change.
             self.old_pairs.clear();
             self.old_pairs.extend_from_slice(self.list.pairs());
             std::mem::swap(&mut self.old_history, &mut self.history);
         }
-        let rebuilt = self
-            .list
-            .update(&world.space, &spheres.position, &spheres.radius, may_touch)
+        self.list
+            .build(&world.space, &spheres.position, &spheres.radius, may_touch)
             .map_err(|source| StepError::Geometry { step: world.step, source })?;
-        if !rebuilt {
-            if C::KEEPS_HISTORY {
-                std::mem::swap(&mut self.old_history, &mut self.history);
-            }
-            return Ok(());
-        }
         let pairs = self.list.pairs();
         self.records.clear();
         self.records.resize(pairs.len(), ContactRecord::default());

@@ -200,8 +200,10 @@ pub struct TimeStepInputs<'a> {
     pub spheres: &'a Spheres,
     /// The bodies (which are rigid).
     pub bodies: &'a Bodies,
-    /// Each bond's sphere pair and constants.
-    pub bonds: &'a [((u32, u32), BondProperties)],
+    /// Each bond's sphere pair.
+    pub bond_pairs: &'a [(u32, u32)],
+    /// Each bond's constants, in the order of `bond_pairs`.
+    pub bond_properties: &'a [BondProperties],
     /// The contact material, if spheres can touch.
     pub contact: Option<&'a ContactMaterial>,
     /// The highest impact speed expected, m/s.
@@ -212,7 +214,7 @@ pub struct TimeStepInputs<'a> {
 pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
     let s = inputs.spheres;
     let mut limits: Vec<StabilityLimit> = Vec::new();
-    for (bond, ((i, j), properties)) in inputs.bonds.iter().enumerate() {
+    for (bond, ((i, j), properties)) in inputs.bond_pairs.iter().zip(inputs.bond_properties).enumerate() {
         let (i, j) = (*i as usize, *j as usize);
         limits.extend(bond_limits(properties, bond, s.mass[i].min(s.mass[j]), s.inertia[i].min(s.inertia[j])));
     }

@@ -11,8 +11,7 @@ use dem_bond::BondLaw;
 use dem_contact::{Calibration, CalibrationError, ContactLaw, calibrate_damping};
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, MaterialError, Spheres, Vec3};
 use dem_geometry::OpenSpace;
-use dem_integrate::timestep::TimeStepInputs;
-use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World, advise_time_step};
+use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepError, World};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -233,23 +232,6 @@ pub fn build_collision(scene: &CollisionScene) -> World<OpenSpace> {
     World::new(spheres, bodies, OpenSpace)
 }
 
-/// The advisor's view of a world with bonds.
-pub fn advise<B: BondLaw>(
-    world: &World<OpenSpace>,
-    bonds: &Bonds<B>,
-    contact: &ContactMaterial,
-    impact_speed: f64,
-) -> TimeStepAdvice {
-    let bond_list: Vec<_> = bonds.pairs.iter().copied().zip(bonds.properties.iter().copied()).collect();
-    advise_time_step(&TimeStepInputs {
-        spheres: &world.spheres,
-        bodies: &world.bodies,
-        bonds: &bond_list,
-        contact: Some(contact),
-        impact_speed,
-    })
-}
-
 /// Runs one collision with the contact law `make_contact(material)` and the bond law `bond_law`.
 /// `observe` is called at every energy sample with the world and the bond pairs (for snapshots).
 pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
@@ -269,7 +251,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
         RodModel::Rigid => Bonds::new(),
     };
-    let advice = advise(&world, &bonds, &contact, scene.impact_speed);
+    let advice = bonds.time_step_advice(&world, Some(&contact), scene.impact_speed);
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
     let mut simulation = Simulation::new(world, make_contact(&contact), bond_law.clone(), bonds, dt);
     simulation.prepare()?;

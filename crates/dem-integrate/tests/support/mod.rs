@@ -7,8 +7,7 @@ use dem_bond::{BondLaw, PotyondyCundall};
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::Space;
-use dem_integrate::timestep::TimeStepInputs;
-use dem_integrate::{Bonds, Simulation, TimeStepAdvice, World, advise_time_step};
+use dem_integrate::{Bonds, Simulation, TimeStepAdvice, World};
 
 /// Sphere radius, m (d = 1 mm).
 pub const RADIUS: f64 = 5e-4;
@@ -60,14 +59,7 @@ pub fn advice<S: Space, B: BondLaw>(
     contact: Option<&ContactMaterial>,
     impact_speed: f64,
 ) -> TimeStepAdvice {
-    let bond_list: Vec<_> = bonds.pairs.iter().copied().zip(bonds.properties.iter().copied()).collect();
-    advise_time_step(&TimeStepInputs {
-        spheres: &world.spheres,
-        bodies: &world.bodies,
-        bonds: &bond_list,
-        contact,
-        impact_speed,
-    })
+    bonds.time_step_advice(world, contact, impact_speed)
 }
 
 /// Chains every flexible body of `world` with Potyondy–Cundall bonds of `material`.
