@@ -1,6 +1,7 @@
 //! `cargo xtask <task>`: project chores that chain several commands.
 //!
-//! - `figures`: runs the Fig. 2–3 sweep in release mode and copies its CSV and charts to `figures/`;
+//! - `figures`: runs the Fig. 2–3 sweep, the stability map and the speed–accuracy study in release mode and
+//!   copies their CSV and charts to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
 //! - `ci`: runs `.ci/run` (format, lint, tests).
 
@@ -9,7 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 const TASKS: [(&str, &str); 3] = [
-    ("figures", "run the Fig. 2-3 sweep and copy its CSV and charts to figures/"),
+    (
+        "figures",
+        "run the Fig. 2-3 sweep, the stability map and the speed-accuracy study; copy CSV and charts to figures/",
+    ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
 ];
@@ -32,17 +36,23 @@ fn run(program: &str, args: &[&str]) -> Result<()> {
 }
 
 fn figures() -> Result<()> {
-    let out = "out/fig3";
-    run(
-        "cargo",
-        &["run", "--release", "--quiet", "-p", "dem-cli", "--", "sweep", "configs/fig3_cor_sweep.ron", "--out", out],
-    )?;
+    let studies: [(&str, &[&str]); 3] = [
+        ("out/fig3", &["sweep", "configs/fig3_cor_sweep.ron"]),
+        ("out/stability", &["stability"]),
+        ("out/accuracy", &["accuracy"]),
+    ];
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;
-    for entry in std::fs::read_dir(root().join(out))? {
-        let path = entry?.path();
-        if path.extension().is_some_and(|e| e == "svg" || e == "csv" || e == "txt") {
-            std::fs::copy(&path, target.join(path.file_name().expect("a file")))?;
+    for (out, command) in studies {
+        let mut args = vec!["run", "--release", "--quiet", "-p", "dem-cli", "--"];
+        args.extend_from_slice(command);
+        args.extend_from_slice(&["--out", out]);
+        run("cargo", &args)?;
+        for entry in std::fs::read_dir(root().join(out))? {
+            let path = entry?.path();
+            if path.extension().is_some_and(|e| e == "svg" || e == "csv") {
+                std::fs::copy(&path, target.join(path.file_name().expect("a file")))?;
+            }
         }
     }
     eprintln!("figures written to {}", target.display());

@@ -3,8 +3,12 @@
 
 use crate::output::write_atomically;
 use anyhow::{Result, anyhow};
+pub use plotters::chart::SeriesLabelPosition;
 use plotters::prelude::*;
 use std::path::Path;
+
+/// Curves with more points than this are drawn without markers.
+const MAX_MARKED_POINTS: usize = 60;
 
 /// One curve: a label and its points.
 pub struct Curve {
@@ -24,8 +28,12 @@ pub struct Chart<'a> {
     pub y_label: &'a str,
     /// Logarithmic x axis.
     pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
     /// The curves.
     pub curves: Vec<Curve>,
+    /// Where the legend goes.
+    pub legend: SeriesLabelPosition,
     /// A horizontal reference line and its label.
     pub reference: Option<(String, f64)>,
 }
@@ -51,7 +59,12 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         };
         let ys =
             chart.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(chart.reference.iter().map(|r| r.1));
-        let (y_lo, y_hi) = bounds(ys);
+        let (y_lo, y_hi) = if chart.log_y {
+            let (lo, hi) = ys.fold((f64::INFINITY, 0.0f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
+            (lo / 1.5, hi * 1.5)
+        } else {
+            bounds(ys)
+        };
         let palette = [&BLUE, &RED, &GREEN, &MAGENTA, &BLACK, &CYAN];
         let mut builder = ChartBuilder::on(&root);
         builder.caption(chart.title, ("sans-serif", 24)).margin(15).x_label_area_size(50).y_label_area_size(70);
@@ -65,8 +78,11 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
                         .map_err(|e| anyhow!("{e}"))?
                         .label(curve.label.clone())
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-                    plot.draw_series(curve.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
-                        .map_err(|e| anyhow!("{e}"))?;
+                    // Markers only where they can be told apart; dense time series are lines.
+                    if curve.points.len() <= MAX_MARKED_POINTS {
+                        plot.draw_series(curve.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
+                            .map_err(|e| anyhow!("{e}"))?;
+                    }
                 }
                 if let Some((label, value)) = &chart.reference {
                     let dashes: Vec<(f64, f64)> = (0..60)
@@ -90,15 +106,24 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
                 plot.configure_series_labels()
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
-                    .position(SeriesLabelPosition::LowerRight)
+                    .position(chart.legend.clone())
                     .draw()
                     .map_err(|e| anyhow!("{e}"))?;
             }};
         }
-        if chart.log_x {
-            finish!(builder.build_cartesian_2d((x_lo..x_hi).log_scale(), y_lo..y_hi).map_err(|e| anyhow!("{e}"))?);
-        } else {
-            finish!(builder.build_cartesian_2d(x_lo..x_hi, y_lo..y_hi).map_err(|e| anyhow!("{e}"))?);
+        match (chart.log_x, chart.log_y) {
+            (true, true) => finish!(
+                builder
+                    .build_cartesian_2d((x_lo..x_hi).log_scale(), (y_lo..y_hi).log_scale())
+                    .map_err(|e| anyhow!("{e}"))?
+            ),
+            (true, false) => {
+                finish!(builder.build_cartesian_2d((x_lo..x_hi).log_scale(), y_lo..y_hi).map_err(|e| anyhow!("{e}"))?)
+            }
+            (false, true) => {
+                finish!(builder.build_cartesian_2d(x_lo..x_hi, (y_lo..y_hi).log_scale()).map_err(|e| anyhow!("{e}"))?)
+            }
+            (false, false) => finish!(builder.build_cartesian_2d(x_lo..x_hi, y_lo..y_hi).map_err(|e| anyhow!("{e}"))?),
         }
         root.present().map_err(|e| anyhow!("{e}"))?;
     }

@@ -2,14 +2,18 @@
 //!
 //! - `dem run [SCENE.ron] [--out DIR]`: one scene (no argument: the embedded two-rod collision);
 //! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts;
+//! - `dem stability --out DIR`: the stability map of a free vibrating rod;
+//! - `dem accuracy --out DIR`: COR error versus cost, and stiff bonds versus rigid clumps;
 //! - `dem bench`: throughput in sphere-steps per second on named scenes.
 
+mod accuracy;
 mod bench;
 mod chart;
 mod laws;
 mod output;
 mod run;
 mod scene;
+mod stability;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -49,6 +53,18 @@ enum Command {
         /// Files to check.
         files: Vec<PathBuf>,
     },
+    /// Stability map: the measured stable step of a free vibrating rod versus bond damping, against theory.
+    Stability {
+        /// Output folder.
+        #[arg(long, default_value = "out/stability")]
+        out: PathBuf,
+    },
+    /// Speed against accuracy: COR error versus cost over time steps, and stiff bonds versus rigid clumps.
+    Accuracy {
+        /// Output folder.
+        #[arg(long, default_value = "out/accuracy")]
+        out: PathBuf,
+    },
     /// Measure throughput (sphere-steps per second) on the benchmark scenes.
     Bench {
         /// Steps per scene.
@@ -66,6 +82,8 @@ fn main() -> ExitCode {
             files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))
         }
         Command::Bench { steps } => bench::bench(steps),
+        Command::Stability { out } => stability::stability(&out),
+        Command::Accuracy { out } => accuracy::accuracy(&out),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

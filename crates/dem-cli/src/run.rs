@@ -1,6 +1,6 @@
 //! `dem run`: one scene, its energy history as CSV and a chart, its summary, and VTK snapshots.
 
-use crate::chart::{Chart, Curve, draw};
+use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::output::{write_atomically, write_csv};
 use crate::scene::{DEFAULT_SCENE, SceneFile, load, parse};
 use anyhow::{Result, bail};
@@ -36,6 +36,7 @@ pub fn energy_chart(path: &Path, title: &str, series: &[EnergySample]) -> Result
             x_label: "time (ms)",
             y_label: "energy / initial total energy",
             log_x: false,
+            log_y: false,
             curves: vec![
                 curve("global kinetic (Eq. 14)", |e| e.global_kinetic),
                 curve("local kinetic (Eq. 15)", |e| e.local_kinetic),
@@ -43,6 +44,7 @@ pub fn energy_chart(path: &Path, title: &str, series: &[EnergySample]) -> Result
                 curve("contact elastic", |e| e.contact_elastic),
                 curve("dissipated", |e| e.dissipated),
             ],
+            legend: SeriesLabelPosition::MiddleRight,
             reference: None,
         },
     )

@@ -3,7 +3,7 @@
 //!
 //! `beta_c` is calibrated once on rigid rods and used by every flexible case, as the paper does.
 
-use crate::chart::{Chart, Curve, draw};
+use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::laws::{calibrate, collide};
 use crate::output::{write_atomically, write_csv};
 use crate::run::{ENERGY_HEADER, energy_chart, energy_rows};
@@ -98,7 +98,9 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
             x_label: "bond Young's modulus E_b (Pa)",
             y_label: "coefficient of restitution",
             log_x: true,
+            log_y: false,
             curves: curves(2),
+            legend: SeriesLabelPosition::LowerRight,
             reference: reference.clone(),
         },
     )?;
@@ -109,7 +111,9 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
             x_label: "bond Young's modulus E_b (Pa)",
             y_label: "contact episodes",
             log_x: true,
+            log_y: false,
             curves: curves(4),
+            legend: SeriesLabelPosition::LowerRight,
             reference: None,
         },
     )?;
