@@ -92,28 +92,59 @@ impl ElasticLoads {
     /// Adds the dampers of Eqs. 9–12 and applies everything at the bond centre.
     pub fn response(&self, properties: &BondProperties, centre: &BondCentre) -> BondResponse {
         let n = centre.axis;
-        let force_on_i = n * (self.normal_force + properties.normal_damping * centre.normal_velocity)
-            + self.shear_force
-            + centre.shear_velocity * properties.shear_damping;
-        let couple_on_i = n * (self.twist_moment + properties.twist_damping * centre.twist_rate)
-            + self.bending_moment
-            + centre.bending_rate * properties.bending_damping;
-        let moment_of_force = centre.half_displacement.cross(&force_on_i);
+        let dampers = DamperLoads::new(properties, centre);
+        let elastic_force = n * self.normal_force + self.shear_force;
+        let elastic_couple = n * self.twist_moment + self.bending_moment;
+        let elastic_moment_of_force = centre.half_displacement.cross(&elastic_force);
         BondResponse {
-            force_on_i,
-            moment_on_i: moment_of_force + couple_on_i,
-            moment_on_j: moment_of_force - couple_on_i,
+            force_on_i: elastic_force + dampers.force_on_i,
+            moment_on_i: elastic_moment_of_force + elastic_couple + dampers.moment_on_i,
+            moment_on_j: elastic_moment_of_force - elastic_couple + dampers.moment_on_j,
             potential_energy: properties.potential_energy(
                 self.normal_force,
                 self.shear_force.norm_squared(),
                 self.twist_moment,
                 self.bending_moment.norm_squared(),
             ),
+            dampers,
+            broken: false,
+        }
+    }
+}
+
+/// The dampers' part of a bond's loads (Eqs. 9–12): the force `c_n v_n n + c_t v_t` and the couple
+/// `c_tor w_n n + c_ben w_t` on `i`, applied at the bond centre like the elastic loads.
+///
+/// An engine that books the dampers' work over its own kicks (the ledger of `dem-integrate`) needs this
+/// part alone: it depends on the kinematics only, never on the law's state, so it is the same for every law.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DamperLoads {
+    /// Damping force on `i`, N; `j` gets `-force_on_i`.
+    pub force_on_i: Vec3,
+    /// Damping moment on `i` about its centre, `(d/2) x F_d + C_d`, N m.
+    pub moment_on_i: Vec3,
+    /// Damping moment on `j` about its centre, `(d/2) x F_d - C_d`, N m.
+    pub moment_on_j: Vec3,
+    /// Power the dampers remove at these velocities, `c_n v_n^2 + c_t |v_t|^2 + c_tor w_n^2 + c_ben |w_t|^2`, W.
+    pub dissipation_power: f64,
+}
+
+impl DamperLoads {
+    fn new(properties: &BondProperties, centre: &BondCentre) -> Self {
+        let n = centre.axis;
+        let force_on_i =
+            n * (properties.normal_damping * centre.normal_velocity) + centre.shear_velocity * properties.shear_damping;
+        let couple_on_i =
+            n * (properties.twist_damping * centre.twist_rate) + centre.bending_rate * properties.bending_damping;
+        let moment_of_force = centre.half_displacement.cross(&force_on_i);
+        Self {
+            force_on_i,
+            moment_on_i: moment_of_force + couple_on_i,
+            moment_on_j: moment_of_force - couple_on_i,
             dissipation_power: properties.normal_damping * centre.normal_velocity * centre.normal_velocity
                 + properties.shear_damping * centre.shear_velocity.norm_squared()
                 + properties.twist_damping * centre.twist_rate * centre.twist_rate
                 + properties.bending_damping * centre.bending_rate.norm_squared(),
-            broken: false,
         }
     }
 }

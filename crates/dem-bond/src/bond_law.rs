@@ -5,7 +5,7 @@
 //! `d = x_j - x_i` and added its velocity jump to `v_j`. Forces act at the bond centre
 //! `c = x_i + d/2`, so the moments returned include the moments of the forces about each centre.
 
-use crate::BondProperties;
+use crate::{BondProperties, DamperLoads};
 use dem_core::{Quat, Vec3};
 
 /// What the engine hands the law each step, for bond `(i, j)`.
@@ -56,8 +56,10 @@ pub struct BondResponse {
     pub moment_on_j: Vec3,
     /// Stored energy of Eq. 16 after the update, J.
     pub potential_energy: f64,
-    /// Power removed by the bond dampers, `c_n v_n^2 + c_t |v_t|^2 + c_tor w_n^2 + c_ben |w_t|^2 >= 0`, W.
-    pub dissipation_power: f64,
+    /// The dampers' part of the loads above (Eqs. 9–12) and the power they remove,
+    /// `c_n v_n^2 + c_t |v_t|^2 + c_tor w_n^2 + c_ben |w_t|^2 >= 0`: an engine that books the dampers' work
+    /// over its own kicks needs them apart.
+    pub dampers: DamperLoads,
     /// The bond has broken (this step or before): it carries nothing and the engine should drop it.
     pub broken: bool,
 }
@@ -69,7 +71,12 @@ impl BondResponse {
         moment_on_i: Vec3::new(0.0, 0.0, 0.0),
         moment_on_j: Vec3::new(0.0, 0.0, 0.0),
         potential_energy: 0.0,
-        dissipation_power: 0.0,
+        dampers: DamperLoads {
+            force_on_i: Vec3::new(0.0, 0.0, 0.0),
+            moment_on_i: Vec3::new(0.0, 0.0, 0.0),
+            moment_on_j: Vec3::new(0.0, 0.0, 0.0),
+            dissipation_power: 0.0,
+        },
         broken: true,
     };
 }

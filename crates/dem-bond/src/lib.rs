@@ -20,6 +20,7 @@ pub mod time_step;
 pub mod total_rotation;
 pub mod verlet_chain;
 
+pub use bond_centre::DamperLoads;
 pub use bond_law::{BondKinematics, BondLaw, BondResponse};
 pub use breakage::{BondFailure, BondStrength};
 pub use potyondy_cundall::{PotyondyCundall, PotyondyCundallState};

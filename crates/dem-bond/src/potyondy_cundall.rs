@@ -4,20 +4,33 @@
 //! `dF_t = K_t v_t dt` (Eq. 2), `dM_n = K_tor w_n dt` (Eq. 3), `dM_t = K_ben w_t dt` (Eq. 4); the normal
 //! force is kept total, `F_n = K_n (|d| - l_b)`, the integral of Eq. 1 without drift.
 //!
-//! Each step, in this order (`n_0` the axis stored last step, `n = d/|d|` the new one):
+//! The engine hands the law the positions at the end of the step and the velocities over it (velocity
+//! Verlet's half-step velocities, `d - d_0 = (v_j - v_i) dt`), so each step is a midpoint rule: the
+//! increments are taken in the bond frame half-way through the step and with the half-way lever arm. With
+//! `n_0 = d_0/|d_0|` the axis stored last step, `n = d/|d|` the new one and `m = (n_0 + n)/|n_0 + n|`:
 //!
-//! 1. tumbling: `F_t` and `M_t` are rotated by the smallest rotation taking `n_0` onto `n`,
-//!    `v -> v + k x v + k x (k x v) / (1 + n_0 . n)` with `k = n_0 x n`;
-//! 2. spin: both are rotated about `n` by `phi = dt (w_i + w_j)/2 . n`;
-//! 3. what round-off left along `n` is removed, `v -> v - (v . n) n` (the twisting moment is kept as the
+//! 1. first half turn: `F_t` and `M_t` are tumbled by the smallest rotation taking `n_0` onto `m`,
+//!    `v -> v + k x v + k x (k x v) / (1 + n_0 . m)` with `k = n_0 x m`, and spun about `m` by `phi/2`,
+//!    `phi = dt (w_i + w_j)/2 . m`;
+//! 2. the increments `K_t P_m v_rel dt`, `K_ben P_m w_rel dt`, `K_tor (w_rel . m) dt` are added
+//!    (`P_m = 1 - m m^T`), with `v_rel = (v_j - v_i) - (w_i + w_j) x (d_0 + d)/4`;
+//! 3. second half turn: tumbled by the same rotation (it takes `m` onto `n`) and spun about `n` by `phi/2`;
+//! 4. what round-off left along `n` is removed, `v -> v - (v . n) n` (the twisting moment is kept as the
 //!    scalar `M_n` about the current axis, so it follows the axis without rotation);
-//! 4. the increments `K v dt` are added;
 //! 5. the dampers `c v` of Eqs. 9–12 are added to the returned loads, not to the stored ones.
 //!
-//! A rod moved rigidly has `v_rel = 0` and `w_rel = 0` at every bond and its stored loads turn with it, so it
-//! builds no stress. Steps 1–2 reproduce a rigid rotation by `theta` about `e` exactly except for the spin
-//! angle: the exact twist about `n` is `2 atan(tan(theta/2) c)`, `c = e . n`, which exceeds `theta c` by
-//! `theta^3 c (1 - c^2)/12` per step, a relative error of order `theta^2` with `theta = |w| dt`.
+//! Why the midpoint: adding the increment in the end-of-step frame, or taking the lever arm at the end of
+//! the step while the velocities are those of its middle, errs by a relative `theta = |w| dt` per step.
+//! In a tumbling rod the error correlates with the vibration and pumps energy into it: a 6-sphere rod
+//! turning at 1000 rad/s about its normal and 300 rad/s about its axis gained 38 % of its energy in 9e4
+//! steps at 0.45 of the stable limit, and blew up at 0.9. The midpoint step is time-reversible (run
+//! backwards, it undoes itself), and the same rod then keeps its energy to 1e-10 (as the total law does).
+//!
+//! A rod moved rigidly has `v_rel = 0` and `w_rel = 0` at every bond up to `O(theta^3)` and its stored loads
+//! turn with it, so it builds no stress. The two half turns together turn a stored load as a rigid rotation
+//! by `theta` about `e` does except for the spin angle: they spin it by `theta e . m = theta c / cos(alpha/2)`
+//! (`c = e . n`, `alpha` the tumble angle), the exact twist is `2 atan(tan(theta/2) c)`, and the two differ by
+//! `theta^3 c (1 - c^2)/24` per step, a relative error of order `theta^2`.
 
 use crate::bond_centre::{BondCentre, ElasticLoads};
 use crate::{BondKinematics, BondLaw, BondProperties, BondResponse};
@@ -48,8 +61,8 @@ mod tests {
 /// What a Potyondy–Cundall bond remembers between steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PotyondyCundallState {
-    /// Bond axis `n_0` of the last evaluation, from `i` to `j`.
-    pub axis: Vec3,
+    /// Bond vector `d_0 = x_j - x_i` of the last evaluation, m: its axis is `n_0`.
+    pub displacement: Vec3,
     /// Stored shear force `F_t` on `i`, perpendicular to `axis`, N.
     pub shear_force: Vec3,
     /// Stored twisting moment `M_n` on `i` about `axis`, N m.
@@ -97,7 +110,7 @@ impl BondLaw for PotyondyCundall {
 
     fn new_state(&self, _properties: &BondProperties, kinematics: &BondKinematics) -> Self::State {
         PotyondyCundallState {
-            axis: kinematics.displacement.normalize(),
+            displacement: kinematics.displacement,
             shear_force: Vec3::zeros(),
             twist_moment: 0.0,
             bending_moment: Vec3::zeros(),
@@ -118,29 +131,42 @@ impl BondLaw for PotyondyCundall {
         let n = centre.axis;
         let dt = kinematics.time_step;
 
-        // 1. Tumbling: the smallest rotation taking the old axis onto the new.
-        let k = state.axis.cross(&n);
-        let cos = state.axis.dot(&n);
-        let mut shear_force = tumble(state.shear_force, &k, cos);
-        let mut bending_moment = tumble(state.bending_moment, &k, cos);
+        // 1. First half of the turn: half the tumble, onto the mid-step axis m, and half the spin about it.
+        let previous_axis = state.displacement * (1.0 / state.displacement.norm());
+        let mid_axis = (previous_axis + n).normalize();
+        let half_tumble = previous_axis.cross(&mid_axis);
+        let half_tumble_cos = previous_axis.dot(&mid_axis);
+        let half_spin_angle =
+            dt * 0.25 * (kinematics.angular_velocity_i + kinematics.angular_velocity_j).dot(&mid_axis);
+        let (sin, cos) = sin_cos(half_spin_angle);
+        let mut shear_force = spin(tumble(state.shear_force, &half_tumble, half_tumble_cos), &mid_axis, cos, sin);
+        let mut bending_moment = spin(tumble(state.bending_moment, &half_tumble, half_tumble_cos), &mid_axis, cos, sin);
 
-        // 2. Spin about the new axis by dt (w_i + w_j)/2 . n.
-        let spin_angle = dt * 0.5 * (kinematics.angular_velocity_i + kinematics.angular_velocity_j).dot(&n);
-        let (sin, cos) = sin_cos(spin_angle);
-        shear_force = spin(shear_force, &n, cos, sin);
-        bending_moment = spin(bending_moment, &n, cos, sin);
+        // 2. Increments of Eqs. 2–4 in the mid-step frame, the spin term with the mid-step lever arm.
+        let mid_half_displacement = (state.displacement + kinematics.displacement) * 0.25;
+        let relative_velocity = (kinematics.velocity_j - kinematics.velocity_i)
+            - (kinematics.angular_velocity_i + kinematics.angular_velocity_j).cross(&mid_half_displacement);
+        let relative_spin = kinematics.angular_velocity_j - kinematics.angular_velocity_i;
+        shear_force += perpendicular(relative_velocity, &mid_axis) * (properties.shear_stiffness * dt);
+        bending_moment += perpendicular(relative_spin, &mid_axis) * (properties.bending_stiffness * dt);
+        let twist_moment = state.twist_moment + properties.twist_stiffness * relative_spin.dot(&mid_axis) * dt;
 
-        // 3. Keep the stored vectors in the cross-section plane.
+        // 3. Second half of the turn, onto the new axis (the two halves of the arc are the same rotation).
+        shear_force = spin(tumble(shear_force, &half_tumble, half_tumble_cos), &n, cos, sin);
+        bending_moment = spin(tumble(bending_moment, &half_tumble, half_tumble_cos), &n, cos, sin);
+
+        // 4. Keep the stored vectors in the cross-section plane; Eq. 1 kept total.
         shear_force = perpendicular(shear_force, &n);
         bending_moment = perpendicular(bending_moment, &n);
-
-        // 4. Increments of Eqs. 2–4; Eq. 1 kept total.
-        shear_force += centre.shear_velocity * (properties.shear_stiffness * dt);
-        bending_moment += centre.bending_rate * (properties.bending_stiffness * dt);
-        let twist_moment = state.twist_moment + properties.twist_stiffness * centre.twist_rate * dt;
         let normal_force = properties.normal_stiffness * (centre.length - properties.rest_length);
 
-        *state = PotyondyCundallState { axis: n, shear_force, twist_moment, bending_moment, broken: false };
+        *state = PotyondyCundallState {
+            displacement: kinematics.displacement,
+            shear_force,
+            twist_moment,
+            bending_moment,
+            broken: false,
+        };
         let loads = ElasticLoads { normal_force, shear_force, twist_moment, bending_moment };
         if loads.failure(properties).is_some() {
             state.broken = true;

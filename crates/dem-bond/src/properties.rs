@@ -116,6 +116,11 @@ impl BondProperties {
             + twist_moment * twist_moment / self.twist_stiffness
             + bending_sq / self.bending_stiffness)
     }
+
+    /// True when any of the four dampers is on.
+    pub fn is_damped(&self) -> bool {
+        [self.normal_damping, self.shear_damping, self.twist_damping, self.bending_damping].iter().any(|&c| c != 0.0)
+    }
 }
 
 #[cfg(test)]

@@ -133,7 +133,7 @@ impl<L: BondLaw> Chain<L> {
             self.torque[i] += response.moment_on_i;
             self.torque[j] += response.moment_on_j;
             self.potential_energy += response.potential_energy;
-            self.dissipation_power += response.dissipation_power;
+            self.dissipation_power += response.dampers.dissipation_power;
         }
     }
 

@@ -58,7 +58,7 @@ fn order_does_not_matter<L: BondLaw>(law: L, mut pair: Pair, velocities: Velocit
         prop_assert_eq!(ji.moment_on_i, ij.moment_on_j);
         prop_assert_eq!(ji.moment_on_j, ij.moment_on_i);
         prop_assert_eq!(ji.potential_energy, ij.potential_energy);
-        prop_assert_eq!(ji.dissipation_power, ij.dissipation_power);
+        prop_assert_eq!(ji.dampers.dissipation_power, ij.dampers.dissipation_power);
         prop_assert_eq!(ji.broken, ij.broken);
     }
     Ok(())

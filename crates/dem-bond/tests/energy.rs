@@ -87,8 +87,8 @@ fn damping_dissipates<L: BondLaw>(law: L, mut pair: Pair, velocities: Velocities
         let without = law.evaluate(&undamped, &kinematics, &mut elastic_state);
         // Dampers are not stored: the states stay identical.
         prop_assert_eq!(format!("{state:?}"), format!("{elastic_state:?}"));
-        prop_assert_eq!(without.dissipation_power, 0.0);
-        prop_assert!(with.dissipation_power >= 0.0);
+        prop_assert_eq!(without.dampers.dissipation_power, 0.0);
+        prop_assert!(with.dampers.dissipation_power >= 0.0);
         let damper = BondResponse {
             force_on_i: with.force_on_i - without.force_on_i,
             moment_on_i: with.moment_on_i - without.moment_on_i,
@@ -102,11 +102,11 @@ fn damping_dissipates<L: BondLaw>(law: L, mut pair: Pair, velocities: Velocities
         let elastic_scale = without.force_on_i.norm() * (velocities.velocity_j - velocities.velocity_i).norm()
             + without.moment_on_i.norm() * velocities.angular_velocity_i.norm()
             + without.moment_on_j.norm() * velocities.angular_velocity_j.norm();
-        let tolerance = 1e-9 * with.dissipation_power + 1e-13 * elastic_scale;
+        let tolerance = 1e-9 * with.dampers.dissipation_power + 1e-13 * elastic_scale;
         prop_assert!(
-            (power + with.dissipation_power).abs() <= tolerance,
+            (power + with.dampers.dissipation_power).abs() <= tolerance,
             "{power:e} vs {:e}, elastic {elastic_scale:e}",
-            with.dissipation_power
+            with.dampers.dissipation_power
         );
     }
     Ok(())

@@ -65,6 +65,7 @@ fn carried_rigidly<L: BondLaw>(
     let spin = motion.axis * motion.turn_per_step / dt;
     let translation = motion.velocity * (length / dt);
     let (mut force_error, mut moment_error) = (0.0f64, 0.0f64);
+    let (mut previous_i, mut previous_j) = (arm_i, arm_j);
     for k in 1..=STEPS {
         let t = k as f64 * dt;
         let rotation = Quat::from_scaled_axis(spin * t);
@@ -73,12 +74,15 @@ fn carried_rigidly<L: BondLaw>(
         pair.position_j = centre + translation * t + turned_j;
         pair.orientation_i = rotation * q_i;
         pair.orientation_j = rotation * q_j;
+        // The engine's kinematics: the velocities over the step (`x_k - x_(k-1) = v dt`, the half-step
+        // velocities of velocity Verlet) and the angular velocity with `q_k = exp(w dt) q_(k-1)`.
         let velocities = Velocities {
-            velocity_i: translation + spin.cross(&turned_i),
-            velocity_j: translation + spin.cross(&turned_j),
+            velocity_i: translation + (turned_i - previous_i) / dt,
+            velocity_j: translation + (turned_j - previous_j) / dt,
             angular_velocity_i: spin,
             angular_velocity_j: spin,
         };
+        (previous_i, previous_j) = (turned_i, turned_j);
         let response = law.evaluate(&props, &pair.kinematics(&velocities, dt), &mut state);
         force_error = force_error.max(deviation(&response.force_on_i, &(rotation * initial.force_on_i), force_scale));
         moment_error = moment_error
@@ -88,10 +92,23 @@ fn carried_rigidly<L: BondLaw>(
     (force_error, moment_error, pair.force_scale() / force_scale)
 }
 
+/// Truncation of the incremental law's midpoint step under a rigid turn by `theta` about `e`, in units of
+/// `K_n l_b` (force) and `K_n l_b^2` (moment). Per step the spheres move by `(R - 1) d` and the law removes
+/// the turn `theta e x (d_0 + d)/2`; the difference is `(2 sin(theta/2) - theta cos(theta/2))` times a vector
+/// of length `|e x d| <= l_b`, at most `theta^3/12 l_b`. It is fixed in the bond frame, so it adds up over
+/// the steps: at most `STEPS theta^3/12` times `K_t <= K_n` (`K_t/K_n = 1/(2 (1 + xi))`, `xi >= -0.5`), and
+/// half of that in moment (lever arm `l_b/2`). A first-order scheme (increments in the end-of-step frame or
+/// with the end-of-step lever arm) errs by `theta^2` per step and fails this bound. The total law has no
+/// such term.
+fn midpoint_bound(motion: &RigidMotion) -> f64 {
+    STEPS as f64 * motion.turn_per_step.powi(3) / 12.0
+}
+
 /// Tolerance for a prestressed bond, in units of its loads. The incremental law's spin step turns the
-/// stored loads by `theta c` where a rigid turn by `theta` about `e` twists them by
-/// `2 atan(tan(theta/2) c) = theta c + theta^3 c (1 - c^2)/12 + ...` (`c = e . n`, and `c (1 - c^2) <= 0.385`):
-/// at most `theta^3/31` per step, bounded here by `STEPS theta^3/24`. The total law has no such term.
+/// stored loads by `theta e . m = theta c / cos(alpha/2) = theta c (1 + theta^2 (1 - c^2)/8 + ...)` (`m` the
+/// mid-step axis, `alpha` the tumble angle, `c = e . n`) where a rigid turn by `theta` about `e` twists them
+/// by `2 atan(tan(theta/2) c) = theta c + theta^3 c (1 - c^2)/12 + ...` (and `c (1 - c^2) <= 0.385`): at most
+/// `theta^3/62` per step, bounded here by `STEPS theta^3/24`. The total law has no such term.
 fn spin_step_bound(motion: &RigidMotion) -> f64 {
     STEPS as f64 * motion.turn_per_step.powi(3) / 24.0
 }
@@ -102,7 +119,8 @@ proptest! {
     #[test]
     fn an_unstressed_pair_moved_rigidly_builds_no_load_incremental(pair in bonded_pair(false), motion in rigid_motion()) {
         let (force, moment, _) = carried_rigidly(PotyondyCundall, pair, None, motion);
-        prop_assert!(force < ROUND_OFF && moment < ROUND_OFF, "force {force:e}, moment {moment:e}");
+        let tolerance = midpoint_bound(&motion) + ROUND_OFF;
+        prop_assert!(force < tolerance && moment < tolerance, "force {force:e}, moment {moment:e}, tol {tolerance:e}");
     }
 
     #[test]
@@ -119,7 +137,7 @@ proptest! {
     ) {
         let deformation = scaled(deformation, pair.properties.rest_length);
         let (force, moment, scale) = carried_rigidly(PotyondyCundall, pair, Some(deformation), motion);
-        let tolerance = spin_step_bound(&motion) + ROUND_OFF * scale;
+        let tolerance = spin_step_bound(&motion) + (midpoint_bound(&motion) + ROUND_OFF) * scale;
         prop_assert!(force < tolerance && moment < tolerance, "force {force:e}, moment {moment:e}, tol {tolerance:e}");
     }
 

@@ -3,20 +3,37 @@
 
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
-use dem_bond::{BondKinematics, BondLaw, BondProperties};
+use dem_bond::{BondKinematics, BondLaw, BondProperties, BondResponse};
 use dem_core::{BodyKind, BondMaterial, ContactMaterial, Vec3};
 use dem_geometry::Space;
 use rayon::prelude::*;
 
-/// Loads of one bond in the last evaluation.
-#[derive(Clone, Copy, Debug, Default)]
+/// One bond's last evaluation: the law's response, and the power of its dampers' force on the velocity
+/// jump `J` of the image the bond spans (Lees–Edwards; zero elsewhere).
+#[derive(Clone, Copy, Debug)]
 struct BondLoad {
-    force_on_i: Vec3,
-    moment_on_i: Vec3,
-    moment_on_j: Vec3,
-    potential_energy: f64,
-    dissipation_power: f64,
-    broken: bool,
+    response: BondResponse,
+    damper_jump_power: f64,
+}
+
+/// What one evaluation of all bonds adds up to.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct BondTotals {
+    /// Bond potential energy (Eq. 16), J.
+    pub potential_energy: f64,
+    /// Power of the dampers of bonds that touch a sphere of a rigid clump (booked as `P dt`), W.
+    pub clump_damper_power: f64,
+}
+
+/// The bond dampers' loads per sphere, for the ledger's booking of their work in each kick.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct DamperLoadsPerSphere {
+    /// Damping force on each sphere, N.
+    pub force: Vec<Vec3>,
+    /// Damping moment on each sphere, N m.
+    pub torque: Vec<Vec3>,
+    /// `sum F_d . J` over the bonds: the dampers' power that the spheres' own velocities do not show, W.
+    pub jump_power: f64,
 }
 
 /// All bonds, with the state of law `B`.
@@ -31,6 +48,8 @@ pub struct Bonds<B: BondLaw> {
     /// Whether each bond has broken (a broken bond carries nothing).
     pub broken: Vec<bool>,
     loads: Vec<BondLoad>,
+    dampers: DamperLoadsPerSphere,
+    damped: bool,
     /// `(min, max)` sphere pair and bond index, sorted: the bonded-pair lookup.
     sorted_pairs: Vec<((u32, u32), usize)>,
 }
@@ -43,6 +62,8 @@ impl<B: BondLaw> Default for Bonds<B> {
             states: Vec::new(),
             broken: Vec::new(),
             loads: Vec::new(),
+            dampers: DamperLoadsPerSphere::default(),
+            damped: false,
             sorted_pairs: Vec::new(),
         }
     }
@@ -99,7 +120,8 @@ impl<B: BondLaw> Bonds<B> {
         self.properties.push(properties);
         self.pairs.push((i as u32, j as u32));
         self.broken.push(false);
-        self.loads.push(BondLoad::default());
+        self.loads.push(BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 });
+        self.damped |= properties.is_damped();
         let pair = (i.min(j) as u32, i.max(j) as u32);
         let at = self.sorted_pairs.partition_point(|p| p.0 < pair);
         self.sorted_pairs.insert(at, (pair, self.pairs.len() - 1));
@@ -141,9 +163,19 @@ impl<B: BondLaw> Bonds<B> {
         self.sorted_pairs[at..].iter().take_while(|p| p.0 == pair).any(|&(_, bond)| !self.broken[bond])
     }
 
-    /// Evaluates every intact bond and adds its loads to the spheres, in bond order. Returns the bond
-    /// potential energy (Eq. 16) and the power dissipated by bond dampers.
-    pub(crate) fn apply<S: Space>(&mut self, law: &B, world: &mut World<S>, time_step: f64) -> (f64, f64) {
+    /// True when some bond has a damper.
+    pub fn damped(&self) -> bool {
+        self.damped
+    }
+
+    /// The dampers' loads per sphere of the last evaluation (meaningful when [`Bonds::damped`]).
+    pub(crate) fn damper_loads(&self) -> &DamperLoadsPerSphere {
+        &self.dampers
+    }
+
+    /// Evaluates every intact bond and adds its loads to the spheres, in bond order; with dampers, also
+    /// collects their part per sphere.
+    pub(crate) fn apply<S: Space>(&mut self, law: &B, world: &mut World<S>, time_step: f64) -> BondTotals {
         {
             let world = &*world;
             self.loads
@@ -154,36 +186,51 @@ impl<B: BondLaw> Bonds<B> {
                 .with_min_len(256)
                 .for_each(|(((load, state), properties), (&(i, j), &broken))| {
                     if broken {
-                        *load = BondLoad { broken: true, ..BondLoad::default() };
+                        *load = BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 };
                         return;
                     }
                     let kinematics = bond_kinematics(world, i as usize, j as usize, time_step);
                     let response = law.evaluate(properties, &kinematics, state);
-                    *load = BondLoad {
-                        force_on_i: response.force_on_i,
-                        moment_on_i: response.moment_on_i,
-                        moment_on_j: response.moment_on_j,
-                        potential_energy: response.potential_energy,
-                        dissipation_power: response.dissipation_power,
-                        broken: response.broken,
-                    };
+                    let jump = world.spheres.velocity[j as usize] - kinematics.velocity_j;
+                    *load = BondLoad { response, damper_jump_power: response.dampers.force_on_i.dot(&jump) };
                 });
         }
-        let (mut potential, mut dissipation) = (0.0, 0.0);
+        let mut totals = BondTotals::default();
         let spheres = &mut world.spheres;
+        if self.damped {
+            self.dampers.force.clear();
+            self.dampers.force.resize(spheres.len(), Vec3::zeros());
+            self.dampers.torque.clear();
+            self.dampers.torque.resize(spheres.len(), Vec3::zeros());
+            self.dampers.jump_power = 0.0;
+        }
+        let in_clump = |s: usize| world.bodies.list[spheres.body[s] as usize].kind == BodyKind::Rigid;
         for (b, load) in self.loads.iter().enumerate() {
-            if load.broken {
+            let response = &load.response;
+            if response.broken {
                 self.broken[b] = true;
                 continue;
             }
             let (i, j) = (self.pairs[b].0 as usize, self.pairs[b].1 as usize);
-            spheres.force[i] += load.force_on_i;
-            spheres.force[j] -= load.force_on_i;
-            spheres.torque[i] += load.moment_on_i;
-            spheres.torque[j] += load.moment_on_j;
-            potential += load.potential_energy;
-            dissipation += load.dissipation_power;
+            spheres.force[i] += response.force_on_i;
+            spheres.force[j] -= response.force_on_i;
+            spheres.torque[i] += response.moment_on_i;
+            spheres.torque[j] += response.moment_on_j;
+            totals.potential_energy += response.potential_energy;
+            if !self.damped {
+                continue;
+            }
+            if in_clump(i) || in_clump(j) {
+                totals.clump_damper_power += response.dampers.dissipation_power;
+                continue;
+            }
+            let dampers = &response.dampers;
+            self.dampers.force[i] += dampers.force_on_i;
+            self.dampers.force[j] -= dampers.force_on_i;
+            self.dampers.torque[i] += dampers.moment_on_i;
+            self.dampers.torque[j] += dampers.moment_on_j;
+            self.dampers.jump_power += load.damper_jump_power;
         }
-        (potential, dissipation)
+        totals
     }
 }

@@ -7,7 +7,7 @@
 //! `x_s = X + q o_s`, `v_s = V + w x (q o_s)`, `w_s = w`, `w = q (I^-1 q^-1 L)`.
 
 use crate::rotation::free_rotor_step;
-use crate::world::World;
+use crate::world::{World, velocity_in_body_image};
 use dem_core::{BodyKind, Mat3, Quat, Vec3};
 use dem_geometry::Space;
 use nalgebra::{Rotation3, SymmetricEigen};
@@ -36,7 +36,9 @@ pub struct Clump {
 }
 
 impl Clump {
-    /// The clump of body `b`, taking its mass distribution and its spheres' present motion.
+    /// The clump of body `b`, taking its mass distribution and its spheres' present motion (velocities in
+    /// the y-image of the body's first sphere, as for [`World::body_velocity`], so that a rod straddling
+    /// the sliding boundary of a sheared box keeps its motion).
     pub fn from_body<S: Space>(world: &World<S>, b: usize) -> Self {
         let body = &world.bodies.list[b];
         let s = &world.spheres;
@@ -49,14 +51,15 @@ impl Clump {
             axes.set_column(2, &(-axes.column(2)));
         }
         let orientation = Quat::from_rotation_matrix(&Rotation3::from_matrix_unchecked(axes));
-        let velocity = body.velocity(s);
+        let velocity = world.body_velocity(b);
         let mut angular_momentum = Vec3::zeros();
         let mut offsets = Vec::with_capacity(body.count);
         let mut sphere_orientations = Vec::with_capacity(body.count);
         for i in body.spheres() {
             let branch_vector = displacement(&s.position[i], &centre);
-            angular_momentum +=
-                s.mass[i] * branch_vector.cross(&(s.velocity[i] - velocity)) + s.inertia[i] * s.angular_velocity[i];
+            angular_momentum += s.mass[i]
+                * branch_vector.cross(&(velocity_in_body_image(&world.space, s, body, i) - velocity))
+                + s.inertia[i] * s.angular_velocity[i];
             offsets.push(orientation.inverse_transform_vector(&branch_vector));
             sphere_orientations.push(orientation.inverse() * s.orientation[i]);
         }

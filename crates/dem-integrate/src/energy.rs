@@ -2,8 +2,8 @@
 //! contact elastic energy, and the work dissipated so far by contact and bond dampers.
 //!
 //! `E_kin^glo = 1/2 m_p v_O^2` (Eq. 14), `E_kin^loc = sum 1/2 m_s |v_s - v_O|^2 + sum 1/2 J_s |w_s|^2`
-//! (Eq. 15). Dissipated work is `integral P dt`, summed once per force evaluation with the step `dt`
-//! (the two half kicks around an evaluation span one step). In a closed system
+//! (Eq. 15). The bond dampers' work is booked in every kick, as the kinetic energy their force changes
+//! there; contact dissipation as `P dt` per force evaluation (first order in `dt`). In a closed system
 //! `E_kin + E_pot + E_contact + W_dissipated` is conserved up to the integrator's error.
 
 use dem_core::{Body, Spheres};
@@ -18,12 +18,15 @@ pub struct RodEnergy {
     pub local_kinetic: f64,
 }
 
-/// Eqs. 14–15 for one body.
-pub fn rod_energy(spheres: &Spheres, body: &Body) -> RodEnergy {
-    let centre_velocity = body.velocity(spheres);
+/// Eqs. 14–15 for one body in `space`. Sphere velocities are taken in the y-image of the body's first
+/// sphere ([`crate::world::velocity_in_body_image`]), so a rod straddling the sliding boundary of a
+/// sheared box does not count the image velocity jump `U` as local motion.
+pub fn rod_energy(spheres: &Spheres, body: &Body, space: &impl dem_geometry::Space) -> RodEnergy {
+    let centre_velocity = crate::world::body_velocity(space, spheres, body);
     let mut local_kinetic = 0.0;
     for s in body.spheres() {
-        local_kinetic += 0.5 * spheres.mass[s] * (spheres.velocity[s] - centre_velocity).norm_squared()
+        let velocity = crate::world::velocity_in_body_image(space, spheres, body, s);
+        local_kinetic += 0.5 * spheres.mass[s] * (velocity - centre_velocity).norm_squared()
             + 0.5 * spheres.inertia[s] * spheres.angular_velocity[s].norm_squared();
     }
     RodEnergy { global_kinetic: 0.5 * body.mass(spheres) * centre_velocity.norm_squared(), local_kinetic }

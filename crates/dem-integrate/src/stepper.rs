@@ -8,6 +8,13 @@
 //! F, T <- contacts + bonds + m g         (damping sees the half-step velocities)
 //! v += F/m dt/2,  w += T/J dt/2          clumps likewise
 //! ```
+//!
+//! The bond dampers' work is booked in every kick as the kinetic energy their part of the load changes
+//! there, `F_d . (v_old + v_new)/2 h + T_d . (w_old + w_new)/2 h` per sphere, so that `E_kin + E_pot +
+//! W_dissipated` is kept to the same second order as an undamped run's `E_kin + E_pot`. (Booking `P dt`,
+//! the dampers' power at the half-step velocity, missed the kicks' work by a relative `zeta omega dt`.)
+//! Contact dissipation is booked as `P dt` (the contact law does not return its damping force apart), and
+//! so are bonds to a sphere of a rigid clump.
 
 use crate::bonds::Bonds;
 use crate::clump::Clumps;
@@ -130,7 +137,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let s = &self.world.spheres;
         let (mut global_kinetic, mut local_kinetic) = (0.0, 0.0);
         for body in &self.world.bodies.list {
-            let energy = rod_energy(s, body);
+            let energy = rod_energy(s, body, &self.world.space);
             global_kinetic += energy.global_kinetic;
             local_kinetic += energy.local_kinetic;
         }
@@ -168,15 +175,18 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.world.time += dt;
         self.world.step += 1;
         self.hook.before_forces(&mut self.world);
-        let (contact_power, bond_power) = self.compute_forces()?;
+        let (contact_power, clump_bond_power) = self.compute_forces()?;
         self.kick(0.5 * dt);
         self.clumps.place(&mut self.world);
         self.dissipated_contact += contact_power * dt;
-        self.dissipated_bond += bond_power * dt;
+        self.dissipated_bond += clump_bond_power * dt;
         self.check()
     }
 
     fn kick(&mut self, h: f64) {
+        if self.bonds.damped() {
+            self.book_bond_damping(h);
+        }
         let s = &mut self.world.spheres;
         s.velocity
             .par_iter_mut()
@@ -192,6 +202,23 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                 }
             });
         self.clumps.kick(h);
+    }
+
+    /// Books the work the bond dampers do in a kick of length `h`, before it: `v_new = v_old + F h/m`, so the
+    /// mean velocity over the kick is `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`,
+    /// so its work is the spheres' share plus `F_d . J`. Serial, in sphere order (bit-identical results for
+    /// any thread count).
+    fn book_bond_damping(&mut self, h: f64) {
+        let s = &self.world.spheres;
+        let dampers = self.bonds.damper_loads();
+        let mut work = dampers.jump_power;
+        for k in (0..s.len()).filter(|&k| self.integrated_alone[k]) {
+            let mean_velocity = s.velocity[k] + s.force[k] * (0.5 * h / s.mass[k]);
+            let mean_angular_velocity = s.angular_velocity[k] + s.torque[k] * (0.5 * h / s.inertia[k]);
+            work += dampers.force[k].dot(&mean_velocity) + dampers.torque[k].dot(&mean_angular_velocity);
+        }
+        // The dampers' work on the spheres is negative; what they dissipate is its opposite.
+        self.dissipated_bond -= work * h;
     }
 
     fn drift(&mut self, dt: f64) {
@@ -213,20 +240,21 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.clumps.drift(&mut self.world, dt);
     }
 
-    /// Loads at the present state; returns the power dissipated in contacts and in bonds.
+    /// Loads at the present state; returns the power dissipated in contacts and in bonds to clump spheres
+    /// (the work of the other bonds' dampers is booked in the kicks).
     fn compute_forces(&mut self) -> Result<(f64, f64), StepError> {
         self.world.spheres.clear_loads();
         let (elastic, contact_power) =
             self.contacts.apply(&self.contact_law, &mut self.world, &self.bonds, self.time_step)?;
-        let (potential, bond_power) = self.bonds.apply(&self.bond_law, &mut self.world, self.time_step);
+        let bond_totals = self.bonds.apply(&self.bond_law, &mut self.world, self.time_step);
         if let Some(g) = self.world.gravity {
             let s = &mut self.world.spheres;
             s.force.par_iter_mut().zip(s.mass.par_iter()).for_each(|(f, m)| *f += g * *m);
         }
         self.clumps.gather(&self.world);
         self.contact_elastic = elastic;
-        self.bond_potential = potential;
-        Ok((contact_power, bond_power))
+        self.bond_potential = bond_totals.potential_energy;
+        Ok((contact_power, bond_totals.clump_damper_power))
     }
 
     fn check(&self) -> Result<(), StepError> {

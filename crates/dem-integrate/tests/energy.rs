@@ -48,35 +48,42 @@ fn undamped_free_rod_keeps_the_ledger_total_to_second_order_without_drift() {
 }
 
 #[test]
-fn damped_free_rod_keeps_the_total_including_dissipated_to_first_order() {
+fn damped_free_rod_keeps_the_total_including_dissipated_to_second_order() {
     let (coarse, _) = single_threaded(|| free_rod_total_drift(0.3, 0.1, 20_000));
     let (fine, dissipated) = single_threaded(|| free_rod_total_drift(0.3, 0.05, 40_000));
-    let (finest, _) = single_threaded(|| free_rod_total_drift(0.3, 0.005, 400_000 / 4));
+    let (practical, _) = single_threaded(|| free_rod_total_drift(0.676, 0.5, 4_000));
     println!(
-        "beta_b = 0.3: 0.1 of limit {coarse:.3e}, 0.05 {fine:.3e}, 0.005 {finest:.3e}; dissipated {dissipated:.3} of E_0"
+        "beta_b = 0.3: 0.1 of limit {coarse:.3e}, 0.05 {fine:.3e}; dissipated {dissipated:.3} of E_0; \
+         beta_b = 0.676 at 0.5 of the limit {practical:.3e}"
     );
     // The run does dissipate (else the ledger is not tested): 90 % of the energy.
     assert!(dissipated > 0.5, "only {dissipated} dissipated");
-    // The damper acts on the lagged velocity v_{n+1/2}; the ledger books c v_{n+1/2}^2 dt, while the kicks
-    // remove c v_{n+1/2} . (v_{n+1/2} + 2 v_{n+1} + v_{n+3/2}) dt / 4, which differs by c^2 |v|^2 dt^2 / 2m
-    // per step: an error of relative size zeta omega dt, first order (measured 1.69e-2, 8.65e-3, 8.7e-4).
-    // Hence 1e-2 at 0.05 of the limit, and the brief's 1e-3 only at 0.005.
-    assert!(fine < 1e-2, "total moved by {fine:e} at 0.05 of the limit");
-    assert!(finest < 1e-3, "total moved by {finest:e} at 0.005 of the limit");
-    assert!(coarse / fine > 1.7 && coarse / fine < 2.5, "not first order: {coarse:e} at dt, {fine:e} at dt/2");
+    // The stepper books the bond dampers' work in each kick as the kinetic energy they change there, so the
+    // ledger is left with the integrator's own (omega dt)^2 error, as undamped. Booking P dt at the half-step
+    // velocity missed c^2 |v|^2 dt^2 / 2m per step (relative zeta omega dt: 1.69e-2, 8.65e-3 here).
+    // Measured 1.20e-4 and 3.05e-5 (ratio 3.9); the bound 1e-4 at 0.05 of the limit has a factor 3.3.
+    assert!(fine < 1e-4, "total moved by {fine:e} at 0.05 of the limit");
+    // Second order: a first-order defect in the bookkeeping would give a ratio of 2.
+    assert!(coarse / fine > 3.5, "not second order: {coarse:e} at dt, {fine:e} at dt/2");
+    // A practical step: issue 5 asks for 1e-3 at 0.5 of the limit. Measured 8.3e-4 for the paper's
+    // beta_b = 0.676, on this worst case (the shake puts the energy in the highest modes, where Verlet's
+    // fluctuation is largest: at beta_b = 0.3, with those modes ringing longer, 2.9e-3). The collision
+    // below is the practical scene: 1.2e-4 at Auto.
+    assert!(practical < 1e-3, "total moved by {practical:e} at 0.5 of the limit");
 }
 
 /// Two coaxial 6-sphere flexible rods (E_b = 1e8 Pa, undamped) meeting end to end at 1 m/s, frictionless
-/// undamped Hertz; returns the largest relative deviation of the total and the largest contact energy share.
-fn head_on_collision(time_step_fraction_of_auto: f64) -> (f64, f64, f64) {
+/// Hertz with damping ratio `beta_c`, bonds with `beta_b`; returns the largest relative deviation of the total,
+/// the largest contact energy share, the time in contact and the share of E_0 dissipated by bond dampers.
+fn head_on_collision(time_step_fraction_of_auto: f64, beta_b: f64, beta_c: f64) -> (f64, f64, f64, f64) {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(12), Bodies::default());
     let gap = 1e-5;
     let half = 3.0 * 2.0 * support::RADIUS + 0.5 * gap;
     support::push_rod(&mut spheres, &mut bodies, 6, -Vec3::x() * half, Vec3::x(), Vec3::x() * 0.5, BodyKind::Flexible);
     support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * half, Vec3::x(), -Vec3::x() * 0.5, BodyKind::Flexible);
     let world = World::new(spheres, bodies, OpenSpace);
-    let bonds = chain(&world, &bond_material(1e8, 0.0));
-    let material = contact_material(0.0);
+    let bonds = chain(&world, &bond_material(1e8, beta_b));
+    let material = contact_material(beta_c);
     let dt = time_step_fraction_of_auto * advice(&world, &bonds, Some(&material), 1.0).recommended;
     let mut sim = simulation(world, frictionless_hertz(&material), bonds, dt);
     sim.prepare().unwrap();
@@ -92,13 +99,13 @@ fn head_on_collision(time_step_fraction_of_auto: f64) -> (f64, f64, f64) {
             touched += dt;
         }
     }
-    (worst, contact_share, touched)
+    (worst, contact_share, touched, sim.energy().dissipated_bond / total_0)
 }
 
 #[test]
 fn undamped_head_on_collision_of_flexible_rods_keeps_the_total() {
-    let (auto, share, touched) = single_threaded(|| head_on_collision(1.0));
-    let (half, _, _) = single_threaded(|| head_on_collision(0.5));
+    let (auto, share, touched, _) = single_threaded(|| head_on_collision(1.0, 0.0, 0.0));
+    let (half, _, _, _) = single_threaded(|| head_on_collision(0.5, 0.0, 0.0));
     println!(
         "head-on: |dE|/E {auto:.3e} at Auto, {half:.3e} at Auto/2; peak contact energy {share:.3} of E_0, \
               touching {touched:.3e} s"
@@ -110,6 +117,23 @@ fn undamped_head_on_collision_of_flexible_rods_keeps_the_total() {
     // 1.19e-4 at Auto/2 (second order; 2.9e-5 at Auto/4). Bounds: the brief's ~1e-4 at Auto/2 (with a
     // factor 1.7 for margin), 1e-3 at Auto.
     assert!(half < 2e-4, "total moved by {half:e} through the collision at Auto/2");
+    assert!(auto < 1e-3, "total moved by {auto:e} through the collision at Auto");
+    assert!(auto / half > 3.0, "not second order: {auto:e} at Auto, {half:e} at Auto/2");
+}
+
+#[test]
+fn head_on_collision_of_rods_with_bond_damping_keeps_the_total_including_dissipated_at_auto() {
+    let (auto, _, touched, dissipated) = single_threaded(|| head_on_collision(1.0, 0.3, 0.0));
+    let (half, _, _, _) = single_threaded(|| head_on_collision(0.5, 0.3, 0.0));
+    println!(
+        "head-on, beta_b = 0.3: |dE|/E {auto:.3e} at Auto, {half:.3e} at Auto/2; bonds dissipated {dissipated:.3e}"
+    );
+    // The impact sets the rods vibrating and the bond dampers take a share of the energy (measured 6.1 %).
+    assert!(touched > 3e-5 && dissipated > 1e-2, "{touched} s in contact, {dissipated} dissipated");
+    // Issue 5: 1e-3 at a practical step. Measured 1.17e-4 at Auto and 2.7e-5 at Auto/2 (second order, like
+    // the undamped collision above). Contact damping is left out: contact dissipation is still booked as
+    // P dt (the contact law does not return its damping force apart), first order: 8.5e-3 at Auto with
+    // beta_c = 0.1.
     assert!(auto < 1e-3, "total moved by {auto:e} through the collision at Auto");
     assert!(auto / half > 3.0, "not second order: {auto:e} at Auto, {half:e} at Auto/2");
 }

@@ -6,16 +6,18 @@ use dem_contact::frictionless_hertz;
 use dem_core::{BodyKind, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::StepError;
-use support::{Random, advice, bond_material, chain, contact_material, rod_world, shake, simulation, single_threaded};
+use support::{
+    Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
+};
 
 /// A free 6-sphere rod (E_b = 1e8 Pa, damping `beta_b`) shaken at random (every mode excited), run for
 /// `steps` at `fraction` of the advisor's stable limit. Returns the run's outcome and the advisor's limit.
 fn run_at(beta_b: f64, fraction: f64, steps: u64) -> (Result<(), StepError>, f64) {
     let mut world = rod_world(6, BodyKind::Flexible, OpenSpace);
     shake(&mut world, 0.01, &mut Random::new(11));
-    // No mean spin: a tumbling rod gains energy slowly through the incremental law's rotation of its
-    // stored loads (x1.9 over 9e4 steps at 0.9 of the limit, x1.12 at 0.45: O(dt^2), not an instability),
-    // which would trip the guard of a 1e5-step run without saying anything about the stable step.
+    // No mean spin: the scene of the fractions measured below. (Spinning no longer matters: the incremental
+    // law once pumped energy into a tumbling rod, x1.9 over 9e4 steps at 0.9 of the limit; see
+    // `freely_tumbling_vibrating_rod_keeps_its_energy_over_1e5_steps`.)
     let mean_spin = world.spheres.angular_velocity.iter().sum::<Vec3>() / world.spheres.len() as f64;
     world.spheres.angular_velocity.iter_mut().for_each(|w| *w -= mean_spin);
     let bonds = chain(&world, &bond_material(1e8, beta_b));
@@ -82,4 +84,63 @@ fn run_above_the_true_limit_is_stopped_by_the_guard_never_ok_with_nans() {
             other => panic!("beta_b = {beta_b}: an unstable run ended with {other:?}"),
         }
     }
+}
+
+/// A free 6-sphere undamped rod (E_b = 1e8 Pa) tumbling end over end at 1000 rad/s about z and spinning at
+/// 300 rad/s about its axis, set vibrating by a shake of 1 mm/s, run for `steps` at
+/// `dt = fraction sqrt(m_s / K_n)`. Returns the largest relative deviation of the total energy, the change of
+/// its mean from the first to the last tenth of the run, relative to the vibration energy (the shake's kinetic
+/// energy), and the angle the rod turned, rad.
+fn tumbling_rod(fraction: f64, steps: u64) -> (f64, f64, f64) {
+    let mut world = rod_world(6, BodyKind::Flexible, OpenSpace);
+    shake(&mut world, 1e-2, &mut Random::new(11));
+    let spin = Vec3::new(300.0, 0.0, 1000.0);
+    let s = &mut world.spheres;
+    let mean_spin = s.angular_velocity.iter().sum::<Vec3>() / s.len() as f64;
+    s.angular_velocity.iter_mut().for_each(|w| *w -= mean_spin);
+    let vibration_energy: f64 = (0..s.len())
+        .map(|k| {
+            0.5 * s.mass[k] * s.velocity[k].norm_squared() + 0.5 * s.inertia[k] * s.angular_velocity[k].norm_squared()
+        })
+        .sum();
+    for k in 0..s.len() {
+        s.angular_velocity[k] += spin;
+        s.velocity[k] += spin.cross(&s.position[k]);
+    }
+    let bonds = chain(&world, &bond_material(1e8, 0.0));
+    let dt = fraction * (world.spheres.mass[0] / bonds.properties[0].normal_stiffness).sqrt();
+    let mut sim = simulation(world, frictionless_hertz(&contact_material(0.0)), bonds, dt);
+    sim.prepare().unwrap();
+    let total_0 = sim.energy().total();
+    let window = steps / 10;
+    let (mut worst, mut first, mut last) = (0.0f64, 0.0, 0.0);
+    for k in 0..steps {
+        sim.step().unwrap();
+        let total = sim.energy().total();
+        worst = worst.max(relative(total, total_0));
+        if k < window {
+            first += total / window as f64;
+        } else if k >= steps - window {
+            last += total / window as f64;
+        }
+    }
+    (worst, (last - first).abs() / vibration_energy, spin.norm() * dt * steps as f64)
+}
+
+#[test]
+fn freely_tumbling_vibrating_rod_keeps_its_energy_over_1e5_steps() {
+    let (worst, drift, turned) = single_threaded(|| tumbling_rod(0.2, 100_000));
+    println!(
+        "tumbling rod at 0.2 sqrt(m/K_n): |dE|/E {worst:.3e}, drift {drift:.3e} of the vibration energy, turned {turned:.1} rad"
+    );
+    // The rod really tumbles: 13 turns, theta = |w| dt = 8.5e-4 rad per step.
+    assert!(turned > 50.0, "turned only {turned} rad");
+    // physics.md: within 1e-4 over 1e5 steps at 0.2 sqrt(m_s/K_n). Measured 6.4e-7 (the Verlet fluctuation
+    // of the vibration, a small share of the rotation's energy); the law that added its increments in the
+    // end-of-step frame with the end-of-step lever arm moved it by 1.4e-3 here.
+    assert!(worst < 1e-4, "total moved by {worst:e}");
+    // No drift of the mean, in units of the vibration energy (which the law's error feeds): measured 1.1e-6,
+    // the remainder of the fluctuation averaged over a tenth of the run; the old law gained 28 times the
+    // vibration energy. 1e-4 leaves a factor 90 and fails any secular gain that shows within 1e5 steps.
+    assert!(drift < 1e-4, "the mean energy drifted by {drift:e} of the vibration energy");
 }

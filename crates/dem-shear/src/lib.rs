@@ -8,6 +8,8 @@ pub mod collision;
 pub mod lees_edwards;
 pub mod restitution;
 pub mod rods;
+pub mod shear_cell;
+pub mod stress;
 pub mod vtk;
 
 pub use collision::{
@@ -17,3 +19,8 @@ pub use collision::{
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};
+pub use shear_cell::{
+    BoxEdges, Estimate, ShearAverages, ShearCellError, ShearCellResult, ShearCellScene, ShearSample, WorkBalance,
+    build_shear_cell, run_shear_cell,
+};
+pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};

@@ -1,0 +1,463 @@
+//! Simple shear flow of rods in a Lees–Edwards cell (paper Figs. 4–5): rods placed at random, without
+//! overlaps, on the linear profile `u_x = gamma_dot (y - L_y/2)`, sheared at `gamma_dot` with the images
+//! sliding (physics.md §5). Measured: the stress tensor per rod ([`crate::stress`]), its steady-state
+//! averages with block-averaged error bars, normalised as `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`, and
+//! the work balance of physics.md §6.
+
+use crate::collision::{BondLawChoice, RodModel};
+use crate::lees_edwards::LeesEdwards;
+use crate::rods::{RodGeometry, push_rod};
+use crate::stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::{Bodies, BodyKind, ContactMaterial, MaterialError, Spheres, Vec3};
+use dem_geometry::{GeometryError, ShearedBox, Space};
+use dem_integrate::{Bonds, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
+use rand::{RngExt, SeedableRng};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Placement attempts per rod before random sequential addition gives up.
+const ATTEMPTS_PER_ROD: usize = 10_000;
+
+/// Edges of the cell.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum BoxEdges {
+    /// `(L_x, L_y, L_z)` in rod lengths `n d_s`.
+    RodLengths(f64, f64, f64),
+    /// `(L_x, L_y, L_z)` in metres.
+    Metres(f64, f64, f64),
+}
+
+fn default_blocks() -> usize {
+    10
+}
+
+/// A shear cell, as read from a scene file. Reference values (physics.md §8): solid fraction 0.1,
+/// `gamma_dot = 100 1/s`, edges of at least 4 rod lengths (about 450 rods in a 24 mm cube).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearCellScene {
+    /// The rods' shape and density.
+    pub rod: RodGeometry,
+    /// Rigid or flexible rods.
+    pub model: RodModel,
+    /// The bond law of flexible rods.
+    #[serde(default)]
+    pub bond_law: BondLawChoice,
+    /// Contact material (`damping_ratio` is `beta_c`).
+    pub contact: ContactMaterial,
+    /// Solid volume fraction `phi` (0.1 in the paper).
+    pub solid_fraction: f64,
+    /// Edges of the cell.
+    pub box_edges: BoxEdges,
+    /// Shear rate `gamma_dot`, 1/s.
+    pub shear_rate: f64,
+    /// Seed of the placement (ChaCha8).
+    pub seed: u64,
+    /// Time step.
+    #[serde(default)]
+    pub time_step: TimeStep,
+    /// Allow a time step above the stable limit (stability studies only).
+    #[serde(default)]
+    pub allow_unstable_time_step: bool,
+    /// Strain `gamma_dot t` at which the run stops.
+    pub total_strain: f64,
+    /// Strain from which samples enter the steady-state averages.
+    pub averaging_start_strain: f64,
+    /// Strain between stress samples.
+    pub sample_interval_strain: f64,
+    /// Blocks of the block average (error bars).
+    #[serde(default = "default_blocks")]
+    pub averaging_blocks: usize,
+}
+
+/// Why a shear cell could not be built or run.
+#[derive(Debug, Error)]
+pub enum ShearCellError {
+    /// A material value is out of range.
+    #[error("{section}: {source}")]
+    Material {
+        /// `contact` or `model`.
+        section: &'static str,
+        /// What is wrong.
+        source: MaterialError,
+    },
+    /// A scene value is out of range.
+    #[error("`{field}` is {value}, but it must be {allowed}")]
+    Invalid {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: String,
+    },
+    /// Random sequential addition found no free place.
+    #[error(
+        "placed only {placed} of {wanted} rods without overlap after {ATTEMPTS_PER_ROD} attempts for the next; \
+         lower `solid_fraction` or enlarge `box_edges`"
+    )]
+    Placement {
+        /// Rods placed.
+        placed: usize,
+        /// Rods wanted.
+        wanted: usize,
+    },
+    /// The box cannot be made.
+    #[error("box_edges: {0}")]
+    Geometry(#[from] GeometryError),
+    /// The time step cannot be used.
+    #[error(transparent)]
+    TimeStep(#[from] TimeStepError),
+    /// The run blew up.
+    #[error(transparent)]
+    Step(#[from] StepError),
+}
+
+/// One stress sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShearSample {
+    /// Strain `gamma_dot t`.
+    pub strain: f64,
+    /// Time, s.
+    pub time: f64,
+    /// Per-rod stress, Pa.
+    pub stress: StressTensor,
+    /// Per-sphere virial, Pa (without the internal constraint forces of rigid rods).
+    pub virial: SphereVirial,
+    /// Kinetic energy relative to the mean flow, `sum 1/2 m_p |v'_p|^2 + E_kin^loc`, J.
+    pub fluctuation_energy: f64,
+    /// Contact elastic plus bond potential energy, J.
+    pub stored_energy: f64,
+    /// Work dissipated by contact and bond dampers since the start, J.
+    pub dissipated: f64,
+    /// Touching sphere pairs.
+    pub contacts: usize,
+}
+
+/// A steady-state mean and its standard error from block averaging.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Mean over the averaging window.
+    pub mean: f64,
+    /// Standard error of the mean: standard deviation of the block means over `sqrt(blocks)`.
+    pub error: f64,
+}
+
+impl Estimate {
+    /// Block average of `values` in `blocks` contiguous blocks (the first `len % blocks` values dropped).
+    pub fn block_average(values: &[f64], blocks: usize) -> Self {
+        let size = values.len() / blocks.max(1);
+        if size == 0 {
+            return Self { mean: f64::NAN, error: f64::NAN };
+        }
+        let used = &values[values.len() - size * blocks..];
+        let means: Vec<f64> = used.chunks(size).map(|b| b.iter().sum::<f64>() / size as f64).collect();
+        let mean = means.iter().sum::<f64>() / blocks as f64;
+        let variance = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (blocks as f64 - 1.0).max(1.0);
+        Self { mean, error: (variance / blocks as f64).sqrt() }
+    }
+}
+
+/// Steady-state stresses, each divided by `rho_p d_v^2 gamma_dot^2`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShearAverages {
+    /// `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`.
+    pub shear_stress: Estimate,
+    /// Kinetic part of `tau*`.
+    pub shear_stress_kinetic: Estimate,
+    /// Collisional part of `tau*`.
+    pub shear_stress_collisional: Estimate,
+    /// `-P_yx`, normalised (equals `tau*` on average: the symmetry check).
+    pub shear_stress_yx: Estimate,
+    /// `-P_xy` of the per-sphere virial, normalised (flexible rods: equals `tau*` on average).
+    pub virial_shear_stress: Estimate,
+    /// `P_xx, P_yy, P_zz`, normalised.
+    pub normal_stress: [Estimate; 3],
+    /// Kinetic parts of the normal stresses.
+    pub normal_stress_kinetic: [Estimate; 3],
+    /// Collisional parts of the normal stresses.
+    pub normal_stress_collisional: [Estimate; 3],
+}
+
+/// The work balance over the averaging window (physics.md §6): `work = change of energy + dissipated`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WorkBalance {
+    /// Window length, s.
+    pub duration: f64,
+    /// Work done by the shear, `-(P^kin_xy + P^col_yx) gamma_dot V duration` (the exact power of a
+    /// Lees–Edwards cell; its mean is `tau gamma_dot V duration`), with its block error, J.
+    pub work: Estimate,
+    /// Work dissipated by contact and bond dampers in the window (energy ledger), J.
+    pub dissipated: f64,
+    /// Change of fluctuation plus stored energy over the window, J.
+    pub energy_change: f64,
+}
+
+/// What a shear cell gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShearCellResult {
+    /// Rods in the cell.
+    pub rods: usize,
+    /// Cell edges, m.
+    pub box_lengths: Vec3,
+    /// The stress unit `rho_p d_v^2 gamma_dot^2`, Pa.
+    pub stress_scale: f64,
+    /// The time step used, s.
+    pub time_step: f64,
+    /// The advisor's stable limit, s.
+    pub stable_time_step: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Samples from strain 0 to the end.
+    pub samples: Vec<ShearSample>,
+    /// Steady-state averages over the samples from `averaging_start_strain` on.
+    pub averages: ShearAverages,
+    /// The work balance over the same window.
+    pub work_balance: WorkBalance,
+}
+
+impl ShearCellScene {
+    /// Cell edges, m.
+    pub fn box_lengths(&self) -> Vec3 {
+        match self.box_edges {
+            BoxEdges::RodLengths(x, y, z) => Vec3::new(x, y, z) * self.rod.length(),
+            BoxEdges::Metres(x, y, z) => Vec3::new(x, y, z),
+        }
+    }
+
+    /// Rods that give the solid fraction, `round(phi V / V_p)`.
+    pub fn rod_count(&self) -> usize {
+        let lengths = self.box_lengths();
+        (self.solid_fraction * lengths.x * lengths.y * lengths.z / self.rod.volume()).round() as usize
+    }
+
+    /// The expected largest impact speed for the time-step advisor, `2 gamma_dot n d_s`, m/s: rods meet
+    /// with the mean-flow difference across a rod length plus fluctuations of the same size.
+    pub fn impact_speed(&self) -> f64 {
+        2.0 * self.shear_rate * self.rod.length()
+    }
+
+    /// Checks every value of the scene.
+    pub fn validate(&self) -> Result<(), ShearCellError> {
+        let invalid = |field, value, allowed: &str| ShearCellError::Invalid { field, value, allowed: allowed.into() };
+        let positive = |field, value: f64| {
+            if value.is_finite() && value > 0.0 { Ok(()) } else { Err(invalid(field, value, "a finite number > 0")) }
+        };
+        positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
+        positive("rod.density", self.rod.density)?;
+        if self.rod.spheres == 0 {
+            return Err(invalid("rod.spheres", 0.0, "at least 1"));
+        }
+        self.contact.validate().map_err(|source| ShearCellError::Material { section: "contact", source })?;
+        if let RodModel::Flexible(bond) = &self.model {
+            bond.validate().map_err(|source| ShearCellError::Material { section: "model", source })?;
+        }
+        let phi = self.solid_fraction;
+        if !(phi > 0.0 && phi <= 0.3) {
+            return Err(invalid("solid_fraction", phi, "in (0, 0.3] (random sequential addition of rods)"));
+        }
+        // Touching rods have centres at most n d_s apart: with edges of at least 2 n d_s the minimum-image
+        // vector between their centres is the right one.
+        let minimum = 2.0 * self.rod.length();
+        for (field, edge) in ["box_edges.x", "box_edges.y", "box_edges.z"].into_iter().zip(self.box_lengths().iter()) {
+            if !(edge.is_finite() && *edge >= minimum) {
+                let allowed = format!("at least 2 rod lengths ({minimum:e} m); physics.md §8 asks for 4");
+                return Err(invalid(field, *edge, &allowed));
+            }
+        }
+        if self.rod_count() == 0 {
+            return Err(invalid("solid_fraction", phi, "large enough for at least one rod in the box"));
+        }
+        positive("shear_rate", self.shear_rate)?;
+        positive("total_strain", self.total_strain)?;
+        let start = self.averaging_start_strain;
+        if !(start >= 0.0 && start < self.total_strain) {
+            return Err(invalid("averaging_start_strain", start, "in [0, total_strain)"));
+        }
+        positive("sample_interval_strain", self.sample_interval_strain)?;
+        let blocks = self.averaging_blocks;
+        if blocks < 2 {
+            return Err(invalid("averaging_blocks", blocks as f64, "at least 2"));
+        }
+        let samples = ((self.total_strain - start) / self.sample_interval_strain).floor();
+        if samples < blocks as f64 {
+            let allowed = "small enough for at least `averaging_blocks` samples after `averaging_start_strain`";
+            return Err(invalid("sample_interval_strain", self.sample_interval_strain, allowed));
+        }
+        Ok(())
+    }
+}
+
+/// The world of the scene: rods at random positions and orientations without overlaps (random sequential
+/// addition, seeded ChaCha8), each moving with the mean flow at its centre, `u_x = gamma_dot (y - L_y/2)`,
+/// in a sheared box whose velocity jump is already set.
+pub fn build_shear_cell(scene: &ShearCellScene) -> Result<World<ShearedBox>, ShearCellError> {
+    scene.validate()?;
+    let lengths = scene.box_lengths();
+    let mut space = ShearedBox::new(lengths)?;
+    LeesEdwards { shear_rate: scene.shear_rate }.apply(&mut space, 0.0);
+    let kind = match scene.model {
+        RodModel::Rigid => BodyKind::Rigid,
+        RodModel::Flexible(_) => BodyKind::Flexible,
+    };
+    let wanted = scene.rod_count();
+    let n = scene.rod.spheres;
+    let (diameter, rod_length) = (scene.rod.sphere_diameter, scene.rod.length());
+    let offsets: Vec<f64> = (0..n).map(|k| (k as f64 - 0.5 * (n as f64 - 1.0)) * diameter).collect();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(scene.seed);
+    let mut placed: Vec<(Vec3, Vec3)> = Vec::with_capacity(wanted);
+    while placed.len() < wanted {
+        let mut attempt = 0;
+        let rod = loop {
+            if attempt == ATTEMPTS_PER_ROD {
+                return Err(ShearCellError::Placement { placed: placed.len(), wanted });
+            }
+            attempt += 1;
+            let centre =
+                Vec3::new(rng.random::<f64>(), rng.random::<f64>(), rng.random::<f64>()).component_mul(&lengths);
+            let cos_polar = 2.0 * rng.random::<f64>() - 1.0;
+            let azimuth = std::f64::consts::TAU * rng.random::<f64>();
+            let sin_polar = (1.0 - cos_polar * cos_polar).sqrt();
+            let axis = Vec3::new(sin_polar * azimuth.cos(), sin_polar * azimuth.sin(), cos_polar);
+            let overlaps = placed.iter().any(|(other, other_axis)| {
+                let d = space.displacement(&centre, other);
+                // Spheres of two rods can only overlap if the centres are closer than a rod length.
+                d.norm() < rod_length
+                    && offsets
+                        .iter()
+                        .any(|a| offsets.iter().any(|b| (d + axis * *a - other_axis * *b).norm() < diameter))
+            });
+            if !overlaps {
+                break (centre, axis);
+            }
+        };
+        placed.push(rod);
+    }
+    let mut spheres = Spheres::with_capacity(wanted * n);
+    let mut bodies = Bodies::default();
+    let frame = ShearFrame::of_box(&space, scene.shear_rate);
+    for (centre, axis) in &placed {
+        push_rod(&mut spheres, &mut bodies, &scene.rod, kind, *centre, *axis, frame.mean_flow(centre));
+    }
+    for k in 0..spheres.len() {
+        // A sphere of a rod straddling a face re-enters in the next image, with its velocity jump.
+        space.wrap(&mut spheres.position[k], &mut spheres.velocity[k]);
+    }
+    Ok(World::new(spheres, bodies, space))
+}
+
+/// Runs a shear cell with the contact law `make_contact(material)` and the bond law `bond_law`;
+/// `progress` is called with the strain at every sample.
+pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &ShearCellScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    progress: &mut dyn FnMut(f64),
+) -> Result<ShearCellResult, ShearCellError> {
+    let world = build_shear_cell(scene)?;
+    let bonds = match &scene.model {
+        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
+        RodModel::Rigid => Bonds::new(),
+    };
+    let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed());
+    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    let frame = ShearFrame::of_box(&world.space, scene.shear_rate);
+    let driver = LeesEdwards { shear_rate: scene.shear_rate };
+    let mut simulation =
+        Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
+            .with_guard(Guard::driven());
+    simulation.prepare()?;
+    let strain_per_step = scene.shear_rate * dt;
+    let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
+    let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
+    let mut samples = vec![sample(&simulation, &frame)];
+    progress(0.0);
+    while simulation.world.step < total_steps {
+        simulation.step()?;
+        if simulation.world.step.is_multiple_of(sample_every) {
+            let s = sample(&simulation, &frame);
+            progress(s.strain);
+            samples.push(s);
+        }
+    }
+    let first = samples.partition_point(|s| s.strain < scene.averaging_start_strain);
+    let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
+    let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
+    let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
+    Ok(ShearCellResult {
+        rods: simulation.world.bodies.len(),
+        box_lengths: scene.box_lengths(),
+        stress_scale,
+        time_step: dt,
+        stable_time_step: advice.stable.limit,
+        steps: simulation.world.step,
+        samples,
+        averages,
+        work_balance,
+    })
+}
+
+fn sample<C: ContactLaw, B: BondLaw>(
+    simulation: &Simulation<ShearedBox, C, B, LeesEdwards>,
+    frame: &ShearFrame,
+) -> ShearSample {
+    let world = &simulation.world;
+    let energy = simulation.energy();
+    let mut fluctuation_energy = 0.0;
+    for (b, body) in world.bodies.list.iter().enumerate() {
+        let fluctuation = frame.fluctuation(&world.body_centre(b), &world.body_velocity(b));
+        fluctuation_energy += 0.5 * body.mass(&world.spheres) * fluctuation.norm_squared()
+            + rod_energy(&world.spheres, body, &world.space).local_kinetic;
+    }
+    ShearSample {
+        strain: frame.shear_rate * world.time,
+        time: world.time,
+        stress: rod_stress(simulation, frame),
+        virial: sphere_virial(simulation, frame),
+        fluctuation_energy,
+        stored_energy: energy.contact_elastic + energy.bond_potential,
+        dissipated: energy.dissipated_contact + energy.dissipated_bond,
+        contacts: simulation.contacts().touching_count(),
+    }
+}
+
+fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
+    let estimate = |f: &dyn Fn(&ShearSample) -> f64| {
+        let values: Vec<f64> = window.iter().map(|s| f(s) / stress_scale).collect();
+        Estimate::block_average(&values, blocks)
+    };
+    let diagonal = |part: fn(&StressTensor) -> dem_core::Mat3| {
+        [0, 1, 2].map(|k| estimate(&|s: &ShearSample| part(&s.stress)[(k, k)]))
+    };
+    ShearAverages {
+        shear_stress: estimate(&|s| -s.stress.total()[(0, 1)]),
+        shear_stress_kinetic: estimate(&|s| -s.stress.kinetic[(0, 1)]),
+        shear_stress_collisional: estimate(&|s| -s.stress.collisional[(0, 1)]),
+        shear_stress_yx: estimate(&|s| -s.stress.total()[(1, 0)]),
+        virial_shear_stress: estimate(&|s| -s.virial.total()[(0, 1)]),
+        normal_stress: diagonal(StressTensor::total),
+        normal_stress_kinetic: diagonal(|t| t.kinetic),
+        normal_stress_collisional: diagonal(|t| t.collisional),
+    }
+}
+
+fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
+    let (Some(first), Some(last)) = (window.first(), window.last()) else {
+        return WorkBalance::default();
+    };
+    let duration = last.time - first.time;
+    let power: Vec<f64> = window
+        .iter()
+        .map(|s| -(s.stress.kinetic[(0, 1)] + s.stress.collisional[(1, 0)]) * frame.shear_rate * frame.volume)
+        .collect();
+    let power = Estimate::block_average(&power, blocks);
+    WorkBalance {
+        duration,
+        work: Estimate { mean: power.mean * duration, error: power.error * duration },
+        dissipated: last.dissipated - first.dissipated,
+        energy_change: (last.fluctuation_energy + last.stored_energy)
+            - (first.fluctuation_energy + first.stored_energy),
+    }
+}
