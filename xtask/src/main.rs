@@ -1,6 +1,6 @@
 //! `cargo xtask <task>`: project chores that chain several commands.
 //!
-//! - `figures`: runs the Fig. 2–3 sweep, the stability map and the speed–accuracy study in release mode and
+//! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the stability map and the speed–accuracy study in release mode and
 //!   copies their CSV and charts to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
 //! - `ci`: runs `.ci/run` (format, lint, tests).
@@ -12,7 +12,7 @@ use std::process::Command;
 const TASKS: [(&str, &str); 3] = [
     (
         "figures",
-        "run the Fig. 2-3 sweep, the stability map and the speed-accuracy study; copy CSV and charts to figures/",
+        "run the Fig. 2-3 and Fig. 5 sweeps, the stability map and the speed-accuracy study; copy CSV and charts to figures/",
     ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
@@ -36,8 +36,9 @@ fn run(program: &str, args: &[&str]) -> Result<()> {
 }
 
 fn figures() -> Result<()> {
-    let studies: [(&str, &[&str]); 3] = [
+    let studies: [(&str, &[&str]); 4] = [
         ("out/fig3", &["sweep", "configs/fig3_cor_sweep.ron"]),
+        ("out/fig5", &["sweep", "configs/fig5_shear_sweep.ron"]),
         ("out/stability", &["stability"]),
         ("out/accuracy", &["accuracy"]),
     ];

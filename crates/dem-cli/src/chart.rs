@@ -44,6 +44,18 @@ fn bounds(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A tick label: large and tiny values in scientific notation, the rest as plain numbers.
+fn tick_label(value: &f64) -> String {
+    let magnitude = value.abs();
+    if magnitude != 0.0 && !(1e-2..1e4).contains(&magnitude) {
+        format!("{value:.0e}")
+    } else {
+        // Six decimals hide the round-off of computed tick positions (0.7000000001 -> 0.7).
+        let fixed = format!("{value:.6}");
+        fixed.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
 /// Draws `chart` to an SVG file at `path` (atomically).
 pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
     let mut svg = String::new();
@@ -71,7 +83,13 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         macro_rules! finish {
             ($chart:expr) => {{
                 let mut plot = $chart;
-                plot.configure_mesh().x_desc(chart.x_label).y_desc(chart.y_label).draw().map_err(|e| anyhow!("{e}"))?;
+                plot.configure_mesh()
+                    .x_label_formatter(&tick_label)
+                    .y_label_formatter(&tick_label)
+                    .x_desc(chart.x_label)
+                    .y_desc(chart.y_label)
+                    .draw()
+                    .map_err(|e| anyhow!("{e}"))?;
                 for (k, curve) in chart.curves.iter().enumerate() {
                     let color = palette[k % palette.len()];
                     plot.draw_series(LineSeries::new(curve.points.iter().copied(), color.stroke_width(2)))

@@ -6,7 +6,10 @@ use dem_bond::{PotyondyCundall, TotalRotation};
 use dem_contact::{frictionless_hertz, hertz_mindlin};
 use dem_geometry::OpenSpace;
 use dem_integrate::World;
-use dem_shear::{BondLawChoice, CollisionError, CollisionResult, CollisionScene, run_collision};
+use dem_shear::{
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, ShearCellError, ShearCellResult, ShearCellScene,
+    run_collision, run_shear_cell,
+};
 
 /// Observer of snapshots.
 pub type Observer<'a> = &'a mut dyn FnMut(&World<OpenSpace>, &[(u32, u32)]);
@@ -18,6 +21,18 @@ pub fn collide(scene: &CollisionScene, observe: Observer<'_>) -> Result<Collisio
         (true, BondLawChoice::TotalRotation) => run_collision(scene, &frictionless_hertz, &TotalRotation, observe),
         (false, BondLawChoice::PotyondyCundall) => run_collision(scene, &hertz_mindlin, &PotyondyCundall, observe),
         (false, BondLawChoice::TotalRotation) => run_collision(scene, &hertz_mindlin, &TotalRotation, observe),
+    }
+}
+
+/// Runs a shear flow with the laws its scene asks for; `progress` sees the strain.
+pub fn shear(scene: &ShearCellScene, progress: &mut dyn FnMut(f64)) -> Result<ShearCellResult, ShearCellError> {
+    match (scene.contact.friction == 0.0, scene.bond_law) {
+        (true, BondLawChoice::PotyondyCundall) => {
+            run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, progress)
+        }
+        (true, BondLawChoice::TotalRotation) => run_shear_cell(scene, &frictionless_hertz, &TotalRotation, progress),
+        (false, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &hertz_mindlin, &PotyondyCundall, progress),
+        (false, BondLawChoice::TotalRotation) => run_shear_cell(scene, &hertz_mindlin, &TotalRotation, progress),
     }
 }
 

@@ -13,6 +13,7 @@ mod laws;
 mod output;
 mod run;
 mod scene;
+mod shear;
 mod stability;
 mod sweep;
 

@@ -71,8 +71,12 @@ pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize) -> Result<()
         Some(path) => load(path)?,
         None => parse(DEFAULT_SCENE, "embedded configs/two_rod_collision.ron")?,
     };
-    let SceneFile::TwoRodCollision(scene) = file else {
-        bail!("this file holds a sweep: run it with `dem sweep`");
+    let scene = match file {
+        SceneFile::TwoRodCollision(scene) => scene,
+        SceneFile::ShearFlow(scene) => return crate::shear::run_shear(&scene, out),
+        SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => {
+            bail!("this file holds a sweep: run it with `dem sweep`")
+        }
     };
     let snapshots = out.join("snapshots");
     let mut sample = 0usize;

@@ -2,7 +2,7 @@
 //! name the file, the line and column, and what would be valid.
 
 use anyhow::{Context, Result, bail};
-use dem_shear::{CollisionError, CollisionScene};
+use dem_shear::{CollisionError, CollisionScene, ShearCellError, ShearCellScene};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -13,6 +13,24 @@ pub enum SceneFile {
     TwoRodCollision(CollisionScene),
     /// A grid of two-rod collisions (paper Figs. 2–3).
     CollisionSweep(CollisionSweep),
+    /// Simple shear flow in a Lees–Edwards cell.
+    ShearFlow(ShearCellScene),
+    /// A grid of shear flows (paper Fig. 5).
+    ShearSweep(ShearSweep),
+}
+
+/// A sweep over bond stiffness and damping of a base shear-flow scene, plus rigid rods.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearSweep {
+    /// The scene every case starts from (its `model` is replaced per case).
+    pub base: ShearCellScene,
+    /// Bond Poisson ratio `xi` of every case.
+    pub bond_poisson_ratio: f64,
+    /// Bond Young's moduli `E_b`, Pa.
+    pub bond_youngs_moduli: Vec<f64>,
+    /// Bond damping ratios `beta_b`.
+    pub bond_damping_ratios: Vec<f64>,
 }
 
 /// A sweep over bond stiffness and damping of a base collision scene.
@@ -40,26 +58,43 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision
 pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
     let scene: SceneFile = ron::from_str(text)
         .map_err(|e| anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code))?;
-    let check = |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, &e)) };
+    let check = |scene: &CollisionScene| -> Result<()> {
+        scene.validate().map_err(|e| locate(text, origin, collision_field(&e), &e))
+    };
+    let check_shear = |scene: &ShearCellScene| -> Result<()> {
+        scene.validate().map_err(|e| locate(text, origin, shear_field(&e), &e))
+    };
+    let check_grid = |moduli: &[f64], ratios: &[f64], poisson_ratio: f64| -> Result<()> {
+        for (i, &e) in moduli.iter().enumerate() {
+            if !(e.is_finite() && e > 0.0) {
+                bail!("{origin}: `bond_youngs_moduli[{i}]` is {e}, but every modulus must be a finite number > 0");
+            }
+        }
+        for (i, &b) in ratios.iter().enumerate() {
+            if !(b.is_finite() && b >= 0.0) {
+                bail!("{origin}: damping ratio #{i} is {b}, but damping ratios must be finite numbers >= 0");
+            }
+        }
+        if moduli.is_empty() || ratios.is_empty() {
+            bail!("{origin}: `bond_youngs_moduli` and `bond_damping_ratios` must each list at least one value");
+        }
+        dem_core::BondMaterial::new(1.0, poisson_ratio, 0.0)
+            .map(|_| ())
+            .map_err(|e| anyhow::anyhow!("{origin}: bond_poisson_ratio: {e}"))
+    };
     match &scene {
         SceneFile::TwoRodCollision(scene) => check(scene)?,
         SceneFile::CollisionSweep(sweep) => {
             check(&sweep.base)?;
-            for (i, &e) in sweep.bond_youngs_moduli.iter().enumerate() {
-                if !(e.is_finite() && e > 0.0) {
-                    bail!("{origin}: `bond_youngs_moduli[{i}]` is {e}, but every modulus must be a finite number > 0");
-                }
-            }
-            for (i, &b) in sweep.bond_damping_ratios.iter().chain(&sweep.energy_history_damping_ratios).enumerate() {
-                if !(b.is_finite() && b >= 0.0) {
-                    bail!("{origin}: damping ratio #{i} is {b}, but damping ratios must be finite numbers >= 0");
-                }
-            }
-            if sweep.bond_youngs_moduli.is_empty() || sweep.bond_damping_ratios.is_empty() {
-                bail!("{origin}: `bond_youngs_moduli` and `bond_damping_ratios` must each list at least one value");
-            }
-            dem_core::BondMaterial::new(sweep.energy_history_youngs_modulus, sweep.bond_poisson_ratio, 0.0)
-                .map_err(|e| anyhow::anyhow!("{origin}: bond: {e}"))?;
+            let ratios: Vec<f64> =
+                sweep.bond_damping_ratios.iter().chain(&sweep.energy_history_damping_ratios).copied().collect();
+            check_grid(&sweep.bond_youngs_moduli, &ratios, sweep.bond_poisson_ratio)?;
+            check_grid(&[sweep.energy_history_youngs_modulus], &ratios, sweep.bond_poisson_ratio)?;
+        }
+        SceneFile::ShearFlow(scene) => check_shear(scene)?,
+        SceneFile::ShearSweep(sweep) => {
+            check_shear(&sweep.base)?;
+            check_grid(&sweep.bond_youngs_moduli, &sweep.bond_damping_ratios, sweep.bond_poisson_ratio)?;
         }
     }
     Ok(scene)
@@ -71,13 +106,26 @@ pub fn load(path: &Path) -> Result<SceneFile> {
     parse(&text, &path.display().to_string())
 }
 
-/// Adds the file, line and column of the offending field to a validation error.
-fn locate(text: &str, origin: &str, error: &CollisionError) -> anyhow::Error {
-    let field = match error {
+/// The scene field a collision validation error is about.
+fn collision_field(error: &CollisionError) -> Option<String> {
+    match error {
         CollisionError::Material { section, source } => Some(format!("{section}.{}", source.field)),
         CollisionError::Invalid { field, .. } => Some((*field).to_string()),
         _ => None,
-    };
+    }
+}
+
+/// The scene field a shear-cell validation error is about.
+fn shear_field(error: &ShearCellError) -> Option<String> {
+    match error {
+        ShearCellError::Material { section, source } => Some(format!("{section}.{}", source.field)),
+        ShearCellError::Invalid { field, .. } => Some((*field).to_string()),
+        _ => None,
+    }
+}
+
+/// Adds the file, line and column of the offending `field` to a validation error.
+fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
     let position = field.as_deref().and_then(|field| find_field(text, field));
     match position {
         Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),

@@ -70,7 +70,8 @@ fn trial(excitation: Excitation, damping_ratio: f64, fraction: f64) -> bool {
     let (world, bonds, axial_time) = vibrating_rod(excitation, damping_ratio);
     let contact = ContactMaterial::new(1e8, 0.3, 0.0, 0.0).expect("a valid contact");
     // Near the limit velocity Verlet's measured energy swings by up to 1/(1 - (omega dt/2)^2) without any
-    // growth, so a factor of 2 would flag stable runs; an unstable mode grows by e^20 or more over the run.
+    // growth, more than the default bound of 10 within 0.3 % of the limit; an unstable mode grows by e^20 or
+    // more over the run.
     let guard = Guard { energy_growth_factor: Some(1e3), energy_check_interval: 50 };
     let mut simulation =
         Simulation::new(world, frictionless_hertz(&contact), PotyondyCundall, bonds, fraction * axial_time)

@@ -31,8 +31,12 @@ fn flexible(
 
 /// Runs the sweep in `path` and writes results under `out`.
 pub fn sweep(path: &Path, out: &Path) -> Result<()> {
-    let SceneFile::CollisionSweep(sweep) = load(path)? else {
-        bail!("{} holds a single scene: run it with `dem run`", path.display());
+    let sweep = match load(path)? {
+        SceneFile::CollisionSweep(sweep) => sweep,
+        SceneFile::ShearSweep(sweep) => return crate::shear::sweep_shear(&sweep, out),
+        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) => {
+            bail!("{} holds a single scene: run it with `dem run`", path.display())
+        }
     };
     let start = Instant::now();
     let mut base = sweep.base.clone();

@@ -3,9 +3,12 @@
 //!
 //! An explicit scheme past its stable step amplifies the highest mode by a factor above one every step:
 //! the total energy then grows exponentially, long before positions overflow. In a closed system the
-//! total is conserved to the integrator's error (1e-3 or better at a stable step), so a bound of twice the
-//! initial energy catches instability early without false alarms. Scenes that are driven (a shear cell
-//! does work on the rods) have no such bound and rely on the non-finite check.
+//! total is conserved to the integrator's error at a stable step, but close to the limit the energy that
+//! velocity Verlet *measures* swings by up to `1/(1 - (omega dt / 2)^2)` of the mode's energy without any
+//! growth (`dem stability` flagged stable runs at 0.8 of the limit with a bound of 2). The default bound of
+//! ten times the initial energy tolerates that up to `omega dt / 2 = 0.95`, and an unstable mode, growing
+//! geometrically, still crosses it within a few dozen steps. Scenes that are driven (a shear cell does
+//! work on the rods) have no such bound and rely on the non-finite check.
 
 use serde::{Deserialize, Serialize};
 
@@ -21,7 +24,7 @@ pub struct Guard {
 
 impl Default for Guard {
     fn default() -> Self {
-        Self { energy_growth_factor: Some(2.0), energy_check_interval: 50 }
+        Self { energy_growth_factor: Some(10.0), energy_check_interval: 50 }
     }
 }
 

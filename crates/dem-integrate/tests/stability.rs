@@ -5,7 +5,7 @@ mod support;
 use dem_contact::frictionless_hertz;
 use dem_core::{BodyKind, Vec3};
 use dem_geometry::OpenSpace;
-use dem_integrate::StepError;
+use dem_integrate::{Guard, StepError};
 use support::{
     Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
 };
@@ -22,7 +22,11 @@ fn run_at(beta_b: f64, fraction: f64, steps: u64) -> (Result<(), StepError>, f64
     world.spheres.angular_velocity.iter_mut().for_each(|w| *w -= mean_spin);
     let bonds = chain(&world, &bond_material(1e8, beta_b));
     let limit = advice(&world, &bonds, None, 1.0).stable.limit;
-    let mut sim = simulation(world, frictionless_hertz(&contact_material(0.0)), bonds, fraction * limit);
+    // A guard at twice the initial energy (stricter than the default ten): "bounded" below means the total
+    // never doubled.
+    let guard = Guard { energy_growth_factor: Some(2.0), energy_check_interval: 50 };
+    let mut sim =
+        simulation(world, frictionless_hertz(&contact_material(0.0)), bonds, fraction * limit).with_guard(guard);
     let outcome = sim.run(steps);
     if outcome.is_ok() {
         let s = &sim.world.spheres;
@@ -61,7 +65,7 @@ fn free_rod_just_under_the_advisor_limit_stays_bounded_for_1e5_steps() {
     for beta_b in [0.0, 0.676] {
         for fraction in [0.9, 0.99] {
             let (outcome, _) = single_threaded(|| run_at(beta_b, fraction, 100_000));
-            // The default guard stops at twice the initial energy: bounded means it never fired.
+            // The guard of `run_at` stops at twice the initial energy: bounded means it never fired.
             assert!(outcome.is_ok(), "beta_b = {beta_b}, {fraction} x limit: {}", outcome.unwrap_err());
         }
     }

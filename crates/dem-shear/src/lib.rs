@@ -6,9 +6,11 @@
 
 pub mod collision;
 pub mod lees_edwards;
+pub mod placement;
 pub mod restitution;
 pub mod rods;
 pub mod shear_cell;
+pub mod statistics;
 pub mod stress;
 pub mod vtk;
 
@@ -20,7 +22,8 @@ pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};
 pub use shear_cell::{
-    BoxEdges, Estimate, ShearAverages, ShearCellError, ShearCellResult, ShearCellScene, ShearSample, WorkBalance,
+    BoxEdges, ShearAverages, ShearCellError, ShearCellResult, ShearCellScene, ShearSample, WorkBalance,
     build_shear_cell, run_shear_cell,
 };
+pub use statistics::Estimate;
 pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};

@@ -6,19 +6,17 @@
 
 use crate::collision::{BondLawChoice, RodModel};
 use crate::lees_edwards::LeesEdwards;
+use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
+use crate::statistics::Estimate;
 use crate::stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, MaterialError, Spheres, Vec3};
 use dem_geometry::{GeometryError, ShearedBox, Space};
 use dem_integrate::{Bonds, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
-use rand::{RngExt, SeedableRng};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
-
-/// Placement attempts per rod before random sequential addition gives up.
-const ATTEMPTS_PER_ROD: usize = 10_000;
 
 /// Edges of the cell.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -134,30 +132,6 @@ pub struct ShearSample {
     pub dissipated: f64,
     /// Touching sphere pairs.
     pub contacts: usize,
-}
-
-/// A steady-state mean and its standard error from block averaging.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Estimate {
-    /// Mean over the averaging window.
-    pub mean: f64,
-    /// Standard error of the mean: standard deviation of the block means over `sqrt(blocks)`.
-    pub error: f64,
-}
-
-impl Estimate {
-    /// Block average of `values` in `blocks` contiguous blocks (the first `len % blocks` values dropped).
-    pub fn block_average(values: &[f64], blocks: usize) -> Self {
-        let size = values.len() / blocks.max(1);
-        if size == 0 {
-            return Self { mean: f64::NAN, error: f64::NAN };
-        }
-        let used = &values[values.len() - size * blocks..];
-        let means: Vec<f64> = used.chunks(size).map(|b| b.iter().sum::<f64>() / size as f64).collect();
-        let mean = means.iter().sum::<f64>() / blocks as f64;
-        let variance = means.iter().map(|m| (m - mean).powi(2)).sum::<f64>() / (blocks as f64 - 1.0).max(1.0);
-        Self { mean, error: (variance / blocks as f64).sqrt() }
-    }
 }
 
 /// Steady-state stresses, each divided by `rho_p d_v^2 gamma_dot^2`.
@@ -303,38 +277,9 @@ pub fn build_shear_cell(scene: &ShearCellScene) -> Result<World<ShearedBox>, She
         RodModel::Flexible(_) => BodyKind::Flexible,
     };
     let wanted = scene.rod_count();
+    let placed = place_rods(&space, &scene.rod, wanted, scene.seed)
+        .map_err(|placed| ShearCellError::Placement { placed, wanted })?;
     let n = scene.rod.spheres;
-    let (diameter, rod_length) = (scene.rod.sphere_diameter, scene.rod.length());
-    let offsets: Vec<f64> = (0..n).map(|k| (k as f64 - 0.5 * (n as f64 - 1.0)) * diameter).collect();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(scene.seed);
-    let mut placed: Vec<(Vec3, Vec3)> = Vec::with_capacity(wanted);
-    while placed.len() < wanted {
-        let mut attempt = 0;
-        let rod = loop {
-            if attempt == ATTEMPTS_PER_ROD {
-                return Err(ShearCellError::Placement { placed: placed.len(), wanted });
-            }
-            attempt += 1;
-            let centre =
-                Vec3::new(rng.random::<f64>(), rng.random::<f64>(), rng.random::<f64>()).component_mul(&lengths);
-            let cos_polar = 2.0 * rng.random::<f64>() - 1.0;
-            let azimuth = std::f64::consts::TAU * rng.random::<f64>();
-            let sin_polar = (1.0 - cos_polar * cos_polar).sqrt();
-            let axis = Vec3::new(sin_polar * azimuth.cos(), sin_polar * azimuth.sin(), cos_polar);
-            let overlaps = placed.iter().any(|(other, other_axis)| {
-                let d = space.displacement(&centre, other);
-                // Spheres of two rods can only overlap if the centres are closer than a rod length.
-                d.norm() < rod_length
-                    && offsets
-                        .iter()
-                        .any(|a| offsets.iter().any(|b| (d + axis * *a - other_axis * *b).norm() < diameter))
-            });
-            if !overlaps {
-                break (centre, axis);
-            }
-        };
-        placed.push(rod);
-    }
     let mut spheres = Spheres::with_capacity(wanted * n);
     let mut bodies = Bodies::default();
     let frame = ShearFrame::of_box(&space, scene.shear_rate);

@@ -1,0 +1,209 @@
+//! Shear-flow commands: one Lees–Edwards run (`dem run` on a `ShearFlow` scene) and the Fig. 5 sweep
+//! (`dem sweep` on a `ShearSweep`): stress time series and steady averages as CSV with charts.
+
+use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
+use crate::laws::shear;
+use crate::output::{write_atomically, write_csv};
+use crate::scene::ShearSweep;
+use anyhow::{Context, Result};
+use dem_core::BondMaterial;
+use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use std::path::Path;
+use std::time::Instant;
+
+fn bar(length: u64, template: &str) -> ProgressBar {
+    let progress = ProgressBar::new(length);
+    progress.set_style(ProgressStyle::with_template(template).expect("a valid template"));
+    progress
+}
+
+fn estimate(e: &Estimate) -> String {
+    format!("{:.4} ± {:.4}", e.mean, e.error)
+}
+
+fn summary(result: &ShearCellResult, wall: f64) -> String {
+    let a = &result.averages;
+    let w = &result.work_balance;
+    format!(
+        "rods: {} in a {:.2} x {:.2} x {:.2} mm box\ntime step: {:e} s (stable limit {:e} s), {} steps\n\
+         tau* = -P_xy / (rho d_v^2 gamma_dot^2) = {} (kinetic {}, collisional {})\n\
+         -P_yx* = {} (symmetry check), per-sphere virial tau* = {}\n\
+         P_xx* = {}, P_yy* = {}, P_zz* = {}\n\
+         work balance over the averaging window: work {:.4e} ± {:.1e} J = dissipated {:.4e} J + energy change {:.4e} J\n\
+         wall time: {wall:.1} s\n",
+        result.rods,
+        result.box_lengths.x * 1e3,
+        result.box_lengths.y * 1e3,
+        result.box_lengths.z * 1e3,
+        result.time_step,
+        result.stable_time_step,
+        result.steps,
+        estimate(&a.shear_stress),
+        estimate(&a.shear_stress_kinetic),
+        estimate(&a.shear_stress_collisional),
+        estimate(&a.shear_stress_yx),
+        estimate(&a.virial_shear_stress),
+        estimate(&a.normal_stress[0]),
+        estimate(&a.normal_stress[1]),
+        estimate(&a.normal_stress[2]),
+        w.work.mean,
+        w.work.error,
+        w.dissipated,
+        w.energy_change,
+    )
+}
+
+/// Runs one shear flow and writes `stress.csv`, `stress.svg` and `summary.txt` under `out`.
+pub fn run_shear(scene: &ShearCellScene, out: &Path) -> Result<()> {
+    let progress = bar((scene.total_strain * 100.0).ceil() as u64, "{bar:40} strain {msg}, ETA {eta}");
+    let start = Instant::now();
+    let result = shear(scene, &mut |strain| {
+        progress.set_position((strain * 100.0) as u64);
+        progress.set_message(format!("{strain:.2}"));
+    })?;
+    progress.finish_and_clear();
+    let wall = start.elapsed().as_secs_f64();
+    let scale = result.stress_scale;
+    let rows: Vec<Vec<f64>> = result
+        .samples
+        .iter()
+        .map(|s| {
+            let (kinetic, collisional) = (s.stress.kinetic / scale, s.stress.collisional / scale);
+            let total = kinetic + collisional;
+            vec![
+                s.strain,
+                -total[(0, 1)],
+                -kinetic[(0, 1)],
+                -collisional[(0, 1)],
+                total[(0, 0)],
+                total[(1, 1)],
+                total[(2, 2)],
+                s.contacts as f64,
+            ]
+        })
+        .collect();
+    let header = [
+        "strain",
+        "tau_star",
+        "tau_star_kinetic",
+        "tau_star_collisional",
+        "p_xx_star",
+        "p_yy_star",
+        "p_zz_star",
+        "contacts",
+    ];
+    write_csv(&out.join("stress.csv"), &header, &rows)?;
+    let curve = |label: &str, column: usize| Curve {
+        label: label.to_string(),
+        points: rows.iter().map(|r| (r[0], r[column])).collect(),
+    };
+    draw(
+        &out.join("stress.svg"),
+        &Chart {
+            title: &format!("Shear flow: tau* = {}", estimate(&result.averages.shear_stress)),
+            x_label: "strain gamma_dot t",
+            y_label: "stress / (rho_p d_v^2 gamma_dot^2)",
+            log_x: false,
+            log_y: false,
+            curves: vec![curve("tau* (total)", 1), curve("kinetic", 2), curve("collisional", 3), curve("P_yy*", 5)],
+            legend: SeriesLabelPosition::UpperRight,
+            reference: None,
+        },
+    )?;
+    let text = summary(&result, wall);
+    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    print!("{text}");
+    println!("results in {}", out.display());
+    Ok(())
+}
+
+/// Runs the Fig. 5 grid (and rigid rods) in parallel; writes `shear_sweep.csv` and `fig5_shear_stress.svg`.
+pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
+    let start = Instant::now();
+    let mut cases = vec![(f64::INFINITY, 0.0, ShearCellScene { model: RodModel::Rigid, ..sweep.base.clone() })];
+    for &b in &sweep.bond_damping_ratios {
+        for &e in &sweep.bond_youngs_moduli {
+            let bond = BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
+            cases.push((e, b, ShearCellScene { model: RodModel::Flexible(bond), ..sweep.base.clone() }));
+        }
+    }
+    let progress = bar(cases.len() as u64, "{bar:40} {pos}/{len} shear flows, ETA {eta}");
+    let results: Vec<Result<(ShearCellResult, f64)>> = cases
+        .par_iter()
+        .map(|(e, b, scene)| {
+            let t = Instant::now();
+            let result = shear(scene, &mut |_| {})
+                .map(|r| (r, t.elapsed().as_secs_f64()))
+                .with_context(|| format!("case E_b = {e:e} Pa, beta_b = {b}"));
+            progress.inc(1);
+            result
+        })
+        .collect();
+    progress.finish_and_clear();
+    let mut rows = Vec::new();
+    let mut rigid = None;
+    for ((e, b, _), result) in cases.iter().zip(results) {
+        let (r, wall) = result?;
+        let a = r.averages;
+        if e.is_infinite() {
+            rigid = Some(a.shear_stress);
+            continue;
+        }
+        rows.push(vec![
+            *e,
+            *b,
+            a.shear_stress.mean,
+            a.shear_stress.error,
+            a.shear_stress_kinetic.mean,
+            a.shear_stress_collisional.mean,
+            a.normal_stress[1].mean,
+            wall,
+        ]);
+    }
+    let rigid = rigid.expect("the rigid case runs first");
+    let header = [
+        "bond_youngs_modulus_pa",
+        "bond_damping_ratio",
+        "tau_star",
+        "tau_star_error",
+        "tau_star_kinetic",
+        "tau_star_collisional",
+        "p_yy_star",
+        "wall_s",
+    ];
+    write_csv(&out.join("shear_sweep.csv"), &header, &rows)?;
+    let curves = sweep
+        .bond_damping_ratios
+        .iter()
+        .map(|&b| Curve {
+            label: format!("beta_b = {b}"),
+            points: rows.iter().filter(|r| r[1] == b).map(|r| (r[0], r[2])).collect(),
+        })
+        .collect();
+    draw(
+        &out.join("fig5_shear_stress.svg"),
+        &Chart {
+            title: "Shear stress of flexible rods vs bond Young's modulus (solid fraction 0.1)",
+            x_label: "bond Young's modulus E_b (Pa)",
+            y_label: "tau* = tau / (rho_p d_v^2 gamma_dot^2)",
+            log_x: true,
+            log_y: false,
+            curves,
+            legend: SeriesLabelPosition::LowerRight,
+            reference: Some((format!("rigid rods (clumps): {}", estimate(&rigid)), rigid.mean)),
+        },
+    )?;
+    let text = format!(
+        "rigid rods tau* = {}\ncases: {} on {} threads\nwall time: {:.1} s\n",
+        estimate(&rigid),
+        rows.len() + 1,
+        rayon::current_num_threads(),
+        start.elapsed().as_secs_f64()
+    );
+    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    print!("{text}");
+    println!("results in {}", out.display());
+    Ok(())
+}
