@@ -61,8 +61,10 @@ mod tests {
 /// What a Potyondy–Cundall bond remembers between steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PotyondyCundallState {
-    /// Bond vector `d_0 = x_j - x_i` of the last evaluation, m: its axis is `n_0`.
+    /// Bond vector `d_0 = x_j - x_i` of the last evaluation, m.
     pub displacement: Vec3,
+    /// Its unit axis `n_0 = d_0 / |d_0|` (kept so the next step need not normalise `d_0` again).
+    pub axis: Vec3,
     /// Stored shear force `F_t` on `i`, perpendicular to `axis`, N.
     pub shear_force: Vec3,
     /// Stored twisting moment `M_n` on `i` about `axis`, N m.
@@ -89,7 +91,11 @@ fn spin(v: Vec3, axis: &Vec3, cos: f64, sin: f64) -> Vec3 {
 /// `phi^12` (truncation below 1e-19, under round-off) replace the library call, which costs more than the
 /// rest of the law; both are exactly odd and even in `phi`, keeping the `(i, j) -> (j, i)` symmetry.
 fn sin_cos(phi: f64) -> (f64, f64) {
-    if phi.abs() < 0.1 {
+    if phi.abs() < 1e-3 {
+        // The usual case (spin angles of 1e-5 rad per step): truncation below phi^5/120 < 1e-17 phi.
+        let p2 = phi * phi;
+        (phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0))), 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0)))
+    } else if phi.abs() < 0.1 {
         let p2 = phi * phi;
         // Horner forms of 1 - p2/(2 3) (1 - p2/(4 5) (...)) and 1 - p2/(1 2) (1 - p2/(3 4) (...)).
         let sin_factor = [110.0, 72.0, 42.0, 20.0, 6.0].iter().fold(1.0, |acc, d| 1.0 - p2 * (1.0 / d) * acc);
@@ -111,6 +117,7 @@ impl BondLaw for PotyondyCundall {
     fn new_state(&self, _properties: &BondProperties, kinematics: &BondKinematics) -> Self::State {
         PotyondyCundallState {
             displacement: kinematics.displacement,
+            axis: BondCentre::new(kinematics).axis,
             shear_force: Vec3::zeros(),
             twist_moment: 0.0,
             bending_moment: Vec3::zeros(),
@@ -132,7 +139,7 @@ impl BondLaw for PotyondyCundall {
         let dt = kinematics.time_step;
 
         // 1. First half of the turn: half the tumble, onto the mid-step axis m, and half the spin about it.
-        let previous_axis = state.displacement * (1.0 / state.displacement.norm());
+        let previous_axis = state.axis;
         let mid_axis = (previous_axis + n).normalize();
         let half_tumble = previous_axis.cross(&mid_axis);
         let half_tumble_cos = previous_axis.dot(&mid_axis);
@@ -162,6 +169,7 @@ impl BondLaw for PotyondyCundall {
 
         *state = PotyondyCundallState {
             displacement: kinematics.displacement,
+            axis: n,
             shear_force,
             twist_moment,
             bending_moment,
