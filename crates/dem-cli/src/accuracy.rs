@@ -113,7 +113,7 @@ pub fn accuracy(out: &Path) -> Result<()> {
             log_x: true,
             log_y: true,
             curves: curves(5),
-            legend: SeriesLabelPosition::UpperRight,
+            legend: SeriesLabelPosition::UpperLeft,
             reference: Some((format!("rigid clumps: {rigid_wall:.2e} s"), rigid_wall)),
         },
     )?;

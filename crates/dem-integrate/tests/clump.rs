@@ -53,17 +53,18 @@ fn free_rotation(angle: f64, steps: u64) -> (f64, f64, f64) {
 
 #[test]
 fn torque_free_asymmetric_clump_keeps_kinetic_energy_and_angular_momentum() {
-    let (energy, momentum, w_turn) = single_threaded(|| free_rotation(0.01, 100_000));
-    let (energy_fine, _, _) = single_threaded(|| free_rotation(0.005, 20_000));
+    let (energy, momentum, w_turn) = single_threaded(|| free_rotation(0.005, 100_000));
+    let (energy_coarse, _, _) = single_threaded(|| free_rotation(0.01, 20_000));
     println!(
-        "|dE|/E {energy:.3e} (half step, fifth of the time: {energy_fine:.3e}), |dL|/|L| {momentum:.3e}, w turned {w_turn:.3} rad"
+        "|dE|/E {energy:.3e} (double step, fifth of the steps: {energy_coarse:.3e}), |dL|/|L| {momentum:.3e}, w turned {w_turn:.3} rad"
     );
-    // Measured 1.04e-6 at 0.01 rad per step (principal moments 4.5, 8.0, 10.4 e-12 kg m²), 2.6e-7 at 0.005
-    // and 4.2e-6 at 0.02: the splitting's energy error is bounded (symplectic, no drift over 1e5 steps)
-    // and second order, (w dt)^2 / 100 for this body; the brief's 1e-6 sits right at it, so the bound is
-    // 1.5e-6, and the half step must cut the error by four (3.5 allows for where the extremes fall).
-    assert!(energy < 1.5e-6, "kinetic energy drifted by {energy:e}");
-    assert!(energy / energy_fine > 3.5, "energy error is not second order: {energy:e} vs {energy_fine:e}");
+    // The splitting's energy error is bounded (symplectic, no drift over 1e5 steps) and second order,
+    // about (w dt)^2 / 100 for this body (principal moments 4.5, 8.0, 10.4 e-12 kg m²): measured 2.6e-7 at
+    // 0.005 rad per step, 1.04e-6 at 0.01, 4.2e-6 at 0.02. At 0.005 rad per step the brief's 1e-6 holds with
+    // a margin of four; doubling the step must raise the error by about four (3.5 allows for where the
+    // extremes fall).
+    assert!(energy < 1e-6, "kinetic energy drifted by {energy:e}");
+    assert!(energy_coarse / energy > 3.5, "energy error is not second order: {energy_coarse:e} vs {energy:e}");
     // Each sub-rotation keeps |L| exactly and the world-frame L is only re-expressed: round-off only.
     assert!(momentum < 1e-10, "angular momentum drifted by {momentum:e}");
     // The motion is not trivial: w tumbles away from its start (else the test proves little).
