@@ -4,18 +4,17 @@
 
 use dem_bond::{PotyondyCundall, TotalRotation};
 use dem_contact::{frictionless_hertz, hertz_mindlin};
-use dem_geometry::OpenSpace;
-use dem_integrate::World;
+use dem_geometry::{OpenSpace, ShearedBox};
 use dem_shear::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, ShearCellError, ShearCellResult, ShearCellScene,
-    run_collision, run_shear_cell,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, Observer, ShearCellError, ShearCellResult,
+    ShearCellScene, run_collision, run_shear_cell,
 };
 
-/// Observer of snapshots.
-pub type Observer<'a> = &'a mut dyn FnMut(&World<OpenSpace>, &[(u32, u32)]);
-
 /// Runs a collision with the laws its scene asks for.
-pub fn collide(scene: &CollisionScene, observe: Observer<'_>) -> Result<CollisionResult, CollisionError> {
+pub fn collide(
+    scene: &CollisionScene,
+    observe: &mut Observer<'_, OpenSpace>,
+) -> Result<CollisionResult, CollisionError> {
     match (scene.contact.friction == 0.0, scene.bond_law) {
         (true, BondLawChoice::PotyondyCundall) => run_collision(scene, &frictionless_hertz, &PotyondyCundall, observe),
         (true, BondLawChoice::TotalRotation) => run_collision(scene, &frictionless_hertz, &TotalRotation, observe),
@@ -24,15 +23,16 @@ pub fn collide(scene: &CollisionScene, observe: Observer<'_>) -> Result<Collisio
     }
 }
 
-/// Runs a shear flow with the laws its scene asks for; `progress` sees the strain.
-pub fn shear(scene: &ShearCellScene, progress: &mut dyn FnMut(f64)) -> Result<ShearCellResult, ShearCellError> {
+/// Runs a shear flow with the laws its scene asks for; `observe` sees every sample.
+pub fn shear(
+    scene: &ShearCellScene,
+    observe: &mut Observer<'_, ShearedBox>,
+) -> Result<ShearCellResult, ShearCellError> {
     match (scene.contact.friction == 0.0, scene.bond_law) {
-        (true, BondLawChoice::PotyondyCundall) => {
-            run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, progress)
-        }
-        (true, BondLawChoice::TotalRotation) => run_shear_cell(scene, &frictionless_hertz, &TotalRotation, progress),
-        (false, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &hertz_mindlin, &PotyondyCundall, progress),
-        (false, BondLawChoice::TotalRotation) => run_shear_cell(scene, &hertz_mindlin, &TotalRotation, progress),
+        (true, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, observe),
+        (true, BondLawChoice::TotalRotation) => run_shear_cell(scene, &frictionless_hertz, &TotalRotation, observe),
+        (false, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &hertz_mindlin, &PotyondyCundall, observe),
+        (false, BondLawChoice::TotalRotation) => run_shear_cell(scene, &hertz_mindlin, &TotalRotation, observe),
     }
 }
 

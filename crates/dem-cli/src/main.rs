@@ -14,6 +14,7 @@ mod output;
 mod run;
 mod scene;
 mod shear;
+mod snapshots;
 mod stability;
 mod sweep;
 

@@ -3,6 +3,7 @@
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::output::{write_atomically, write_csv};
 use crate::scene::{DEFAULT_SCENE, SceneFile, load, parse};
+use crate::snapshots::Snapshots;
 use anyhow::{Result, bail};
 use dem_shear::{CollisionResult, EnergySample};
 use std::path::Path;
@@ -73,31 +74,16 @@ pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize) -> Result<()
     };
     let scene = match file {
         SceneFile::TwoRodCollision(scene) => scene,
-        SceneFile::ShearFlow(scene) => return crate::shear::run_shear(&scene, out),
+        SceneFile::ShearFlow(scene) => return crate::shear::run_shear(&scene, out, snapshot_every),
         SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => {
             bail!("this file holds a sweep: run it with `dem sweep`")
         }
     };
-    let snapshots = out.join("snapshots");
-    let mut sample = 0usize;
-    let mut snapshot_error = None;
-    let mut observe = |world: &dem_integrate::World<dem_geometry::OpenSpace>, bonds: &[(u32, u32)]| {
-        if snapshot_every > 0 && sample.is_multiple_of(snapshot_every) && snapshot_error.is_none() {
-            let path = snapshots.join(format!("collision_{:05}.vtk", sample / snapshot_every));
-            if let Err(e) =
-                write_atomically(&path, |out| dem_shear::vtk::write_snapshot(out, &world.spheres, bonds, world.time))
-            {
-                snapshot_error = Some(e);
-            }
-        }
-        sample += 1;
-    };
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "collision", snapshot_every);
     let start = Instant::now();
-    let result = crate::laws::collide(&scene, &mut observe)?;
+    let result = crate::laws::collide(&scene, &mut |world, bonds| snapshots.observe(world, bonds))?;
     let wall = start.elapsed().as_secs_f64();
-    if let Some(e) = snapshot_error {
-        return Err(e);
-    }
+    snapshots.finish()?;
     write_csv(&out.join("energy.csv"), &ENERGY_HEADER, &energy_rows(&result.series))?;
     energy_chart(&out.join("energy.svg"), "Two-rod collision: energy history", &result.series)?;
     let text = summary(&result, wall);

@@ -5,6 +5,7 @@ use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::laws::shear;
 use crate::output::{write_atomically, write_csv};
 use crate::scene::ShearSweep;
+use crate::snapshots::Snapshots;
 use anyhow::{Context, Result};
 use dem_core::BondMaterial;
 use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
@@ -55,15 +56,20 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
     )
 }
 
-/// Runs one shear flow and writes `stress.csv`, `stress.svg` and `summary.txt` under `out`.
-pub fn run_shear(scene: &ShearCellScene, out: &Path) -> Result<()> {
+/// Runs one shear flow and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots (every
+/// `snapshot_every`-th sample) under `out`.
+pub fn run_shear(scene: &ShearCellScene, out: &Path, snapshot_every: usize) -> Result<()> {
     let progress = bar((scene.total_strain * 100.0).ceil() as u64, "{bar:40} strain {msg}, ETA {eta}");
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", snapshot_every);
     let start = Instant::now();
-    let result = shear(scene, &mut |strain| {
+    let result = shear(scene, &mut |world, bonds| {
+        let strain = world.time * scene.shear_rate;
         progress.set_position((strain * 100.0) as u64);
         progress.set_message(format!("{strain:.2}"));
+        snapshots.observe(world, bonds);
     })?;
     progress.finish_and_clear();
+    snapshots.finish()?;
     let wall = start.elapsed().as_secs_f64();
     let scale = result.stress_scale;
     let rows: Vec<Vec<f64>> = result
@@ -134,7 +140,7 @@ pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
         .par_iter()
         .map(|(e, b, scene)| {
             let t = Instant::now();
-            let result = shear(scene, &mut |_| {})
+            let result = shear(scene, &mut |_, _| {})
                 .map(|r| (r, t.elapsed().as_secs_f64()))
                 .with_context(|| format!("case E_b = {e:e} Pa, beta_b = {b}"));
             progress.inc(1);

@@ -15,8 +15,8 @@ use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepError, World
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Called at every energy sample with the world and the bond pairs (for snapshots).
-pub type Observer<'a> = dyn FnMut(&World<OpenSpace>, &[(u32, u32)]) + 'a;
+/// Called at every sample of a run with the world and the bond pairs (progress, snapshots).
+pub type Observer<'a, S> = dyn FnMut(&World<S>, &[(u32, u32)]) + 'a;
 
 /// How the rods are modelled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -238,7 +238,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
     scene: &CollisionScene,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
-    observe: &mut Observer<'_>,
+    observe: &mut Observer<'_, OpenSpace>,
 ) -> Result<CollisionResult, CollisionError> {
     scene.validate()?;
     let mut contact = scene.contact;

@@ -15,7 +15,7 @@ pub mod stress;
 pub mod vtk;
 
 pub use collision::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, RodModel, build_collision,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel, build_collision,
     calibrate_contact_damping, run_collision,
 };
 pub use lees_edwards::LeesEdwards;

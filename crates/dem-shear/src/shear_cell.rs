@@ -4,7 +4,7 @@
 //! averages with block-averaged error bars, normalised as `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`, and
 //! the work balance of physics.md §6.
 
-use crate::collision::{BondLawChoice, RodModel};
+use crate::collision::{BondLawChoice, Observer, RodModel};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
@@ -294,12 +294,13 @@ pub fn build_shear_cell(scene: &ShearCellScene) -> Result<World<ShearedBox>, She
 }
 
 /// Runs a shear cell with the contact law `make_contact(material)` and the bond law `bond_law`;
-/// `progress` is called with the strain at every sample.
+/// `observe` is called at every sample with the world and the bond pairs (progress: the strain is
+/// `gamma_dot t`; snapshots).
 pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     scene: &ShearCellScene,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
-    progress: &mut dyn FnMut(f64),
+    observe: &mut Observer<'_, ShearedBox>,
 ) -> Result<ShearCellResult, ShearCellError> {
     let world = build_shear_cell(scene)?;
     let bonds = match &scene.model {
@@ -318,12 +319,12 @@ pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
     let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
     let mut samples = vec![sample(&simulation, &frame)];
-    progress(0.0);
+    observe(&simulation.world, &simulation.bonds.pairs);
     while simulation.world.step < total_steps {
         simulation.step()?;
         if simulation.world.step.is_multiple_of(sample_every) {
             let s = sample(&simulation, &frame);
-            progress(s.strain);
+            observe(&simulation.world, &simulation.bonds.pairs);
             samples.push(s);
         }
     }

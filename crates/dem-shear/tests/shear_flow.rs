@@ -41,7 +41,7 @@ fn scene(model: RodModel, total_strain: f64, averaging_start_strain: f64) -> She
 
 fn run(scene: &ShearCellScene) -> ShearCellResult {
     let started = std::time::Instant::now();
-    let result = run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, &mut |_| {}).unwrap();
+    let result = run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, &mut |_, _| {}).unwrap();
     let a = &result.averages;
     println!(
         "{:?}: {} rods, {} steps in {:.1?}; tau* = {:.4} ± {:.4} (kinetic {:.4}, collisional {:.4}), \
