@@ -83,8 +83,8 @@ impl BondResponse {
 
 /// A bond law: forces and moments between two bonded spheres from their kinematics and the bond state.
 pub trait BondLaw: Send + Sync {
-    /// What the bond remembers between steps.
-    type State: Clone + Send + Sync + std::fmt::Debug;
+    /// What the bond remembers between steps. Serde, so that a checkpoint of a run can store it.
+    type State: Clone + Send + Sync + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned;
 
     /// State of a fresh, unstressed bond made from the current kinematics.
     fn new_state(&self, properties: &BondProperties, kinematics: &BondKinematics) -> Self::State;

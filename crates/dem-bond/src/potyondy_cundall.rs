@@ -59,7 +59,7 @@ mod tests {
 }
 
 /// What a Potyondy–Cundall bond remembers between steps.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PotyondyCundallState {
     /// Bond vector `d_0 = x_j - x_i` of the last evaluation, m.
     pub displacement: Vec3,

@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 pub struct TotalRotation;
 
 /// What a total-rotation bond remembers: its reference configuration.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TotalRotationState {
     /// Orientation `q_i^0` of sphere `i` when the bond was made.
     pub reference_orientation_i: Quat,

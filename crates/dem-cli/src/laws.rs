@@ -2,12 +2,15 @@
 //! (no tangential history is kept), Hertz–Mindlin otherwise; the bond law the scene names. Each choice
 //! monomorphises the whole run.
 
-use dem_bond::{PotyondyCundall, TotalRotation};
-use dem_contact::{frictionless_hertz, hertz_mindlin};
+use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter};
+use anyhow::{Context, Result};
+use dem_bond::{BondLaw, PotyondyCundall, TotalRotation};
+use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
+use dem_core::ContactMaterial;
 use dem_geometry::{OpenSpace, ShearedBox};
 use dem_shear::{
     BondLawChoice, CollisionError, CollisionResult, CollisionScene, Observer, ShearCellError, ShearCellResult,
-    ShearCellScene, run_collision, run_shear_cell,
+    ShearCellScene, resume_shear_cell, run_collision, run_shear_cell_with_checkpoints,
 };
 
 /// Runs a collision with the laws its scene asks for.
@@ -23,16 +26,69 @@ pub fn collide(
     }
 }
 
-/// Runs a shear flow with the laws its scene asks for; `observe` sees every sample.
+/// Where a shear flow starts: its scene, or the text of a checkpoint file (and the file's name).
+#[derive(Clone, Copy)]
+pub enum ShearStart<'a> {
+    /// From strain 0.
+    Scene(&'a ShearCellScene),
+    /// From a checkpoint of `dem run --checkpoint-every`.
+    Checkpoint { text: &'a str, origin: &'a str },
+}
+
+/// Runs a shear flow with the laws its scene asks for; `observe` sees every sample, `checkpoints` gets
+/// every `checkpoints.every`-th.
 pub fn shear(
-    scene: &ShearCellScene,
+    start: ShearStart<'_>,
     observe: &mut Observer<'_, ShearedBox>,
-) -> Result<ShearCellResult, ShearCellError> {
+    checkpoints: &CheckpointWriter,
+) -> Result<ShearCellResult> {
+    let scene = match start {
+        ShearStart::Scene(scene) => scene.clone(),
+        ShearStart::Checkpoint { text, origin } => {
+            let CheckpointFile::ShearFlow(CheckpointProgress { scene, .. }) = crate::checkpoint::parse(text, origin)?;
+            scene
+        }
+    };
     match (scene.contact.friction == 0.0, scene.bond_law) {
-        (true, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &frictionless_hertz, &PotyondyCundall, observe),
-        (true, BondLawChoice::TotalRotation) => run_shear_cell(scene, &frictionless_hertz, &TotalRotation, observe),
-        (false, BondLawChoice::PotyondyCundall) => run_shear_cell(scene, &hertz_mindlin, &PotyondyCundall, observe),
-        (false, BondLawChoice::TotalRotation) => run_shear_cell(scene, &hertz_mindlin, &TotalRotation, observe),
+        (true, BondLawChoice::PotyondyCundall) => {
+            shear_with(start, &frictionless_hertz, &PotyondyCundall, observe, checkpoints)
+        }
+        (true, BondLawChoice::TotalRotation) => {
+            shear_with(start, &frictionless_hertz, &TotalRotation, observe, checkpoints)
+        }
+        (false, BondLawChoice::PotyondyCundall) => {
+            shear_with(start, &hertz_mindlin, &PotyondyCundall, observe, checkpoints)
+        }
+        (false, BondLawChoice::TotalRotation) => {
+            shear_with(start, &hertz_mindlin, &TotalRotation, observe, checkpoints)
+        }
+    }
+}
+
+/// Runs a shear flow without checkpoints (the sweeps).
+pub fn shear_scene(scene: &ShearCellScene, observe: &mut Observer<'_, ShearedBox>) -> Result<ShearCellResult> {
+    shear(ShearStart::Scene(scene), observe, &CheckpointWriter { path: Default::default(), every: 0 })
+}
+
+fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
+    start: ShearStart<'_>,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    observe: &mut Observer<'_, ShearedBox>,
+    checkpoints: &CheckpointWriter,
+) -> Result<ShearCellResult> {
+    let every = checkpoints.every;
+    let save = &mut |c: &_| checkpoints.save(c);
+    match start {
+        ShearStart::Scene(scene) => {
+            Ok(run_shear_cell_with_checkpoints(scene, make_contact, bond_law, observe, every, save)?)
+        }
+        ShearStart::Checkpoint { text, origin } => {
+            let CheckpointFile::ShearFlow(checkpoint) = crate::checkpoint::parse(text, origin)?;
+            resume_shear_cell(checkpoint, make_contact, bond_law, observe, every, save)
+                .map_err(|e: ShearCellError| anyhow::Error::new(e))
+                .with_context(|| format!("cannot resume {origin}"))
+        }
     }
 }
 

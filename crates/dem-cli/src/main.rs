@@ -1,6 +1,7 @@
 //! `dem`: runs RON scenes of the engine from the command line.
 //!
-//! - `dem run [SCENE.ron] [--out DIR]`: one scene (no argument: the embedded two-rod collision);
+//! - `dem run [SCENE.ron] [--out DIR] [--checkpoint-every K]`: one scene (no argument: the embedded two-rod
+//!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow;
 //! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts;
 //! - `dem stability --out DIR`: the stability map of a free vibrating rod;
 //! - `dem accuracy --out DIR`: COR error versus cost, and stiff bonds versus rigid clumps;
@@ -9,6 +10,7 @@
 mod accuracy;
 mod bench;
 mod chart;
+mod checkpoint;
 mod laws;
 mod output;
 mod run;
@@ -34,7 +36,15 @@ enum Command {
     /// Run one scene; without a file, the embedded two-rod collision.
     Run {
         /// Scene file (RON).
+        #[arg(conflicts_with = "resume")]
         scene: Option<PathBuf>,
+        /// Continue a shear flow from its checkpoint file (`OUT/checkpoint.ron`), with the options it
+        /// was started with.
+        #[arg(long)]
+        resume: Option<PathBuf>,
+        /// Write `OUT/checkpoint.ron` every this many samples of a shear flow (0: none).
+        #[arg(long, default_value_t = 0)]
+        checkpoint_every: usize,
         /// Output folder.
         #[arg(long, default_value = "out/run")]
         out: PathBuf,
@@ -78,7 +88,12 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let outcome = match cli.command {
-        Command::Run { scene, out, snapshot_every } => run::run(scene.as_deref(), &out, snapshot_every),
+        Command::Run { resume: Some(checkpoint), out, snapshot_every, checkpoint_every, .. } => {
+            run::resume(&checkpoint, &out, snapshot_every, checkpoint_every)
+        }
+        Command::Run { scene, resume: None, out, snapshot_every, checkpoint_every } => {
+            run::run(scene.as_deref(), &out, snapshot_every, checkpoint_every)
+        }
         Command::Sweep { sweep, out } => sweep::sweep(&sweep, &out),
         Command::Check { files } => {
             files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))

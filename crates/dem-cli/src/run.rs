@@ -1,10 +1,11 @@
 //! `dem run`: one scene, its energy history as CSV and a chart, its summary, and VTK snapshots.
 
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
+use crate::laws::ShearStart;
 use crate::output::{write_atomically, write_csv};
 use crate::scene::{DEFAULT_SCENE, SceneFile, load, parse};
 use crate::snapshots::Snapshots;
-use anyhow::{Result, bail};
+use anyhow::{Context, Result, bail};
 use dem_shear::{CollisionResult, EnergySample};
 use std::path::Path;
 use std::time::Instant;
@@ -66,19 +67,34 @@ fn summary(result: &CollisionResult, wall_seconds: f64) -> String {
     )
 }
 
-/// Runs `scene` (or the embedded default) and writes its results under `out`.
-pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize) -> Result<()> {
+/// Continues the shear flow of the checkpoint file `checkpoint`, writing under `out` what the uninterrupted
+/// run writes.
+pub fn resume(checkpoint: &Path, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
+    let text = std::fs::read_to_string(checkpoint).with_context(|| format!("cannot read {}", checkpoint.display()))?;
+    let origin = checkpoint.display().to_string();
+    let start = ShearStart::Checkpoint { text: &text, origin: &origin };
+    crate::shear::run_shear(start, out, snapshot_every, checkpoint_every)
+}
+
+/// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow writes
+/// `checkpoint.ron` every `checkpoint_every` samples (0: never).
+pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
     let file = match scene {
         Some(path) => load(path)?,
         None => parse(DEFAULT_SCENE, "embedded configs/two_rod_collision.ron")?,
     };
     let scene = match file {
         SceneFile::TwoRodCollision(scene) => scene,
-        SceneFile::ShearFlow(scene) => return crate::shear::run_shear(&scene, out, snapshot_every),
+        SceneFile::ShearFlow(scene) => {
+            return crate::shear::run_shear(ShearStart::Scene(&scene), out, snapshot_every, checkpoint_every);
+        }
         SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => {
             bail!("this file holds a sweep: run it with `dem sweep`")
         }
     };
+    if checkpoint_every > 0 {
+        bail!("`--checkpoint-every` is for shear flows; a two-rod collision takes seconds and is run again");
+    }
     let mut snapshots = Snapshots::new(out.join("snapshots"), "collision", snapshot_every);
     let start = Instant::now();
     let result = crate::laws::collide(&scene, &mut |world, bonds| snapshots.observe(world, bonds))?;

@@ -2,12 +2,15 @@
 //! (`dem sweep` on a `ShearSweep`): stress time series and steady averages as CSV with charts.
 
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
-use crate::laws::shear;
+use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter};
+use crate::laws::{ShearStart, shear, shear_scene};
 use crate::output::{write_atomically, write_csv};
 use crate::scene::ShearSweep;
 use crate::snapshots::Snapshots;
 use anyhow::{Context, Result};
 use dem_core::BondMaterial;
+use dem_geometry::ShearedBox;
+use dem_integrate::World;
 use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -56,21 +59,32 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
     )
 }
 
-/// Runs one shear flow and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots (every
-/// `snapshot_every`-th sample) under `out`.
-pub fn run_shear(scene: &ShearCellScene, out: &Path, snapshot_every: usize) -> Result<()> {
-    let progress = bar((scene.total_strain * 100.0).ceil() as u64, "{bar:40} strain {msg}, ETA {eta}");
-    let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", snapshot_every);
-    let start = Instant::now();
-    let result = shear(scene, &mut |world, bonds| {
-        let strain = world.time * scene.shear_rate;
+/// Runs one shear flow from `start` and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots
+/// (every `snapshot_every`-th sample) under `out`, and `checkpoint.ron` every `checkpoint_every` samples.
+/// Resumed with the options it was started with, a run writes what the uninterrupted run writes (the wall
+/// time of `summary.txt` aside: it counts this process only).
+pub fn run_shear(start: ShearStart<'_>, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
+    let (total_strain, shear_rate, samples_done) = match start {
+        ShearStart::Scene(scene) => (scene.total_strain, scene.shear_rate, 0),
+        ShearStart::Checkpoint { text, origin } => {
+            let CheckpointFile::ShearFlow(progress) = crate::checkpoint::parse::<CheckpointProgress>(text, origin)?;
+            (progress.scene.total_strain, progress.scene.shear_rate, progress.samples.len())
+        }
+    };
+    let progress = bar((total_strain * 100.0).ceil() as u64, "{bar:40} strain {msg}, ETA {eta}");
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", snapshot_every).after(samples_done);
+    let checkpoints = CheckpointWriter { path: out.join("checkpoint.ron"), every: checkpoint_every };
+    let start_time = Instant::now();
+    let observe = &mut |world: &World<ShearedBox>, bonds: &[(u32, u32)]| {
+        let strain = world.time * shear_rate;
         progress.set_position((strain * 100.0) as u64);
         progress.set_message(format!("{strain:.2}"));
         snapshots.observe(world, bonds);
-    })?;
+    };
+    let result = shear(start, observe, &checkpoints)?;
     progress.finish_and_clear();
     snapshots.finish()?;
-    let wall = start.elapsed().as_secs_f64();
+    let wall = start_time.elapsed().as_secs_f64();
     let scale = result.stress_scale;
     let rows: Vec<Vec<f64>> = result
         .samples
@@ -140,7 +154,7 @@ pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
         .par_iter()
         .map(|(e, b, scene)| {
             let t = Instant::now();
-            let result = shear(scene, &mut |_, _| {})
+            let result = shear_scene(scene, &mut |_, _| {})
                 .map(|r| (r, t.elapsed().as_secs_f64()))
                 .with_context(|| format!("case E_b = {e:e} Pa, beta_b = {b}"));
             progress.inc(1);

@@ -20,6 +20,12 @@ impl Snapshots {
         Self { folder, name, every, seen: 0, error: None }
     }
 
+    /// Continues a resumed run that had already observed `seen` states (the numbering goes on).
+    pub fn after(mut self, seen: usize) -> Self {
+        self.seen = seen;
+        self
+    }
+
     /// Called at every sample of the run.
     pub fn observe<S>(&mut self, world: &World<S>, bonds: &[(u32, u32)]) {
         if self.every > 0 && self.seen.is_multiple_of(self.every) && self.error.is_none() {

@@ -35,8 +35,9 @@ impl ContactResponse {
 ///
 /// The engine is generic over it, so every call is monomorphised: no dynamic dispatch per pair.
 pub trait ContactLaw: Send + Sync {
-    /// What the law remembers between steps for one contact; `()` for a frictionless law.
-    type History: Copy + Default + Send + Sync + std::fmt::Debug;
+    /// What the law remembers between steps for one contact; `()` for a frictionless law. Serde, so that a
+    /// checkpoint of a run can store it.
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned;
     /// `false`: the engine need store nothing per contact.
     const KEEPS_HISTORY: bool;
 

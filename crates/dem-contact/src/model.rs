@@ -50,8 +50,8 @@ pub struct TangentialResponse {
 
 /// A law for the tangential direction, with the history it keeps per contact.
 pub trait TangentialLaw: Send + Sync {
-    /// What is remembered between steps; `()` for [`NoTangential`].
-    type History: Copy + Default + Send + Sync + std::fmt::Debug;
+    /// What is remembered between steps; `()` for [`NoTangential`]. Serde, for checkpoints.
+    type History: Copy + Default + Send + Sync + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned;
     /// `false`: the engine need store nothing per contact.
     const KEEPS_HISTORY: bool;
 

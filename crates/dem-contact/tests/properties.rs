@@ -163,18 +163,46 @@ fn frame_invariance<C: ContactLaw>(law: &C, pair: Pair, rotation: Quat, shift: V
     for _ in 0..8 {
         let (Some(g), Some(g_moved)) = (original.geometry(0), moved.geometry(0)) else { break };
         let (f, f_moved) = (law.evaluate(&g, &mut history), law.evaluate(&g_moved, &mut moved_history));
-        // Rotation of millimetre positions shifted by metres: relative agreement to 1e-6 of the force.
+        // Rotation of millimetre positions shifted by metres: relative agreement to 1e-6 of the force, plus
+        // the position round-off: coordinates of a few metres carry ~1e-15 m of rounding per step, which the
+        // overlap inherits (`rounding_length` after 8 steps). The force then moves by dF/d(delta) times that,
+        // with dF/d(delta) = K_n + F_d / (4 delta): the dashpot's coefficient grows as K_n^(1/2) ~ delta^(1/4),
+        // so near separation its force is finite but steep in delta. Both matter where the net force is small
+        // next to its parts or the overlap is nanometres (proptest found both: 2.5e-5 N from parts of 0.02 N;
+        // a 1.3e-10 m overlap).
         let scale = f.force.norm().max(1e-30);
+        let coordinates = 1.0 + original.positions[0].norm() + moved.positions[0].norm();
+        let rounding_length = 1e-15 * coordinates * 8.0;
+        let stiffness = law.normal_stiffness(g.overlap, g.effective_radius);
+        let position_rounding = (stiffness + scale / g.overlap) * rounding_length;
         prop_assert!(
-            (rotation * f.force - f_moved.force).norm() <= 1e-6 * scale,
+            (rotation * f.force - f_moved.force).norm() <= 1e-6 * scale + position_rounding,
             "{:?} vs {:?}",
             f.force,
             f_moved.force
         );
-        prop_assert!((f.elastic_energy - f_moved.elastic_energy).abs() <= 1e-6 * f.elastic_energy.max(1e-30));
+        // The stored energy inherits the same overlap rounding: dU = F_el d(delta) <= K delta d(delta), which
+        // dominates when the overlap has shrunk to a few nanometres.
+        prop_assert!(
+            (f.elastic_energy - f_moved.elastic_energy).abs()
+                <= 1e-6 * f.elastic_energy.max(1e-30) + stiffness * g.overlap * rounding_length
+        );
+        // A dissipated power is a residual: of the power flowing through the contact, |F| |v_rel|, to 1e-6;
+        // of the overlap change per step where it is booked from normal unloading of a sliding spring
+        // (Thornton–Yin: (L^2 - cap^2) / 2K with L/cap - 1 ~ d(delta)/delta), so its relative rounding is
+        // `rounding_length / |v_n dt|` (found by proptest: 2e-5 relative at |v_n dt| ~ 1e-12 m); and the
+        // dashpot's coefficient goes as delta^(1/4): dP = P d(delta) / (4 delta).
+        let power_flow = scale * g.relative_velocity.norm();
+        let overlap_change = (g.normal_velocity() * g.time_step).abs().max(f64::MIN_POSITIVE);
         prop_assert!(
             (f.dissipation_power - f_moved.dissipation_power).abs()
-                <= 1e-6 * f.dissipation_power.max(1e-30) + 1e-6 * scale
+                <= 1e-6 * f.dissipation_power.max(1e-30)
+                    + 1e-6 * power_flow
+                    + f.dissipation_power * rounding_length * (1.0 / g.overlap + 1.0 / overlap_change),
+            "P {:e} vs {:e}, flow {power_flow:e}, overlap {:e}",
+            f.dissipation_power,
+            f_moved.dissipation_power,
+            g.overlap
         );
         original.advance();
         moved.advance();

@@ -4,7 +4,7 @@ use crate::space::{PairImage, Space};
 use dem_core::Vec3;
 
 /// Unbounded space (walls, if any, are separate objects).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OpenSpace;
 
 impl Space for OpenSpace {

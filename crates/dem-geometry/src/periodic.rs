@@ -4,7 +4,7 @@ use crate::space::{GeometryError, PairImage, Space, check_length, nearest, wrap_
 use dem_core::Vec3;
 
 /// A box periodic in all three directions.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PeriodicBox {
     lengths: Vec3,
 }

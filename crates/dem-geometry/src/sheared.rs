@@ -9,8 +9,9 @@
 use crate::space::{GeometryError, PairImage, Space, check_length, nearest, wrap_coordinate};
 use dem_core::Vec3;
 
-/// Periodic box whose y-images slide in x.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Periodic box whose y-images slide in x. Serde keeps the shift and the velocity jump, so a checkpoint
+/// resumes the images where they were.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ShearedBox {
     lengths: Vec3,
     shift: f64,

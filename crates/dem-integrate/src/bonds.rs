@@ -7,6 +7,7 @@ use dem_bond::{BondKinematics, BondLaw, BondProperties, BondResponse};
 use dem_core::{BodyKind, BondMaterial, ContactMaterial, Vec3};
 use dem_geometry::Space;
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// One bond's last evaluation: the law's response, and the power of its dampers' force on the velocity
 /// jump `J` of the image the bond spans (Lees–Edwards; zero elsewhere).
@@ -34,6 +35,27 @@ pub(crate) struct DamperLoadsPerSphere {
     pub torque: Vec<Vec3>,
     /// `sum F_d . J` over the bonds: the dampers' power that the spheres' own velocities do not show, W.
     pub jump_power: f64,
+}
+
+/// The bonds' part of a [`crate::Checkpoint`]: the bonds, and their dampers' loads of the last evaluation
+/// (the next kick books their work).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondsCheckpoint<S> {
+    /// Sphere pairs `(i, j)` joined by each bond.
+    pub pairs: Vec<(u32, u32)>,
+    /// Constants of each bond.
+    pub properties: Vec<BondProperties>,
+    /// The law's state of each bond.
+    pub states: Vec<S>,
+    /// Whether each bond has broken.
+    pub broken: Vec<bool>,
+    /// Damping force on each sphere in the last evaluation, N (empty without dampers).
+    pub damper_force: Vec<Vec3>,
+    /// Damping moment on each sphere in the last evaluation, N m (empty without dampers).
+    pub damper_torque: Vec<Vec3>,
+    /// `sum F_d . J` of the last evaluation, W.
+    pub damper_jump_power: f64,
 }
 
 /// All bonds, with the state of law `B`.
@@ -154,6 +176,41 @@ impl<B: BondLaw> Bonds<B> {
             contact,
             impact_speed,
         })
+    }
+
+    /// What a checkpoint keeps of the bonds.
+    pub(crate) fn checkpoint(&self) -> BondsCheckpoint<B::State> {
+        BondsCheckpoint {
+            pairs: self.pairs.clone(),
+            properties: self.properties.clone(),
+            states: self.states.clone(),
+            broken: self.broken.clone(),
+            damper_force: self.dampers.force.clone(),
+            damper_torque: self.dampers.torque.clone(),
+            damper_jump_power: self.dampers.jump_power,
+        }
+    }
+
+    /// The bonds of a checkpoint (its vectors must have one entry per bond; [`crate::Checkpoint`] checks).
+    pub(crate) fn resume(checkpoint: BondsCheckpoint<B::State>) -> Self {
+        let n = checkpoint.pairs.len();
+        let mut sorted_pairs: Vec<((u32, u32), usize)> =
+            checkpoint.pairs.iter().enumerate().map(|(b, &(i, j))| ((i.min(j), i.max(j)), b)).collect();
+        sorted_pairs.sort_unstable();
+        Self {
+            damped: checkpoint.properties.iter().any(BondProperties::is_damped),
+            pairs: checkpoint.pairs,
+            properties: checkpoint.properties,
+            states: checkpoint.states,
+            broken: checkpoint.broken,
+            loads: vec![BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 }; n],
+            dampers: DamperLoadsPerSphere {
+                force: checkpoint.damper_force,
+                torque: checkpoint.damper_torque,
+                jump_power: checkpoint.damper_jump_power,
+            },
+            sorted_pairs,
+        }
     }
 
     /// True when an intact bond joins spheres `i` and `j`.

@@ -11,9 +11,12 @@ use crate::world::{World, velocity_in_body_image};
 use dem_core::{BodyKind, Mat3, Quat, Vec3};
 use dem_geometry::Space;
 use nalgebra::{Rotation3, SymmetricEigen};
+use serde::{Deserialize, Serialize};
 
-/// One rigid body made of spheres.
-#[derive(Clone, Debug, PartialEq)]
+/// One rigid body made of spheres. Serde (all of it, the loads of the last evaluation included), so that a
+/// checkpoint resumes it exactly.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Clump {
     /// Index of the body in `world.bodies`.
     pub body: usize,
@@ -78,6 +81,11 @@ impl Clump {
         }
     }
 
+    /// Number of spheres the clump places.
+    pub fn sphere_count(&self) -> usize {
+        self.offsets.len()
+    }
+
     /// Angular velocity `w = q (I^-1 q^-1 L)`, rad/s.
     pub fn angular_velocity(&self) -> Vec3 {
         let body_momentum = self.orientation.inverse_transform_vector(&self.angular_momentum);
@@ -134,7 +142,8 @@ impl Clump {
 }
 
 /// The rigid bodies of a scene.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Clumps {
     /// One clump per rigid body.
     pub list: Vec<Clump>,

@@ -44,6 +44,20 @@ pub struct ContactRecord {
     touching: bool,
 }
 
+/// The contacts' part of a [`crate::Checkpoint`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactsCheckpoint<H> {
+    /// Verlet skin, m.
+    pub skin: f64,
+    /// Whether spheres of one flexible body touch.
+    pub self_contact: SelfContact,
+    /// Touching pairs `(i, j)`, `i < j`, ascending (empty for a law without history).
+    pub pairs: Vec<(u32, u32)>,
+    /// The law's history of each of `pairs`.
+    pub history: Vec<H>,
+}
+
 /// The candidate pairs and what the law remembers about them.
 #[derive(Clone, Debug)]
 pub struct Contacts<C: ContactLaw> {
@@ -91,6 +105,20 @@ impl<C: ContactLaw> Contacts<C> {
         if self.body_mass.len() != world.spheres.len() {
             self.body_mass = world.body_mass_of_spheres();
         }
+        if !self.list.needs_rebuild(&world.space, &world.spheres.position) {
+            return Ok(());
+        }
+        if C::KEEPS_HISTORY {
+            // Keep the old pairs and their history only when the list is about to change.
+            self.old_pairs.clear();
+            self.old_pairs.extend_from_slice(self.list.pairs());
+            std::mem::swap(&mut self.old_history, &mut self.history);
+        }
+        self.rebuild(world, bonds)
+    }
+
+    /// Builds the list from scratch and carries the history of `old_pairs` (sorted) to the new slots.
+    fn rebuild<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
         let spheres = &world.spheres;
         let self_contact = self.self_contact;
         let may_touch = |i: usize, j: usize| {
@@ -102,15 +130,6 @@ impl<C: ContactLaw> Contacts<C> {
                 && world.bodies.list[bi as usize].kind == BodyKind::Flexible
                 && !bonds.joins(i, j)
         };
-        if !self.list.needs_rebuild(&world.space, &spheres.position) {
-            return Ok(());
-        }
-        if C::KEEPS_HISTORY {
-            // Keep the old pairs and their history only when the list is about to change.
-            self.old_pairs.clear();
-            self.old_pairs.extend_from_slice(self.list.pairs());
-            std::mem::swap(&mut self.old_history, &mut self.history);
-        }
         self.list
             .build(&world.space, &spheres.position, &spheres.radius, may_touch)
             .map_err(|source| StepError::Geometry { step: world.step, source })?;
@@ -132,6 +151,40 @@ impl<C: ContactLaw> Contacts<C> {
             }
         }
         Ok(())
+    }
+
+    /// What a checkpoint keeps: the skin, the self-contact rule and, when the law keeps history, the pairs
+    /// that touched in the last evaluation with their history (every other pair's history is the default).
+    pub(crate) fn checkpoint(&self) -> ContactsCheckpoint<C::History> {
+        let (mut pairs, mut history) = (Vec::new(), Vec::new());
+        if C::KEEPS_HISTORY {
+            for ((record, h), pair) in self.records.iter().zip(&self.history).zip(self.list.pairs()) {
+                if record.touching {
+                    pairs.push(*pair);
+                    history.push(*h);
+                }
+            }
+        }
+        ContactsCheckpoint { skin: self.list.skin(), self_contact: self.self_contact, pairs, history }
+    }
+
+    /// Contacts resumed from a checkpoint: the list is built afresh at the world's present positions and
+    /// the stored histories are carried to their pairs. The rebuild changes nothing in the forces: they are
+    /// sums over the touching pairs in ascending pair order, and every valid list holds all touching pairs.
+    /// [`Contacts::touching`] is empty until the next evaluation.
+    pub(crate) fn resume<S: Space, B: BondLaw>(
+        checkpoint: ContactsCheckpoint<C::History>,
+        world: &World<S>,
+        bonds: &Bonds<B>,
+    ) -> Result<Self, StepError> {
+        let mut contacts = Self::new(checkpoint.skin, checkpoint.self_contact);
+        contacts.body_mass = world.body_mass_of_spheres();
+        if C::KEEPS_HISTORY {
+            contacts.old_pairs = checkpoint.pairs;
+            contacts.old_history = checkpoint.history;
+        }
+        contacts.rebuild(world, bonds)?;
+        Ok(contacts)
     }
 
     /// Evaluates every candidate pair and adds the loads of touching ones to the spheres, in pair order.

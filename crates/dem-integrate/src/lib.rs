@@ -8,6 +8,7 @@
 //! The state is the caller's ([`World`]); the laws are type parameters (no dynamic dispatch per pair).
 
 pub mod bonds;
+pub mod checkpoint;
 pub mod clump;
 pub mod contacts;
 pub mod energy;
@@ -19,9 +20,10 @@ pub mod stepper;
 pub mod timestep;
 pub mod world;
 
-pub use bonds::Bonds;
+pub use bonds::{Bonds, BondsCheckpoint};
+pub use checkpoint::{Checkpoint, CheckpointError, LedgerSums};
 pub use clump::{Clump, Clumps};
-pub use contacts::{ContactRecord, Contacts, SelfContact};
+pub use contacts::{ContactRecord, Contacts, ContactsCheckpoint, SelfContact};
 pub use energy::{EnergyLedger, RodEnergy, rod_energy};
 pub use error::StepError;
 pub use guard::Guard;

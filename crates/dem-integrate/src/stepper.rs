@@ -50,15 +50,24 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub hook: H,
     /// When to stop as blown up.
     pub guard: Guard,
-    contacts: Contacts<C>,
-    time_step: f64,
-    integrated_alone: Vec<bool>,
-    bond_potential: f64,
-    contact_elastic: f64,
-    dissipated_contact: f64,
-    dissipated_bond: f64,
-    forces_ready: bool,
-    initial_total: Option<f64>,
+    pub(crate) contacts: Contacts<C>,
+    pub(crate) time_step: f64,
+    pub(crate) integrated_alone: Vec<bool>,
+    pub(crate) bond_potential: f64,
+    pub(crate) contact_elastic: f64,
+    pub(crate) dissipated_contact: f64,
+    pub(crate) dissipated_bond: f64,
+    pub(crate) forces_ready: bool,
+    pub(crate) initial_total: Option<f64>,
+}
+
+/// Which spheres the stepper integrates on their own (all but those of rigid clumps).
+pub(crate) fn integrated_alone<S>(world: &World<S>) -> Vec<bool> {
+    let mut alone = vec![true; world.spheres.len()];
+    for body in world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid) {
+        alone[body.spheres()].fill(false);
+    }
+    alone
 }
 
 impl<S: Space, C: ContactLaw, B: BondLaw> Simulation<S, C, B, NoHook> {
@@ -79,10 +88,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         hook: H,
     ) -> Self {
         let clumps = Clumps::from_world(&mut world);
-        let mut integrated_alone = vec![true; world.spheres.len()];
-        for body in world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid) {
-            integrated_alone[body.spheres()].fill(false);
-        }
+        let integrated_alone = integrated_alone(&world);
         let skin = 0.1 * world.spheres.max_radius();
         Self {
             world,

@@ -5,9 +5,11 @@
 
 use dem_core::{Bodies, Body, Spheres, Vec3};
 use dem_geometry::Space;
+use serde::{Deserialize, Serialize};
 
-/// Everything that moves, and where it lives.
-#[derive(Clone, Debug)]
+/// Everything that moves, and where it lives. Serde, for checkpoints.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct World<S> {
     /// Sphere state (structure of arrays).
     pub spheres: Spheres,

@@ -9,7 +9,9 @@ pub mod lees_edwards;
 pub mod placement;
 pub mod restitution;
 pub mod rods;
+pub mod shear_averages;
 pub mod shear_cell;
+pub mod shear_checkpoint;
 pub mod statistics;
 pub mod stress;
 pub mod vtk;
@@ -21,9 +23,11 @@ pub use collision::{
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};
+pub use shear_averages::{ShearAverages, ShearSample, WorkBalance};
 pub use shear_cell::{
-    BoxEdges, ShearAverages, ShearCellError, ShearCellResult, ShearCellScene, ShearSample, WorkBalance,
-    build_shear_cell, run_shear_cell,
+    BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,
+    run_shear_cell_with_checkpoints,
 };
+pub use shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint, resume_shear_cell};
 pub use statistics::Estimate;
 pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};

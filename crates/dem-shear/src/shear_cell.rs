@@ -8,13 +8,14 @@ use crate::collision::{BondLawChoice, Observer, RodModel};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
-use crate::statistics::Estimate;
-use crate::stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};
+use crate::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
+use crate::shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint};
+use crate::stress::{ShearFrame, rod_stress, sphere_virial};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, MaterialError, Spheres, Vec3};
 use dem_geometry::{GeometryError, ShearedBox, Space};
-use dem_integrate::{Bonds, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
+use dem_integrate::{Bonds, CheckpointError, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -111,62 +112,12 @@ pub enum ShearCellError {
     /// The run blew up.
     #[error(transparent)]
     Step(#[from] StepError),
-}
-
-/// One stress sample.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ShearSample {
-    /// Strain `gamma_dot t`.
-    pub strain: f64,
-    /// Time, s.
-    pub time: f64,
-    /// Per-rod stress, Pa.
-    pub stress: StressTensor,
-    /// Per-sphere virial, Pa (without the internal constraint forces of rigid rods).
-    pub virial: SphereVirial,
-    /// Kinetic energy relative to the mean flow, `sum 1/2 m_p |v'_p|^2 + E_kin^loc`, J.
-    pub fluctuation_energy: f64,
-    /// Contact elastic plus bond potential energy, J.
-    pub stored_energy: f64,
-    /// Work dissipated by contact and bond dampers since the start, J.
-    pub dissipated: f64,
-    /// Touching sphere pairs.
-    pub contacts: usize,
-}
-
-/// Steady-state stresses, each divided by `rho_p d_v^2 gamma_dot^2`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct ShearAverages {
-    /// `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`.
-    pub shear_stress: Estimate,
-    /// Kinetic part of `tau*`.
-    pub shear_stress_kinetic: Estimate,
-    /// Collisional part of `tau*`.
-    pub shear_stress_collisional: Estimate,
-    /// `-P_yx`, normalised (equals `tau*` on average: the symmetry check).
-    pub shear_stress_yx: Estimate,
-    /// `-P_xy` of the per-sphere virial, normalised (flexible rods: equals `tau*` on average).
-    pub virial_shear_stress: Estimate,
-    /// `P_xx, P_yy, P_zz`, normalised.
-    pub normal_stress: [Estimate; 3],
-    /// Kinetic parts of the normal stresses.
-    pub normal_stress_kinetic: [Estimate; 3],
-    /// Collisional parts of the normal stresses.
-    pub normal_stress_collisional: [Estimate; 3],
-}
-
-/// The work balance over the averaging window (physics.md §6): `work = change of energy + dissipated`.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct WorkBalance {
-    /// Window length, s.
-    pub duration: f64,
-    /// Work done by the shear, `-(P^kin_xy + P^col_yx) gamma_dot V duration` (the exact power of a
-    /// Lees–Edwards cell; its mean is `tau gamma_dot V duration`), with its block error, J.
-    pub work: Estimate,
-    /// Work dissipated by contact and bond dampers in the window (energy ledger), J.
-    pub dissipated: f64,
-    /// Change of fluctuation plus stored energy over the window, J.
-    pub energy_change: f64,
+    /// A checkpoint cannot be resumed.
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
+    /// The caller could not save a checkpoint.
+    #[error("cannot save a checkpoint: {0}")]
+    Save(SaveError),
 }
 
 /// What a shear cell gave.
@@ -302,6 +253,19 @@ pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     bond_law: &B,
     observe: &mut Observer<'_, ShearedBox>,
 ) -> Result<ShearCellResult, ShearCellError> {
+    run_shear_cell_with_checkpoints(scene, make_contact, bond_law, observe, 0, &mut |_| Ok(()))
+}
+
+/// [`run_shear_cell`], handing a [`ShearCheckpoint`] to `save` every `checkpoint_every` samples (0: never;
+/// the first sample, at strain 0, counts as one). [`crate::resume_shear_cell`] continues from any of them.
+pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &ShearCellScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    observe: &mut Observer<'_, ShearedBox>,
+    checkpoint_every: usize,
+    save: &mut SaveCheckpoint<'_, C::History, B::State>,
+) -> Result<ShearCellResult, ShearCellError> {
     let world = build_shear_cell(scene)?;
     let bonds = match &scene.model {
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
@@ -315,34 +279,69 @@ pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
         Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
             .with_guard(Guard::driven());
     simulation.prepare()?;
-    let strain_per_step = scene.shear_rate * dt;
-    let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
-    let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
-    let mut samples = vec![sample(&simulation, &frame)];
+    let samples = vec![sample(&simulation, &frame)];
     observe(&simulation.world, &simulation.bonds.pairs);
-    while simulation.world.step < total_steps {
-        simulation.step()?;
-        if simulation.world.step.is_multiple_of(sample_every) {
-            let s = sample(&simulation, &frame);
-            observe(&simulation.world, &simulation.bonds.pairs);
-            samples.push(s);
+    let run = ShearRun { scene, simulation, samples, stable_time_step: advice.stable.limit };
+    run.finish(observe, checkpoint_every, save)
+}
+
+/// A shear cell under way: the scene, the simulation, the samples so far and the advisor's limit.
+pub(crate) struct ShearRun<'a, C: ContactLaw, B: BondLaw> {
+    pub scene: &'a ShearCellScene,
+    pub simulation: Simulation<ShearedBox, C, B, LeesEdwards>,
+    pub samples: Vec<ShearSample>,
+    pub stable_time_step: f64,
+}
+
+impl<C: ContactLaw, B: BondLaw> ShearRun<'_, C, B> {
+    /// Steps to the scene's total strain, sampling (and checkpointing every `checkpoint_every` samples),
+    /// then averages.
+    pub(crate) fn finish(
+        mut self,
+        observe: &mut Observer<'_, ShearedBox>,
+        checkpoint_every: usize,
+        save: &mut SaveCheckpoint<'_, C::History, B::State>,
+    ) -> Result<ShearCellResult, ShearCellError> {
+        let (scene, dt) = (self.scene, self.simulation.time_step());
+        let simulation = &mut self.simulation;
+        let samples = &mut self.samples;
+        let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
+        let strain_per_step = scene.shear_rate * dt;
+        let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
+        let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
+        while simulation.world.step < total_steps {
+            simulation.step()?;
+            if simulation.world.step.is_multiple_of(sample_every) {
+                let s = sample(simulation, &frame);
+                observe(&simulation.world, &simulation.bonds.pairs);
+                samples.push(s);
+                if checkpoint_every > 0 && samples.len().is_multiple_of(checkpoint_every) {
+                    let checkpoint = ShearCheckpoint {
+                        scene: scene.clone(),
+                        stable_time_step: self.stable_time_step,
+                        simulation: simulation.checkpoint(),
+                        samples: samples.clone(),
+                    };
+                    save(&checkpoint).map_err(ShearCellError::Save)?;
+                }
+            }
         }
+        let first = samples.partition_point(|s| s.strain < scene.averaging_start_strain);
+        let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
+        let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
+        let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
+        Ok(ShearCellResult {
+            rods: simulation.world.bodies.len(),
+            box_lengths: scene.box_lengths(),
+            stress_scale,
+            time_step: dt,
+            stable_time_step: self.stable_time_step,
+            steps: simulation.world.step,
+            samples: self.samples,
+            averages,
+            work_balance,
+        })
     }
-    let first = samples.partition_point(|s| s.strain < scene.averaging_start_strain);
-    let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
-    let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
-    let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
-    Ok(ShearCellResult {
-        rods: simulation.world.bodies.len(),
-        box_lengths: scene.box_lengths(),
-        stress_scale,
-        time_step: dt,
-        stable_time_step: advice.stable.limit,
-        steps: simulation.world.step,
-        samples,
-        averages,
-        work_balance,
-    })
 }
 
 fn sample<C: ContactLaw, B: BondLaw>(
@@ -366,44 +365,5 @@ fn sample<C: ContactLaw, B: BondLaw>(
         stored_energy: energy.contact_elastic + energy.bond_potential,
         dissipated: energy.dissipated_contact + energy.dissipated_bond,
         contacts: simulation.contacts().touching_count(),
-    }
-}
-
-fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
-    let estimate = |f: &dyn Fn(&ShearSample) -> f64| {
-        let values: Vec<f64> = window.iter().map(|s| f(s) / stress_scale).collect();
-        Estimate::block_average(&values, blocks)
-    };
-    let diagonal = |part: fn(&StressTensor) -> dem_core::Mat3| {
-        [0, 1, 2].map(|k| estimate(&|s: &ShearSample| part(&s.stress)[(k, k)]))
-    };
-    ShearAverages {
-        shear_stress: estimate(&|s| -s.stress.total()[(0, 1)]),
-        shear_stress_kinetic: estimate(&|s| -s.stress.kinetic[(0, 1)]),
-        shear_stress_collisional: estimate(&|s| -s.stress.collisional[(0, 1)]),
-        shear_stress_yx: estimate(&|s| -s.stress.total()[(1, 0)]),
-        virial_shear_stress: estimate(&|s| -s.virial.total()[(0, 1)]),
-        normal_stress: diagonal(StressTensor::total),
-        normal_stress_kinetic: diagonal(|t| t.kinetic),
-        normal_stress_collisional: diagonal(|t| t.collisional),
-    }
-}
-
-fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
-    let (Some(first), Some(last)) = (window.first(), window.last()) else {
-        return WorkBalance::default();
-    };
-    let duration = last.time - first.time;
-    let power: Vec<f64> = window
-        .iter()
-        .map(|s| -(s.stress.kinetic[(0, 1)] + s.stress.collisional[(1, 0)]) * frame.shear_rate * frame.volume)
-        .collect();
-    let power = Estimate::block_average(&power, blocks);
-    WorkBalance {
-        duration,
-        work: Estimate { mean: power.mean * duration, error: power.error * duration },
-        dissipated: last.dissipated - first.dissipated,
-        energy_change: (last.fluctuation_energy + last.stored_energy)
-            - (first.fluctuation_energy + first.stored_energy),
     }
 }

@@ -1,0 +1,194 @@
+//! Checkpoints: everything a [`Simulation`] needs to continue bit-identically, as serde data.
+//!
+//! A checkpoint is taken between steps, when the loads of the present state are already evaluated: it
+//! keeps the world (loads included), the bonds with their law states and their dampers' last loads, the
+//! touching pairs with the contact law's history, the clumps, the time step, the guard and its initial
+//! total, and the ledger's running sums. The laws and the hook are code, not data: the caller supplies
+//! them again to [`Simulation::from_checkpoint`]. The Verlet list is not kept; it is rebuilt at resume,
+//! which changes no force (see [`crate::Contacts`]), so `N` steps straight and `N/2` steps, a checkpoint
+//! and `N/2` more give the same state bit for bit.
+
+use crate::bonds::{Bonds, BondsCheckpoint};
+use crate::clump::Clumps;
+use crate::contacts::{Contacts, ContactsCheckpoint};
+use crate::error::StepError;
+use crate::guard::Guard;
+use crate::hooks::StepHook;
+use crate::stepper::{Simulation, integrated_alone};
+use crate::world::World;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::BodyKind;
+use dem_geometry::Space;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The running sums of the energy ledger and the energies of the last evaluation, J.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LedgerSums {
+    /// Bond potential energy of the last evaluation.
+    pub bond_potential: f64,
+    /// Contact elastic energy of the last evaluation.
+    pub contact_elastic: f64,
+    /// Work dissipated by contact dampers and sliding so far.
+    pub dissipated_contact: f64,
+    /// Work dissipated by bond dampers so far.
+    pub dissipated_bond: f64,
+}
+
+/// A simulation between two steps, as data: space `S`, contact history `H`, bond state `B`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Checkpoint<S, H, B> {
+    /// Spheres (with the loads of the last evaluation), bodies, space, clock, gravity.
+    pub world: World<S>,
+    /// Bonds, their states and their dampers' last loads.
+    pub bonds: BondsCheckpoint<B>,
+    /// Skin, self-contact rule, touching pairs and their history.
+    pub contacts: ContactsCheckpoint<H>,
+    /// The rigid clumps.
+    pub clumps: Clumps,
+    /// Time step, s.
+    pub time_step: f64,
+    /// The blow-up guard.
+    pub guard: Guard,
+    /// Total energy at the first evaluation (the guard's reference), J.
+    pub initial_total: Option<f64>,
+    /// Whether the loads of the present state have been evaluated (false only before the first step).
+    pub loads_ready: bool,
+    /// The energy ledger's sums.
+    pub ledger: LedgerSums,
+}
+
+/// Why a checkpoint cannot be resumed.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum CheckpointError {
+    /// Its parts do not fit together (edited or from another build).
+    #[error("inconsistent checkpoint: {0}")]
+    Inconsistent(String),
+    /// The neighbour list cannot be rebuilt.
+    #[error(transparent)]
+    Step(#[from] StepError),
+}
+
+impl<S: Space, H, B> Checkpoint<S, H, B> {
+    /// Checks that the parts fit together: array lengths and sphere indices.
+    fn check(&self) -> Result<(), CheckpointError> {
+        let fail = |what: String| Err(CheckpointError::Inconsistent(what));
+        let s = &self.world.spheres;
+        let n = s.len();
+        let lengths = [
+            ("velocity", s.velocity.len()),
+            ("angular_velocity", s.angular_velocity.len()),
+            ("orientation", s.orientation.len()),
+            ("radius", s.radius.len()),
+            ("mass", s.mass.len()),
+            ("inertia", s.inertia.len()),
+            ("force", s.force.len()),
+            ("torque", s.torque.len()),
+            ("body", s.body.len()),
+        ];
+        if let Some((name, len)) = lengths.iter().find(|(_, len)| *len != n) {
+            return fail(format!("spheres.{name} has {len} entries for {n} spheres"));
+        }
+        let mut next = 0;
+        for (b, body) in self.world.bodies.list.iter().enumerate() {
+            let contiguous = body.first == next && body.count > 0 && next + body.count <= n;
+            if !contiguous || s.body[body.spheres()].iter().any(|&k| k as usize != b) {
+                return fail(format!("body {b} is not the next contiguous range of its spheres"));
+            }
+            next += body.count;
+        }
+        if next != n {
+            return fail(format!("the bodies cover {next} of {n} spheres"));
+        }
+        let bonds = &self.bonds;
+        let m = bonds.pairs.len();
+        if bonds.properties.len() != m || bonds.states.len() != m || bonds.broken.len() != m {
+            return fail(format!("bonds: {m} pairs but other lists of another length"));
+        }
+        let in_range = |&(i, j): &(u32, u32)| (i as usize) < n && (j as usize) < n && i != j;
+        if !bonds.pairs.iter().all(in_range) {
+            return fail("bonds: a pair names a sphere that does not exist".into());
+        }
+        let dampers = bonds.damper_force.len();
+        if !(dampers == 0 || dampers == n) || bonds.damper_torque.len() != dampers {
+            return fail(format!("bonds: damper loads for {dampers} of {n} spheres"));
+        }
+        let contacts = &self.contacts;
+        if contacts.pairs.len() != contacts.history.len() {
+            return fail("contacts: as many histories as pairs are needed".into());
+        }
+        if !contacts.pairs.iter().all(in_range) || !contacts.pairs.windows(2).all(|w| w[0] < w[1]) {
+            return fail("contacts: pairs must be existing spheres in ascending order".into());
+        }
+        let rigid = self.world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid).count();
+        if self.clumps.list.len() != rigid {
+            return fail(format!("{} clumps for {rigid} rigid bodies", self.clumps.list.len()));
+        }
+        for clump in &self.clumps.list {
+            let body = self.world.bodies.list.get(clump.body);
+            if body.is_none_or(|b| b.kind != BodyKind::Rigid || b.count != clump.sphere_count()) {
+                return fail(format!("the clump of body {} does not match it", clump.body));
+            }
+        }
+        if !(self.time_step.is_finite() && self.time_step > 0.0) {
+            return fail(format!("time step {} is not a finite number > 0", self.time_step));
+        }
+        Ok(())
+    }
+}
+
+impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H> {
+    /// The simulation now, as data (nothing of the hot loop changes; this copies the state).
+    pub fn checkpoint(&self) -> Checkpoint<S, C::History, B::State> {
+        Checkpoint {
+            world: self.world.clone(),
+            bonds: self.bonds.checkpoint(),
+            contacts: self.contacts.checkpoint(),
+            clumps: self.clumps.clone(),
+            time_step: self.time_step,
+            guard: self.guard,
+            initial_total: self.initial_total,
+            loads_ready: self.forces_ready,
+            ledger: LedgerSums {
+                bond_potential: self.bond_potential,
+                contact_elastic: self.contact_elastic,
+                dissipated_contact: self.dissipated_contact,
+                dissipated_bond: self.dissipated_bond,
+            },
+        }
+    }
+
+    /// Resumes a checkpoint with the laws and the hook it was made with (the caller's to supply: a checkpoint
+    /// stores data, not code). The next [`Simulation::step`] is the one the checkpointed run would have taken.
+    pub fn from_checkpoint(
+        checkpoint: Checkpoint<S, C::History, B::State>,
+        contact_law: C,
+        bond_law: B,
+        hook: H,
+    ) -> Result<Self, CheckpointError> {
+        checkpoint.check()?;
+        let bonds = Bonds::resume(checkpoint.bonds);
+        let contacts = Contacts::resume(checkpoint.contacts, &checkpoint.world, &bonds)?;
+        Ok(Self {
+            integrated_alone: integrated_alone(&checkpoint.world),
+            world: checkpoint.world,
+            contact_law,
+            bond_law,
+            bonds,
+            clumps: checkpoint.clumps,
+            hook,
+            guard: checkpoint.guard,
+            contacts,
+            time_step: checkpoint.time_step,
+            bond_potential: checkpoint.ledger.bond_potential,
+            contact_elastic: checkpoint.ledger.contact_elastic,
+            dissipated_contact: checkpoint.ledger.dissipated_contact,
+            dissipated_bond: checkpoint.ledger.dissipated_bond,
+            forces_ready: checkpoint.loads_ready,
+            initial_total: checkpoint.initial_total,
+        })
+    }
+}

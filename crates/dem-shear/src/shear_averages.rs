@@ -1,0 +1,102 @@
+//! What a shear cell measures: stress samples, their steady-state averages (block averaging, normalised
+//! by `rho_p d_v^2 gamma_dot^2`) and the work balance of physics.md §6, `work = dissipated + change of
+//! energy`, with the exact Lees–Edwards power `-(P^kin_xy + P^col_yx) gamma_dot V`.
+
+use crate::statistics::Estimate;
+use crate::stress::{ShearFrame, SphereVirial, StressTensor};
+use serde::{Deserialize, Serialize};
+
+/// One stress sample.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ShearSample {
+    /// Strain `gamma_dot t`.
+    pub strain: f64,
+    /// Time, s.
+    pub time: f64,
+    /// Per-rod stress, Pa.
+    pub stress: StressTensor,
+    /// Per-sphere virial, Pa (without the internal constraint forces of rigid rods).
+    pub virial: SphereVirial,
+    /// Kinetic energy relative to the mean flow, `sum 1/2 m_p |v'_p|^2 + E_kin^loc`, J.
+    pub fluctuation_energy: f64,
+    /// Contact elastic plus bond potential energy, J.
+    pub stored_energy: f64,
+    /// Work dissipated by contact and bond dampers since the start, J.
+    pub dissipated: f64,
+    /// Touching sphere pairs.
+    pub contacts: usize,
+}
+
+/// Steady-state stresses, each divided by `rho_p d_v^2 gamma_dot^2`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ShearAverages {
+    /// `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`.
+    pub shear_stress: Estimate,
+    /// Kinetic part of `tau*`.
+    pub shear_stress_kinetic: Estimate,
+    /// Collisional part of `tau*`.
+    pub shear_stress_collisional: Estimate,
+    /// `-P_yx`, normalised (equals `tau*` on average: the symmetry check).
+    pub shear_stress_yx: Estimate,
+    /// `-P_xy` of the per-sphere virial, normalised (flexible rods: equals `tau*` on average).
+    pub virial_shear_stress: Estimate,
+    /// `P_xx, P_yy, P_zz`, normalised.
+    pub normal_stress: [Estimate; 3],
+    /// Kinetic parts of the normal stresses.
+    pub normal_stress_kinetic: [Estimate; 3],
+    /// Collisional parts of the normal stresses.
+    pub normal_stress_collisional: [Estimate; 3],
+}
+
+/// The work balance over the averaging window (physics.md §6): `work = change of energy + dissipated`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct WorkBalance {
+    /// Window length, s.
+    pub duration: f64,
+    /// Work done by the shear, `-(P^kin_xy + P^col_yx) gamma_dot V duration` (the exact power of a
+    /// Lees–Edwards cell; its mean is `tau gamma_dot V duration`), with its block error, J.
+    pub work: Estimate,
+    /// Work dissipated by contact and bond dampers in the window (energy ledger), J.
+    pub dissipated: f64,
+    /// Change of fluctuation plus stored energy over the window, J.
+    pub energy_change: f64,
+}
+
+pub(crate) fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
+    let estimate = |f: &dyn Fn(&ShearSample) -> f64| {
+        let values: Vec<f64> = window.iter().map(|s| f(s) / stress_scale).collect();
+        Estimate::block_average(&values, blocks)
+    };
+    let diagonal = |part: fn(&StressTensor) -> dem_core::Mat3| {
+        [0, 1, 2].map(|k| estimate(&|s: &ShearSample| part(&s.stress)[(k, k)]))
+    };
+    ShearAverages {
+        shear_stress: estimate(&|s| -s.stress.total()[(0, 1)]),
+        shear_stress_kinetic: estimate(&|s| -s.stress.kinetic[(0, 1)]),
+        shear_stress_collisional: estimate(&|s| -s.stress.collisional[(0, 1)]),
+        shear_stress_yx: estimate(&|s| -s.stress.total()[(1, 0)]),
+        virial_shear_stress: estimate(&|s| -s.virial.total()[(0, 1)]),
+        normal_stress: diagonal(StressTensor::total),
+        normal_stress_kinetic: diagonal(|t| t.kinetic),
+        normal_stress_collisional: diagonal(|t| t.collisional),
+    }
+}
+
+pub(crate) fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
+    let (Some(first), Some(last)) = (window.first(), window.last()) else {
+        return WorkBalance::default();
+    };
+    let duration = last.time - first.time;
+    let power: Vec<f64> = window
+        .iter()
+        .map(|s| -(s.stress.kinetic[(0, 1)] + s.stress.collisional[(1, 0)]) * frame.shear_rate * frame.volume)
+        .collect();
+    let power = Estimate::block_average(&power, blocks);
+    WorkBalance {
+        duration,
+        work: Estimate { mean: power.mean * duration, error: power.error * duration },
+        dissipated: last.dissipated - first.dissipated,
+        energy_change: (last.fluctuation_energy + last.stored_energy)
+            - (first.fluctuation_energy + first.stored_energy),
+    }
+}

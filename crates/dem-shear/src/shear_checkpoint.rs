@@ -1,0 +1,59 @@
+//! Checkpoints of a shear cell: the scene, the simulation between two steps and the samples so far, so that
+//! a run of hours survives an interruption. Resuming gives the result the uninterrupted run gives, bit for
+//! bit (the laws are chosen again from the scene; a checkpoint stores data, not code).
+
+use crate::collision::Observer;
+use crate::lees_edwards::LeesEdwards;
+use crate::shear_averages::ShearSample;
+use crate::shear_cell::{ShearCellError, ShearCellResult, ShearCellScene, ShearRun};
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::ContactMaterial;
+use dem_geometry::ShearedBox;
+use dem_integrate::{Checkpoint, CheckpointError, Simulation};
+use serde::{Deserialize, Serialize};
+
+/// Why the caller could not save a checkpoint (its own error, passed through).
+pub type SaveError = Box<dyn std::error::Error + Send + Sync>;
+
+/// What receives the checkpoints of a run (writes them to a file, typically atomically).
+pub type SaveCheckpoint<'a, H, B> = dyn FnMut(&ShearCheckpoint<H, B>) -> Result<(), SaveError> + 'a;
+
+/// A shear cell right after a sample: contact history `H`, bond state `B`.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ShearCheckpoint<H, B> {
+    /// The scene being run.
+    pub scene: ShearCellScene,
+    /// The advisor's stable limit at the start, s (reported in the result).
+    pub stable_time_step: f64,
+    /// The simulation.
+    pub simulation: Checkpoint<ShearedBox, H, B>,
+    /// The samples so far, the last one taken at the checkpoint's state.
+    pub samples: Vec<ShearSample>,
+}
+
+/// Continues the shear cell of `checkpoint` to its total strain with the laws its scene names (the caller
+/// makes them, as for [`crate::run_shear_cell`]); `observe` sees every later sample, and `save` every
+/// `checkpoint_every`-th one, counted from the start of the run.
+pub fn resume_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
+    checkpoint: ShearCheckpoint<C::History, B::State>,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    observe: &mut Observer<'_, ShearedBox>,
+    checkpoint_every: usize,
+    save: &mut SaveCheckpoint<'_, C::History, B::State>,
+) -> Result<ShearCellResult, ShearCellError> {
+    let ShearCheckpoint { scene, stable_time_step, simulation, samples } = checkpoint;
+    scene.validate()?;
+    let inconsistent = |what: String| ShearCellError::Checkpoint(CheckpointError::Inconsistent(what));
+    if simulation.world.space.lengths() != scene.box_lengths() {
+        return Err(inconsistent("the box of the simulation is not the scene's".into()));
+    }
+    if samples.last().is_none_or(|s| s.time != simulation.world.time) {
+        return Err(inconsistent("the last sample is not at the simulation's time".into()));
+    }
+    let driver = LeesEdwards { shear_rate: scene.shear_rate };
+    let simulation = Simulation::from_checkpoint(simulation, make_contact(&scene.contact), bond_law.clone(), driver)?;
+    ShearRun { scene: &scene, simulation, samples, stable_time_step }.finish(observe, checkpoint_every, save)
+}
