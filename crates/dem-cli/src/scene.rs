@@ -108,20 +108,12 @@ pub fn load(path: &Path) -> Result<SceneFile> {
 
 /// The scene field a collision validation error is about.
 fn collision_field(error: &CollisionError) -> Option<String> {
-    match error {
-        CollisionError::Material { section, source } => Some(format!("{section}.{}", source.field)),
-        CollisionError::Invalid { field, .. } => Some((*field).to_string()),
-        _ => None,
-    }
+    if let CollisionError::Scene(scene) = error { Some(scene.field()) } else { None }
 }
 
 /// The scene field a shear-cell validation error is about.
 fn shear_field(error: &ShearCellError) -> Option<String> {
-    match error {
-        ShearCellError::Material { section, source } => Some(format!("{section}.{}", source.field)),
-        ShearCellError::Invalid { field, .. } => Some((*field).to_string()),
-        _ => None,
-    }
+    if let ShearCellError::Scene(scene) = error { Some(scene.field()) } else { None }
 }
 
 /// Adds the file, line and column of the offending `field` to a validation error.

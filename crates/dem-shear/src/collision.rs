@@ -7,9 +7,10 @@
 
 use crate::restitution::RestitutionMeter;
 use crate::rods::{RodGeometry, push_rod};
+use crate::scene_error::SceneError;
 use dem_bond::BondLaw;
 use dem_contact::{Calibration, CalibrationError, ContactLaw, calibrate_damping};
-use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, MaterialError, Spheres, Vec3};
+use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepError, World};
 use serde::{Deserialize, Serialize};
@@ -89,24 +90,9 @@ pub struct CollisionScene {
 /// Why a collision could not be run.
 #[derive(Debug, Error)]
 pub enum CollisionError {
-    /// A material value is out of range.
-    #[error("{section}: {source}")]
-    Material {
-        /// `contact` or `model`.
-        section: &'static str,
-        /// What is wrong.
-        source: MaterialError,
-    },
     /// A scene value is out of range.
-    #[error("`{field}` is {value}, but it must be {allowed}")]
-    Invalid {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// What is allowed.
-        allowed: &'static str,
-    },
+    #[error(transparent)]
+    Scene(#[from] SceneError),
     /// The time step cannot be used.
     #[error(transparent)]
     TimeStep(#[from] TimeStepError),
@@ -171,32 +157,27 @@ pub struct CollisionResult {
 impl CollisionScene {
     /// Checks every value of the scene.
     pub fn validate(&self) -> Result<(), CollisionError> {
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 {
-                Ok(())
-            } else {
-                Err(CollisionError::Invalid { field, value, allowed: "a finite number > 0" })
-            }
-        };
+        let positive = SceneError::positive;
         positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
         positive("rod.density", self.rod.density)?;
         if self.rod.spheres == 0 {
-            return Err(CollisionError::Invalid { field: "rod.spheres", value: 0.0, allowed: "at least 1" });
+            return Err(SceneError::Invalid { field: "rod.spheres", value: 0.0, allowed: "at least 1".into() }.into());
         }
-        self.contact.validate().map_err(|source| CollisionError::Material { section: "contact", source })?;
+        self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         if let RodModel::Flexible(bond) = &self.model {
-            bond.validate().map_err(|source| CollisionError::Material { section: "model", source })?;
+            bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
         if let Some(target) = self.calibrate_rigid_cor
             && !(target > 0.0 && target < 1.0)
         {
-            return Err(CollisionError::Invalid { field: "calibrate_rigid_cor", value: target, allowed: "in (0, 1)" });
+            let allowed = "in (0, 1)".into();
+            return Err(SceneError::Invalid { field: "calibrate_rigid_cor", value: target, allowed }.into());
         }
         positive("impact_speed", self.impact_speed)?;
         positive("gap", self.gap)?;
         positive("separation_distance", self.separation_distance)?;
         positive("max_time", self.max_time)?;
-        positive("sample_interval", self.sample_interval)
+        Ok(positive("sample_interval", self.sample_interval)?)
     }
 
     /// The same scene with rigid rods.

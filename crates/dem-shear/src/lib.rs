@@ -9,6 +9,7 @@ pub mod lees_edwards;
 pub mod placement;
 pub mod restitution;
 pub mod rods;
+pub mod scene_error;
 pub mod shear_averages;
 pub mod shear_cell;
 pub mod shear_checkpoint;
@@ -23,6 +24,7 @@ pub use collision::{
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};
+pub use scene_error::SceneError;
 pub use shear_averages::{ShearAverages, ShearSample, WorkBalance};
 pub use shear_cell::{
     BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,

@@ -8,12 +8,13 @@ use crate::collision::{BondLawChoice, Observer, RodModel};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
+use crate::scene_error::SceneError;
 use crate::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
 use crate::shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint};
 use crate::stress::{ShearFrame, rod_stress, sphere_virial};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{Bodies, BodyKind, ContactMaterial, MaterialError, Spheres, Vec3};
+use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{GeometryError, ShearedBox, Space};
 use dem_integrate::{Bonds, CheckpointError, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
 use serde::{Deserialize, Serialize};
@@ -74,24 +75,9 @@ pub struct ShearCellScene {
 /// Why a shear cell could not be built or run.
 #[derive(Debug, Error)]
 pub enum ShearCellError {
-    /// A material value is out of range.
-    #[error("{section}: {source}")]
-    Material {
-        /// `contact` or `model`.
-        section: &'static str,
-        /// What is wrong.
-        source: MaterialError,
-    },
     /// A scene value is out of range.
-    #[error("`{field}` is {value}, but it must be {allowed}")]
-    Invalid {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: f64,
-        /// What is allowed.
-        allowed: String,
-    },
+    #[error(transparent)]
+    Scene(#[from] SceneError),
     /// Random sequential addition found no free place.
     #[error(
         "placed only {placed} of {wanted} rods without overlap after {ATTEMPTS_PER_ROD} attempts for the next; \
@@ -166,22 +152,20 @@ impl ShearCellScene {
 
     /// Checks every value of the scene.
     pub fn validate(&self) -> Result<(), ShearCellError> {
-        let invalid = |field, value, allowed: &str| ShearCellError::Invalid { field, value, allowed: allowed.into() };
-        let positive = |field, value: f64| {
-            if value.is_finite() && value > 0.0 { Ok(()) } else { Err(invalid(field, value, "a finite number > 0")) }
-        };
+        let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
+        let positive = SceneError::positive;
         positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
         positive("rod.density", self.rod.density)?;
         if self.rod.spheres == 0 {
-            return Err(invalid("rod.spheres", 0.0, "at least 1"));
+            return Err(invalid("rod.spheres", 0.0, "at least 1").into());
         }
-        self.contact.validate().map_err(|source| ShearCellError::Material { section: "contact", source })?;
+        self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         if let RodModel::Flexible(bond) = &self.model {
-            bond.validate().map_err(|source| ShearCellError::Material { section: "model", source })?;
+            bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
         let phi = self.solid_fraction;
         if !(phi > 0.0 && phi <= 0.3) {
-            return Err(invalid("solid_fraction", phi, "in (0, 0.3] (random sequential addition of rods)"));
+            return Err(invalid("solid_fraction", phi, "in (0, 0.3] (random sequential addition of rods)").into());
         }
         // Touching rods have centres at most n d_s apart: with edges of at least 2 n d_s the minimum-image
         // vector between their centres is the right one.
@@ -189,27 +173,27 @@ impl ShearCellScene {
         for (field, edge) in ["box_edges.x", "box_edges.y", "box_edges.z"].into_iter().zip(self.box_lengths().iter()) {
             if !(edge.is_finite() && *edge >= minimum) {
                 let allowed = format!("at least 2 rod lengths ({minimum:e} m); physics.md §8 asks for 4");
-                return Err(invalid(field, *edge, &allowed));
+                return Err(invalid(field, *edge, &allowed).into());
             }
         }
         if self.rod_count() == 0 {
-            return Err(invalid("solid_fraction", phi, "large enough for at least one rod in the box"));
+            return Err(invalid("solid_fraction", phi, "large enough for at least one rod in the box").into());
         }
         positive("shear_rate", self.shear_rate)?;
         positive("total_strain", self.total_strain)?;
         let start = self.averaging_start_strain;
         if !(start >= 0.0 && start < self.total_strain) {
-            return Err(invalid("averaging_start_strain", start, "in [0, total_strain)"));
+            return Err(invalid("averaging_start_strain", start, "in [0, total_strain)").into());
         }
         positive("sample_interval_strain", self.sample_interval_strain)?;
         let blocks = self.averaging_blocks;
         if blocks < 2 {
-            return Err(invalid("averaging_blocks", blocks as f64, "at least 2"));
+            return Err(invalid("averaging_blocks", blocks as f64, "at least 2").into());
         }
         let samples = ((self.total_strain - start) / self.sample_interval_strain).floor();
         if samples < blocks as f64 {
             let allowed = "small enough for at least `averaging_blocks` samples after `averaging_start_strain`";
-            return Err(invalid("sample_interval_strain", self.sample_interval_strain, allowed));
+            return Err(invalid("sample_interval_strain", self.sample_interval_strain, allowed).into());
         }
         Ok(())
     }

@@ -1,0 +1,47 @@
+//! A scene value out of range, shared by every scene kind: the field (as written in scene files), its
+//! value and what would be valid, so the CLI can point at the line of the file.
+
+use dem_core::MaterialError;
+use thiserror::Error;
+
+/// Why a scene description is invalid.
+#[derive(Clone, Debug, PartialEq, Error)]
+pub enum SceneError {
+    /// A material value is out of range.
+    #[error("{section}: {source}")]
+    Material {
+        /// `contact` or `model`.
+        section: &'static str,
+        /// What is wrong.
+        source: MaterialError,
+    },
+    /// A scene value is out of range.
+    #[error("`{field}` is {value}, but it must be {allowed}")]
+    Invalid {
+        /// The field, as a path in the scene file (`rod.spheres`).
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// What is allowed.
+        allowed: String,
+    },
+}
+
+impl SceneError {
+    /// The path of the offending field in the scene file (`contact.poisson_ratio`).
+    pub fn field(&self) -> String {
+        match self {
+            SceneError::Material { section, source } => format!("{section}.{}", source.field),
+            SceneError::Invalid { field, .. } => (*field).to_string(),
+        }
+    }
+
+    /// `Err(Invalid)` unless `value` is a finite number > 0.
+    pub fn positive(field: &'static str, value: f64) -> Result<(), Self> {
+        if value.is_finite() && value > 0.0 {
+            Ok(())
+        } else {
+            Err(SceneError::Invalid { field, value, allowed: "a finite number > 0".into() })
+        }
+    }
+}
