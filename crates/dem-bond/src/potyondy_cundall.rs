@@ -34,29 +34,12 @@
 
 use crate::bond_centre::{BondCentre, ElasticLoads};
 use crate::{BondKinematics, BondLaw, BondProperties, BondResponse};
-use dem_core::Vec3;
+use dem_core::{Vec3, sin_cos};
 use serde::{Deserialize, Serialize};
 
 /// The paper's incremental law; the state holds the loads that are integrated in time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PotyondyCundall;
-
-#[cfg(test)]
-mod tests {
-    use super::sin_cos;
-
-    #[test]
-    fn the_series_spin_angle_matches_the_library_to_round_off() {
-        // Truncation is below 1e-19 for |phi| < 0.1; the comparison allows 2 ulp of round-off.
-        for k in -1000..=1000 {
-            let phi = k as f64 * 1e-4 * 0.9999;
-            let (sin, cos) = sin_cos(phi);
-            assert!((sin - phi.sin()).abs() <= 2.0 * f64::EPSILON * phi.abs(), "sin {phi}");
-            assert!((cos - phi.cos()).abs() <= 2.0 * f64::EPSILON, "cos {phi}");
-            assert_eq!(sin_cos(-phi), (-sin, cos));
-        }
-    }
-}
 
 /// What a Potyondy–Cundall bond remembers between steps.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -85,25 +68,6 @@ fn tumble(v: Vec3, k: &Vec3, cos: f64) -> Vec3 {
 /// Rotates `v`, perpendicular to unit `axis`, about `axis` by the angle with `cos` and `sin`.
 fn spin(v: Vec3, axis: &Vec3, cos: f64, sin: f64) -> Vec3 {
     v * cos + axis.cross(&v) * sin
-}
-
-/// `(sin phi, cos phi)`. Spin angles per step are small, so below 0.1 rad Taylor series to `phi^11` and
-/// `phi^12` (truncation below 1e-19, under round-off) replace the library call, which costs more than the
-/// rest of the law; both are exactly odd and even in `phi`, keeping the `(i, j) -> (j, i)` symmetry.
-fn sin_cos(phi: f64) -> (f64, f64) {
-    if phi.abs() < 1e-3 {
-        // The usual case (spin angles of 1e-5 rad per step): truncation below phi^5/120 < 1e-17 phi.
-        let p2 = phi * phi;
-        (phi * (1.0 - p2 * (1.0 / 6.0) * (1.0 - p2 * (1.0 / 20.0))), 1.0 - p2 * 0.5 * (1.0 - p2 * (1.0 / 12.0)))
-    } else if phi.abs() < 0.1 {
-        let p2 = phi * phi;
-        // Horner forms of 1 - p2/(2 3) (1 - p2/(4 5) (...)) and 1 - p2/(1 2) (1 - p2/(3 4) (...)).
-        let sin_factor = [110.0, 72.0, 42.0, 20.0, 6.0].iter().fold(1.0, |acc, d| 1.0 - p2 * (1.0 / d) * acc);
-        let cos = [132.0, 90.0, 56.0, 30.0, 12.0, 2.0].iter().fold(1.0, |acc, d| 1.0 - p2 * (1.0 / d) * acc);
-        (phi * sin_factor, cos)
-    } else {
-        phi.sin_cos()
-    }
 }
 
 /// Removes the component of `v` along unit `axis`.

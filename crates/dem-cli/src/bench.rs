@@ -1,87 +1,121 @@
-//! `dem bench`: throughput in sphere-steps per second on named scenes, one line each.
-//!
-//! Scenes: the two-rod collision (12 spheres), and a "rod gas" of 1000 rods of 6 spheres at solid
-//! fraction 0.1 in a periodic box with random velocities, flexible (bonds and contacts) and rigid (clumps).
+//! `dem bench`: throughput in sphere-steps per second on the benchmark scenes (`configs/bench_shear_*.ron`,
+//! embedded; or the shear-flow files given), for each thread count asked, with the stepper's phase
+//! breakdown, the time step, and a check that every thread count ends in the same state bit for bit.
 
-use anyhow::Result;
-use dem_bond::PotyondyCundall;
-use dem_contact::frictionless_hertz;
-use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
-use dem_geometry::{PeriodicBox, Space};
-use dem_integrate::{Bonds, Simulation, World};
-use dem_shear::{RodGeometry, push_rod};
-use rand::{RngExt, SeedableRng};
-use std::time::Instant;
+use crate::laws::{WithLaws, with_laws};
+use crate::scene::{SceneFile, parse};
+use anyhow::{Context, Result, bail};
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::ContactMaterial;
+use dem_integrate::Phase;
+use dem_shear::{ShearBench, ShearCellError, ShearCellScene, bench_shear_cell};
+use std::path::PathBuf;
 
-const ROD: RodGeometry = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
+/// The benchmark scenes shipped in `configs/`.
+const SCENES: [(&str, &str); 3] = [
+    ("configs/bench_shear_rods.ron", include_str!("../../../configs/bench_shear_rods.ron")),
+    ("configs/bench_shear_spheres.ron", include_str!("../../../configs/bench_shear_spheres.ron")),
+    ("configs/bench_shear_rigid.ron", include_str!("../../../configs/bench_shear_rigid.ron")),
+];
 
-/// 1000 rods along x on a lattice sized for solid fraction 0.1, random velocities up to 0.5 m/s.
-fn rod_gas(kind: BodyKind) -> World<PeriodicBox> {
-    let per_side: usize = 10;
-    let spacing_x = 1.1 * ROD.length();
-    let spacing_yz = (ROD.volume() / 0.1 / spacing_x).sqrt();
-    let lengths = Vec3::new(spacing_x, spacing_yz, spacing_yz) * per_side as f64;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(42);
-    let mut spheres = Spheres::with_capacity(per_side.pow(3) * ROD.spheres);
-    let mut bodies = Bodies::default();
-    for i in 0..per_side {
-        for j in 0..per_side {
-            for k in 0..per_side {
-                let centre = Vec3::new(
-                    (i as f64 + 0.5) * spacing_x,
-                    (j as f64 + 0.5) * spacing_yz,
-                    (k as f64 + 0.5) * spacing_yz,
-                );
-                let velocity =
-                    Vec3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5);
-                push_rod(&mut spheres, &mut bodies, &ROD, kind, centre, Vec3::x(), velocity);
-            }
+/// How to run the benchmark.
+pub struct BenchOptions {
+    /// Shear-flow files; none: the shipped benchmark scenes.
+    pub files: Vec<PathBuf>,
+    /// Timed steps per run.
+    pub steps: u64,
+    /// Untimed steps before.
+    pub warmup: u64,
+    /// Thread counts to run each scene with.
+    pub threads: Vec<usize>,
+}
+
+struct Timed<'a> {
+    scene: &'a ShearCellScene,
+    warmup: u64,
+    steps: u64,
+}
+
+impl WithLaws for Timed<'_> {
+    type Output = Result<ShearBench, ShearCellError>;
+    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        self,
+        make_contact: &F,
+        bond_law: &B,
+    ) -> Self::Output {
+        bench_shear_cell(self.scene, make_contact, bond_law, self.warmup, self.steps)
+    }
+}
+
+/// Runs every scene for every thread count and prints one line per run plus its phase breakdown.
+pub fn bench(options: &BenchOptions) -> Result<()> {
+    if options.steps == 0 {
+        bail!("--steps is 0, but a benchmark needs at least 1 timed step");
+    }
+    if options.threads.is_empty() || options.threads.contains(&0) {
+        bail!("--threads must list thread counts of at least 1 (e.g. `--threads 1,2`)");
+    }
+    let mut scenes = Vec::new();
+    if options.files.is_empty() {
+        for (name, text) in SCENES {
+            scenes.push((name.to_string(), parse(text, name)?));
+        }
+    } else {
+        for path in &options.files {
+            scenes.push((path.display().to_string(), crate::scene::load(path)?));
         }
     }
-    World::new(spheres, bodies, PeriodicBox::new(lengths).expect("a valid box"))
+    for (name, scene) in &scenes {
+        let SceneFile::ShearFlow(scene) = scene else {
+            bail!("{name}: `dem bench` times shear flows (`ShearFlow(...)`), and this file holds another scene kind");
+        };
+        let mut digests = Vec::new();
+        for &threads in &options.threads {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let job = Timed { scene, warmup: options.warmup, steps: options.steps };
+            let result = pool
+                .install(|| with_laws(scene.contact.friction, scene.bond_law, job))
+                .with_context(|| format!("{name} on {threads} threads"))?;
+            report(name, threads, &result);
+            digests.push(result.state_digest);
+        }
+        if digests.windows(2).any(|pair| pair[0] != pair[1]) {
+            bail!("{name}: the final state differs between thread counts {:?}: determinism is broken", options.threads);
+        }
+        if digests.len() > 1 {
+            println!("  final state bit-identical on {:?} threads", options.threads);
+        }
+    }
+    Ok(())
 }
 
-fn measure<S: Space>(name: &str, world: World<S>, steps: u64) -> Result<()> {
-    let contact = ContactMaterial::new(1e8, 0.3, 0.0, 0.0107)?;
-    let bond = BondMaterial::new(1e8, 0.3, 0.3)?;
-    let law = PotyondyCundall;
-    let bonds = Bonds::chain_flexible_bodies(&law, &world, &bond);
-    let advice = bonds.time_step_advice(&world, Some(&contact), 1.0);
-    let spheres = world.spheres.len();
-    let mut simulation = Simulation::new(world, frictionless_hertz(&contact), law, bonds, advice.recommended);
-    simulation.prepare()?;
-    let start = Instant::now();
-    simulation.run(steps)?;
-    let seconds = start.elapsed().as_secs_f64();
-    let rate = spheres as f64 * steps as f64 / seconds;
+fn report(name: &str, threads: usize, result: &ShearBench) {
     println!(
-        "{name}: {spheres} spheres, {steps} steps in {seconds:.3} s, {:.3e} sphere-steps/s, {} touching, {} list builds, {} threads",
-        rate,
-        simulation.contacts().touching_count(),
-        simulation.contacts().list().builds(),
-        rayon::current_num_threads()
+        "{name}: {} spheres, {} bonds, dt {:.3e} s, {} steps on {threads} thread(s) in {:.3} s: {:.3e} sphere-steps/s \
+         ({:.3} ms/step, {} list builds, {} touching)",
+        result.spheres,
+        result.bonds,
+        result.time_step,
+        result.steps,
+        result.seconds,
+        result.throughput(),
+        1e3 * result.seconds / result.steps as f64,
+        result.list_builds,
+        result.touching,
     );
-    Ok(())
-}
-
-/// Runs every benchmark scene for `steps` steps.
-pub fn bench(steps: u64) -> Result<()> {
-    let collision = dem_shear::CollisionScene {
-        rod: ROD,
-        model: dem_shear::RodModel::Flexible(BondMaterial::new(1e8, 0.3, 0.3)?),
-        bond_law: Default::default(),
-        contact: ContactMaterial::new(1e8, 0.3, 0.0, 0.0107)?,
-        calibrate_rigid_cor: None,
-        impact_speed: 1.0,
-        gap: 0.0,
-        time_step: Default::default(),
-        allow_unstable_time_step: false,
-        separation_distance: 1.0,
-        max_time: 1.0,
-        sample_interval: 1.0,
-    };
-    measure("two-rod collision (flexible)", dem_shear::build_collision(&collision), steps * 10)?;
-    measure("rod gas, 1000 flexible rods", rod_gas(BodyKind::Flexible), steps)?;
-    measure("rod gas, 1000 rigid rods", rod_gas(BodyKind::Rigid), steps)?;
-    Ok(())
+    let per_step = |d: std::time::Duration| 1e3 * d.as_secs_f64() / result.steps as f64;
+    let phases = [
+        ("neighbours", Phase::Neighbours),
+        ("contacts", Phase::Contacts),
+        ("bonds", Phase::Bonds),
+        ("clumps", Phase::Clumps),
+        ("integration", Phase::Integration),
+    ];
+    let mut line = String::from("  ms/step:");
+    for (label, phase) in phases {
+        line += &format!(" {label} {:.3},", per_step(result.phases.get(phase)));
+    }
+    line += &format!(" analysis {:.3}", per_step(result.analysis));
+    println!("{line}");
 }

@@ -13,6 +13,29 @@ use dem_shear::{
     ShearCellScene, resume_shear_cell, run_collision, run_shear_cell_with_checkpoints,
 };
 
+/// A computation generic over the laws: [`with_laws`] runs it with the laws a scene chooses.
+pub trait WithLaws {
+    /// What it gives.
+    type Output;
+    /// Runs with contacts `make_contact(material)` and bonds `bond_law`.
+    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        self,
+        make_contact: &F,
+        bond_law: &B,
+    ) -> Self::Output;
+}
+
+/// Runs `job` with frictionless Hertz when `friction == 0` (no tangential history), Hertz–Mindlin otherwise,
+/// and the bond law `bond_law`: one monomorphised run per combination.
+pub fn with_laws<W: WithLaws>(friction: f64, bond_law: BondLawChoice, job: W) -> W::Output {
+    match (friction == 0.0, bond_law) {
+        (true, BondLawChoice::PotyondyCundall) => job.run(&frictionless_hertz, &PotyondyCundall),
+        (true, BondLawChoice::TotalRotation) => job.run(&frictionless_hertz, &TotalRotation),
+        (false, BondLawChoice::PotyondyCundall) => job.run(&hertz_mindlin, &PotyondyCundall),
+        (false, BondLawChoice::TotalRotation) => job.run(&hertz_mindlin, &TotalRotation),
+    }
+}
+
 /// Runs a collision with the laws its scene asks for.
 pub fn collide(
     scene: &CollisionScene,

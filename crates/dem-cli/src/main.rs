@@ -77,11 +77,19 @@ enum Command {
         #[arg(long, default_value = "out/accuracy")]
         out: PathBuf,
     },
-    /// Measure throughput (sphere-steps per second) on the benchmark scenes.
+    /// Measure throughput (sphere-steps per second) on the benchmark scenes, per thread count.
     Bench {
-        /// Steps per scene.
-        #[arg(long, default_value_t = 2000)]
+        /// Shear-flow scene files (default: the shipped `configs/bench_shear_*.ron`).
+        files: Vec<PathBuf>,
+        /// Timed steps per run.
+        #[arg(long, default_value_t = 5000)]
         steps: u64,
+        /// Untimed warm-up steps before.
+        #[arg(long, default_value_t = 200)]
+        warmup: u64,
+        /// Thread counts, comma-separated.
+        #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
+        threads: Vec<usize>,
     },
 }
 
@@ -98,7 +106,9 @@ fn main() -> ExitCode {
         Command::Check { files } => {
             files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))
         }
-        Command::Bench { steps } => bench::bench(steps),
+        Command::Bench { files, steps, warmup, threads } => {
+            bench::bench(&bench::BenchOptions { files, steps, warmup, threads })
+        }
         Command::Stability { out } => stability::stability(&out),
         Command::Accuracy { out } => accuracy::accuracy(&out),
     };

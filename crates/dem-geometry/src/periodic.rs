@@ -1,6 +1,6 @@
 //! Fully periodic box `[0, L_x) × [0, L_y) × [0, L_z)`: `d_a -= L_a round(d_a / L_a)` per axis.
 
-use crate::space::{GeometryError, PairImage, Space, check_length, nearest, wrap_coordinate};
+use crate::space::{GeometryError, PairImage, Space, check_length, nearest, round_to_integer, wrap_coordinate};
 use dem_core::Vec3;
 
 /// A box periodic in all three directions.
@@ -27,7 +27,7 @@ impl PeriodicBox {
 impl Space for PeriodicBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         let d = a - b;
-        let image = (d.y / self.lengths.y).round() as i32;
+        let image = round_to_integer(d.y / self.lengths.y) as i32;
         PairImage {
             displacement: Vec3::new(
                 nearest(d.x, self.lengths.x),

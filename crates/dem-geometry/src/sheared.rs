@@ -6,7 +6,7 @@
 //! the x and z wraps; the relative velocity loses `k U e_x`. A sphere leaving through the top re-enters at
 //! the bottom with `x -= s`, `v_x -= U`, and the reverse through the bottom.
 
-use crate::space::{GeometryError, PairImage, Space, check_length, nearest, wrap_coordinate};
+use crate::space::{GeometryError, PairImage, Space, check_length, nearest, round_to_integer, wrap_coordinate};
 use dem_core::Vec3;
 
 /// Periodic box whose y-images slide in x. Serde keeps the shift and the velocity jump, so a checkpoint
@@ -16,6 +16,9 @@ pub struct ShearedBox {
     lengths: Vec3,
     shift: f64,
     jump_velocity: f64,
+    /// The shift as set, not reduced modulo `L_x` (the distance the image above has slid), m.
+    #[serde(default)]
+    sliding: f64,
 }
 
 impl ShearedBox {
@@ -24,7 +27,7 @@ impl ShearedBox {
         for (axis, length) in ['x', 'y', 'z'].into_iter().zip(lengths.iter()) {
             check_length(axis, *length)?;
         }
-        Ok(Self { lengths, shift: 0.0, jump_velocity: 0.0 })
+        Ok(Self { lengths, shift: 0.0, jump_velocity: 0.0, sliding: 0.0 })
     }
 
     /// Edge lengths, m.
@@ -35,6 +38,7 @@ impl ShearedBox {
     /// Sets the x-offset `s` of the image above (reduced to `[0, L_x)`), m.
     pub fn set_shift(&mut self, shift: f64) {
         self.shift = wrap_coordinate(shift, self.lengths.x);
+        self.sliding = shift;
     }
 
     /// Sets the x-velocity `U` of the image above relative to the primary cell, m/s.
@@ -51,7 +55,7 @@ impl ShearedBox {
 impl Space for ShearedBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         let d = a - b;
-        let image = (d.y / self.lengths.y).round();
+        let image = round_to_integer(d.y / self.lengths.y);
         let k = image as i32;
         PairImage {
             displacement: Vec3::new(
@@ -69,6 +73,12 @@ impl Space for ShearedBox {
 
     fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3) {
         let height = self.lengths.y;
+        if (0.0..height).contains(&position.y) {
+            // Nearly every call: no crossing of the sliding boundary.
+            position.x = wrap_coordinate(position.x, self.lengths.x);
+            position.z = wrap_coordinate(position.z, self.lengths.z);
+            return;
+        }
         let mut crossings = (position.y / height).floor();
         let mut y = position.y - crossings * height;
         if y >= height {
@@ -91,5 +101,9 @@ impl Space for ShearedBox {
 
     fn image_shift(&self) -> f64 {
         self.shift
+    }
+
+    fn image_sliding(&self) -> f64 {
+        self.sliding
     }
 }

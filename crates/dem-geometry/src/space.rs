@@ -74,6 +74,13 @@ pub trait Space: Send + Sync {
         0.0
     }
 
+    /// The x-offset of the first y-image as it has grown, not reduced modulo `L_x` (zero unless sheared), m:
+    /// how far the lattice of images has slid, so that a point at height `y` of the primary cell has been
+    /// carried `(sliding change) (y - L_y/2) / L_y` along x by the mean shear.
+    fn image_sliding(&self) -> f64 {
+        0.0
+    }
+
     /// Minimum-image displacement alone.
     fn displacement(&self, a: &Vec3, b: &Vec3) -> Vec3 {
         self.minimum_image(a, b).displacement
@@ -94,11 +101,28 @@ pub trait Space: Send + Sync {
 
 /// Wraps `x` into `[0, length)`, robust to round-off at the upper edge.
 pub(crate) fn wrap_coordinate(x: f64, length: f64) -> f64 {
+    if (0.0..length).contains(&x) {
+        // Nearly every call, every step: already inside, no library call.
+        return x;
+    }
     let wrapped = x.rem_euclid(length);
     if wrapped >= length { 0.0 } else { wrapped }
 }
 
+/// `1.5 * 2^52`: adding and subtracting it rounds any `|t| < 2^51` to the nearest integer in two additions.
+const ROUNDING_SHIFT: f64 = 6_755_399_441_055_744.0;
+
+/// The integer nearest to `t` (ties to even), branch-free and without a library call: `(t + M) - M` with
+/// `M = 1.5 * 2^52`, where the spacing of doubles is 1, so the addition itself rounds. Exact for
+/// `|t| < 2^51`, far beyond any image index (a pair 2^51 box lengths apart has no meaningful fraction left);
+/// NaN stays NaN. Rust never reassociates floating-point sums, so the two additions are kept as written.
+#[inline]
+pub fn round_to_integer(t: f64) -> f64 {
+    (t + ROUNDING_SHIFT) - ROUNDING_SHIFT
+}
+
 /// Reduces a component of a displacement to the nearest image, `d - L round(d / L)`.
+#[inline]
 pub(crate) fn nearest(d: f64, length: f64) -> f64 {
-    d - length * (d / length).round()
+    d - length * round_to_integer(d / length)
 }

@@ -1,13 +1,26 @@
 //! Verlet neighbour list with a skin: the pairs within `r_i + r_j + skin`, kept until motion could bring
 //! a pair that is not listed into contact.
 //!
-//! A pair left out at the build was farther than `r_i + r_j + skin` in every image. Since then its
-//! distance can have shrunk by at most `u_i + u_j + |Δs|`: the two spheres' displacements and, for pairs
-//! across the y boundary of a sheared box, the change of the image shift. The list is rebuilt when the two
-//! largest displacements plus `|Δs|` reach the skin, so no contact is ever missed.
+//! A pair left out at the build was farther than `r_c = r_i + r_j + skin` in every image. In a sheared box
+//! the images themselves move: the lattice has slid by `Δs` since the build, a strain `ε = Δs / L_y`. Write
+//! each sphere's displacement since the build as the mean shear's part plus the rest,
+//! `u_i = ε (y_i0 - L_y/2) e_x + u'_i`. The separation of a pair in any image `k` is then
+//! `d_k = A d_k0 + u'_i - u'_j` with the simple-shear map `A = 1 + ε e_x e_y^T` (the image's own slide
+//! `k Δs` is exactly the mean shear of its height `k L_y`). So
+//! `|d_k| >= σ(ε) |d_k0| - |u'_i| - |u'_j|`, `σ(ε) = sqrt(1 + ε²/4) - |ε|/2` the smallest stretch of `A`,
+//! and an unlisted pair cannot touch while
+//!
+//! ```text
+//! u'_1 + u'_2 + (1 - σ(ε)) r_c,max < skin
+//! ```
+//!
+//! with `u'_1 >= u'_2` the two largest non-affine displacements. Without shear `ε = 0` and this is the
+//! usual two-largest-displacements rule. Charging the mean flow (up to `γ̇ L_y / 2` at the top and bottom)
+//! or the slide of the images `|Δs|` to every pair instead would rebuild a large sheared box every few
+//! dozen steps, although only the fluctuations bring pairs together.
 
 use crate::grid::CellGrid;
-use crate::space::{GeometryError, Space, nearest};
+use crate::space::{GeometryError, Space};
 use dem_core::Vec3;
 use rayon::prelude::*;
 
@@ -18,7 +31,8 @@ pub struct VerletList {
     grid: CellGrid,
     pairs: Vec<(u32, u32)>,
     reference_positions: Vec<Vec3>,
-    reference_shift: f64,
+    reference_sliding: f64,
+    range: f64,
     builds: usize,
 }
 
@@ -30,7 +44,8 @@ impl VerletList {
             grid: CellGrid::new(),
             pairs: Vec::new(),
             reference_positions: Vec::new(),
-            reference_shift: 0.0,
+            reference_sliding: 0.0,
+            range: 0.0,
             builds: 0,
         }
     }
@@ -55,23 +70,29 @@ impl VerletList {
         &self.grid
     }
 
-    /// How much of the skin has been used since the build: `u_1 + u_2 + |Δs|`, with `u_1 >= u_2` the two
-    /// largest displacements. Infinite when there is no valid build.
+    /// How much of the skin has been used since the build: `u'_1 + u'_2 + (1 - σ(ε)) r_c,max` (module
+    /// header), with `u'_1 >= u'_2` the two largest displacements apart from the mean shear. Infinite when
+    /// there is no valid build.
     pub fn skin_used<S: Space>(&self, space: &S, positions: &[Vec3]) -> f64 {
         if self.builds == 0 || positions.len() != self.reference_positions.len() {
             return f64::INFINITY;
         }
+        let (strain, mid_height) = match space.periodic_lengths()[1] {
+            Some(height) => ((space.image_sliding() - self.reference_sliding) / height, 0.5 * height),
+            None => (0.0, 0.0),
+        };
         let (first, second) = positions
             .par_iter()
             .zip(&self.reference_positions)
             .with_min_len(4096)
-            .map(|(x, x0)| (space.displacement(x, x0).norm(), 0.0))
+            .map(|(x, x0)| {
+                let mut u = space.displacement(x, x0);
+                u.x -= strain * (x0.y - mid_height);
+                (u.norm(), 0.0)
+            })
             .reduce(|| (0.0, 0.0), top_two);
-        let shift_change = match space.periodic_lengths()[0] {
-            Some(length) => nearest(space.image_shift() - self.reference_shift, length).abs(),
-            None => 0.0,
-        };
-        let used = first + second + shift_change;
+        let least_stretch = (1.0 + 0.25 * strain * strain).sqrt() - 0.5 * strain.abs();
+        let used = first + second + (1.0 - least_stretch) * self.range;
         if used.is_nan() { f64::INFINITY } else { used }
     }
 
@@ -93,7 +114,8 @@ impl VerletList {
         self.grid.pairs_within(space, positions, radii, self.skin, may_touch, &mut self.pairs);
         self.reference_positions.clear();
         self.reference_positions.extend_from_slice(positions);
-        self.reference_shift = space.image_shift();
+        self.reference_sliding = space.image_sliding();
+        self.range = range;
         self.builds += 1;
         Ok(())
     }

@@ -1,21 +1,13 @@
 //! The bonds of a scene: which spheres each joins, its constants, its law's state, and the per-step
 //! evaluation (parallel per bond, summed per sphere in bond order).
 
+use crate::tasks::{Task, Tasks};
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
-use dem_bond::{BondKinematics, BondLaw, BondProperties, BondResponse};
-use dem_core::{BodyKind, BondMaterial, ContactMaterial, Vec3};
+use dem_bond::{BondKinematics, BondLaw, BondProperties};
+use dem_core::{BodyKind, BondMaterial, ContactMaterial, Quat, Vec3};
 use dem_geometry::Space;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// One bond's last evaluation: the law's response, and the power of its dampers' force on the velocity
-/// jump `J` of the image the bond spans (Lees–Edwards; zero elsewhere).
-#[derive(Clone, Copy, Debug)]
-struct BondLoad {
-    response: BondResponse,
-    damper_jump_power: f64,
-}
 
 /// What one evaluation of all bonds adds up to.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -24,7 +16,12 @@ pub(crate) struct BondTotals {
     pub potential_energy: f64,
     /// Power of the dampers of bonds that touch a sphere of a rigid clump (booked as `P dt`), W.
     pub clump_damper_power: f64,
+    /// `sum F_d . J` over the other bonds: the dampers' power that the spheres' own velocities do not show, W.
+    pub damper_jump_power: f64,
 }
+
+/// Bonds per parallel task: below this, a task costs more to hand out than its bonds take.
+const BOND_GRAIN: usize = 512;
 
 /// The bond dampers' loads per sphere, for the ledger's booking of their work in each kick.
 #[derive(Clone, Debug, Default)]
@@ -69,8 +66,12 @@ pub struct Bonds<B: BondLaw> {
     pub states: Vec<B::State>,
     /// Whether each bond has broken (a broken bond carries nothing).
     pub broken: Vec<bool>,
-    loads: Vec<BondLoad>,
     dampers: DamperLoadsPerSphere,
+    /// Runs of bonds over disjoint sphere ranges (one rod's bonds never share a sphere with another's), for
+    /// [`Bonds::apply`]; rebuilt when the number of bonds changes.
+    tasks: Tasks,
+    task_bonds: usize,
+    task_totals: Vec<BondTotals>,
     damped: bool,
     /// `(min, max)` sphere pair and bond index, sorted: the bonded-pair lookup.
     sorted_pairs: Vec<((u32, u32), usize)>,
@@ -83,8 +84,10 @@ impl<B: BondLaw> Default for Bonds<B> {
             properties: Vec::new(),
             states: Vec::new(),
             broken: Vec::new(),
-            loads: Vec::new(),
             dampers: DamperLoadsPerSphere::default(),
+            tasks: Tasks::default(),
+            task_bonds: 0,
+            task_totals: Vec::new(),
             damped: false,
             sorted_pairs: Vec::new(),
         }
@@ -94,16 +97,42 @@ impl<B: BondLaw> Default for Bonds<B> {
 /// The kinematics of bond `(i, j)`: `d = x_j - x_i` (minimum image) and `v_j` seen from `i`'s image.
 pub fn bond_kinematics<S: Space>(world: &World<S>, i: usize, j: usize, time_step: f64) -> BondKinematics {
     let s = &world.spheres;
-    let image = world.space.minimum_image(&s.position[j], &s.position[i]);
-    BondKinematics {
-        displacement: image.displacement,
-        velocity_i: s.velocity[i],
-        velocity_j: s.velocity[j] - world.space.velocity_jump(image.image),
-        angular_velocity_i: s.angular_velocity[i],
-        angular_velocity_j: s.angular_velocity[j],
-        orientation_i: s.orientation[i],
-        orientation_j: s.orientation[j],
-        time_step,
+    let motion = SphereMotion {
+        position: &s.position,
+        velocity: &s.velocity,
+        angular_velocity: &s.angular_velocity,
+        orientation: &s.orientation,
+    };
+    motion.bond_kinematics(&world.space, i, j, time_step)
+}
+
+/// The sphere arrays bonds add to: `((F, T), (F_damper, T_damper))`.
+type SphereLoadsMut<'a> = ((&'a mut [Vec3], &'a mut [Vec3]), (&'a mut [Vec3], &'a mut [Vec3]));
+
+/// The bond arrays the evaluation updates: the law's states and the broken flags.
+type BondStateMut<'a, B> = (&'a mut [<B as BondLaw>::State], &'a mut [bool]);
+
+/// The sphere arrays a bond reads (shared while the loads are written).
+struct SphereMotion<'a> {
+    position: &'a [Vec3],
+    velocity: &'a [Vec3],
+    angular_velocity: &'a [Vec3],
+    orientation: &'a [Quat],
+}
+
+impl SphereMotion<'_> {
+    fn bond_kinematics<S: Space>(&self, space: &S, i: usize, j: usize, time_step: f64) -> BondKinematics {
+        let image = space.minimum_image(&self.position[j], &self.position[i]);
+        BondKinematics {
+            displacement: image.displacement,
+            velocity_i: self.velocity[i],
+            velocity_j: self.velocity[j] - space.velocity_jump(image.image),
+            angular_velocity_i: self.angular_velocity[i],
+            angular_velocity_j: self.angular_velocity[j],
+            orientation_i: self.orientation[i],
+            orientation_j: self.orientation[j],
+            time_step,
+        }
     }
 }
 
@@ -142,7 +171,6 @@ impl<B: BondLaw> Bonds<B> {
         self.properties.push(properties);
         self.pairs.push((i as u32, j as u32));
         self.broken.push(false);
-        self.loads.push(BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 });
         self.damped |= properties.is_damped();
         let pair = (i.min(j) as u32, i.max(j) as u32);
         let at = self.sorted_pairs.partition_point(|p| p.0 < pair);
@@ -193,7 +221,6 @@ impl<B: BondLaw> Bonds<B> {
 
     /// The bonds of a checkpoint (its vectors must have one entry per bond; [`crate::Checkpoint`] checks).
     pub(crate) fn resume(checkpoint: BondsCheckpoint<B::State>) -> Self {
-        let n = checkpoint.pairs.len();
         let mut sorted_pairs: Vec<((u32, u32), usize)> =
             checkpoint.pairs.iter().enumerate().map(|(b, &(i, j))| ((i.min(j), i.max(j)), b)).collect();
         sorted_pairs.sort_unstable();
@@ -203,7 +230,9 @@ impl<B: BondLaw> Bonds<B> {
             properties: checkpoint.properties,
             states: checkpoint.states,
             broken: checkpoint.broken,
-            loads: vec![BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 }; n],
+            tasks: Tasks::default(),
+            task_bonds: 0,
+            task_totals: Vec::new(),
             dampers: DamperLoadsPerSphere {
                 force: checkpoint.damper_force,
                 torque: checkpoint.damper_torque,
@@ -231,62 +260,92 @@ impl<B: BondLaw> Bonds<B> {
     }
 
     /// Evaluates every intact bond and adds its loads to the spheres, in bond order; with dampers, also
-    /// collects their part per sphere.
-    pub(crate) fn apply<S: Space>(&mut self, law: &B, world: &mut World<S>, time_step: f64) -> BondTotals {
-        {
-            let world = &*world;
-            self.loads
-                .par_iter_mut()
-                .zip(self.states.par_iter_mut())
-                .zip(self.properties.par_iter())
-                .zip(self.pairs.par_iter().zip(self.broken.par_iter()))
-                .with_min_len(256)
-                .for_each(|(((load, state), properties), (&(i, j), &broken))| {
-                    if broken {
-                        *load = BondLoad { response: BondResponse::BROKEN, damper_jump_power: 0.0 };
-                        return;
-                    }
-                    let kinematics = bond_kinematics(world, i as usize, j as usize, time_step);
-                    let response = law.evaluate(properties, &kinematics, state);
-                    let jump = world.spheres.velocity[j as usize] - kinematics.velocity_j;
-                    *load = BondLoad { response, damper_jump_power: response.dampers.force_on_i.dot(&jump) };
-                });
+    /// collects their part per sphere for the spheres the stepper integrates alone (`integrated_alone`;
+    /// the dampers of bonds to a clump's sphere are booked as `P dt` instead). Rods are evaluated in
+    /// parallel, each rod's bonds in order ([`Tasks`]), so every sphere gets its loads in bond order.
+    pub(crate) fn apply<S: Space>(
+        &mut self,
+        law: &B,
+        world: &mut World<S>,
+        integrated_alone: &[bool],
+        time_step: f64,
+    ) -> BondTotals {
+        if self.task_bonds != self.pairs.len() || self.tasks.len() != self.task_totals.len() {
+            let spans: Vec<(usize, usize)> =
+                self.pairs.iter().map(|&(i, j)| (i.min(j) as usize, i.max(j) as usize)).collect();
+            self.tasks = Tasks::new(&spans, BOND_GRAIN);
+            self.task_totals = vec![BondTotals::default(); self.tasks.len()];
+            self.task_bonds = self.pairs.len();
         }
-        let mut totals = BondTotals::default();
+        let damped = self.damped;
         let spheres = &mut world.spheres;
-        if self.damped {
-            self.dampers.force.clear();
-            self.dampers.force.resize(spheres.len(), Vec3::zeros());
-            self.dampers.torque.clear();
-            self.dampers.torque.resize(spheres.len(), Vec3::zeros());
-            self.dampers.jump_power = 0.0;
+        if damped && self.dampers.force.len() != spheres.len() {
+            self.dampers.force = vec![Vec3::zeros(); spheres.len()];
+            self.dampers.torque = vec![Vec3::zeros(); spheres.len()];
         }
-        let in_clump = |s: usize| world.bodies.list[spheres.body[s] as usize].kind == BodyKind::Rigid;
-        for (b, load) in self.loads.iter().enumerate() {
-            let response = &load.response;
-            if response.broken {
-                self.broken[b] = true;
-                continue;
+        let motion = SphereMotion {
+            position: &spheres.position,
+            velocity: &spheres.velocity,
+            angular_velocity: &spheres.angular_velocity,
+            orientation: &spheres.orientation,
+        };
+        let space = &world.space;
+        let (pairs, properties) = (&self.pairs, &self.properties);
+        let loads = (
+            (&mut spheres.force[..], &mut spheres.torque[..]),
+            (&mut self.dampers.force[..], &mut self.dampers.torque[..]),
+        );
+        let bond_state = (&mut self.states[..], &mut self.broken[..]);
+        let work = |task: &Task, loads: SphereLoadsMut<'_>, bonds: BondStateMut<'_, B>, totals: &mut BondTotals| {
+            let ((force, torque), (damper_force, damper_torque)) = loads;
+            let (states, broken) = bonds;
+            *totals = BondTotals::default();
+            damper_force.fill(Vec3::zeros());
+            damper_torque.fill(Vec3::zeros());
+            let first = task.first_sphere;
+            for b in task.items.clone() {
+                let local = b - task.items.start;
+                if broken[local] {
+                    continue;
+                }
+                let (i, j) = (pairs[b].0 as usize, pairs[b].1 as usize);
+                let kinematics = motion.bond_kinematics(space, i, j, time_step);
+                let response = law.evaluate(&properties[b], &kinematics, &mut states[local]);
+                if response.broken {
+                    broken[local] = true;
+                    continue;
+                }
+                let (li, lj) = (i - first, j - first);
+                force[li] += response.force_on_i;
+                force[lj] -= response.force_on_i;
+                torque[li] += response.moment_on_i;
+                torque[lj] += response.moment_on_j;
+                totals.potential_energy += response.potential_energy;
+                if !damped {
+                    continue;
+                }
+                let dampers = &response.dampers;
+                if !(integrated_alone[i] && integrated_alone[j]) {
+                    totals.clump_damper_power += dampers.dissipation_power;
+                    continue;
+                }
+                damper_force[li] += dampers.force_on_i;
+                damper_force[lj] -= dampers.force_on_i;
+                damper_torque[li] += dampers.moment_on_i;
+                damper_torque[lj] += dampers.moment_on_j;
+                let jump = motion.velocity[j] - kinematics.velocity_j;
+                totals.damper_jump_power += dampers.force_on_i.dot(&jump);
             }
-            let (i, j) = (self.pairs[b].0 as usize, self.pairs[b].1 as usize);
-            spheres.force[i] += response.force_on_i;
-            spheres.force[j] -= response.force_on_i;
-            spheres.torque[i] += response.moment_on_i;
-            spheres.torque[j] += response.moment_on_j;
-            totals.potential_energy += response.potential_energy;
-            if !self.damped {
-                continue;
-            }
-            if in_clump(i) || in_clump(j) {
-                totals.clump_damper_power += response.dampers.dissipation_power;
-                continue;
-            }
-            let dampers = &response.dampers;
-            self.dampers.force[i] += dampers.force_on_i;
-            self.dampers.force[j] -= dampers.force_on_i;
-            self.dampers.torque[i] += dampers.moment_on_i;
-            self.dampers.torque[j] += dampers.moment_on_j;
-            self.dampers.jump_power += load.damper_jump_power;
+        };
+        self.tasks.run(loads, bond_state, &mut self.task_totals, &work);
+        let mut totals = BondTotals::default();
+        for part in &self.task_totals {
+            totals.potential_energy += part.potential_energy;
+            totals.clump_damper_power += part.clump_damper_power;
+            totals.damper_jump_power += part.damper_jump_power;
+        }
+        if damped {
+            self.dampers.jump_power = totals.damper_jump_power;
         }
         totals
     }

@@ -9,7 +9,7 @@
 //! and `N/2` more give the same state bit for bit.
 
 use crate::bonds::{Bonds, BondsCheckpoint};
-use crate::clump::Clumps;
+use crate::clump::{Clumps, is_clump};
 use crate::contacts::{Contacts, ContactsCheckpoint};
 use crate::error::StepError;
 use crate::guard::Guard;
@@ -123,9 +123,9 @@ impl<S: Space, H, B> Checkpoint<S, H, B> {
         if !contacts.pairs.iter().all(in_range) || !contacts.pairs.windows(2).all(|w| w[0] < w[1]) {
             return fail("contacts: pairs must be existing spheres in ascending order".into());
         }
-        let rigid = self.world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid).count();
+        let rigid = self.world.bodies.list.iter().filter(|b| is_clump(b)).count();
         if self.clumps.list.len() != rigid {
-            return fail(format!("{} clumps for {rigid} rigid bodies", self.clumps.list.len()));
+            return fail(format!("{} clumps for {rigid} rigid bodies of more than one sphere", self.clumps.list.len()));
         }
         for clump in &self.clumps.list {
             let body = self.world.bodies.list.get(clump.body);
@@ -189,6 +189,8 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             dissipated_bond: checkpoint.ledger.dissipated_bond,
             forces_ready: checkpoint.loads_ready,
             initial_total: checkpoint.initial_total,
+            phase_times: Default::default(),
+            partials: Vec::new(),
         })
     }
 }

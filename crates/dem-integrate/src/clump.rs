@@ -7,10 +7,12 @@
 //! `x_s = X + q o_s`, `v_s = V + w x (q o_s)`, `w_s = w`, `w = q (I^-1 q^-1 L)`.
 
 use crate::rotation::free_rotor_step;
+use crate::tasks::{Task, Tasks};
 use crate::world::{World, velocity_in_body_image};
 use dem_core::{BodyKind, Mat3, Quat, Vec3};
 use dem_geometry::Space;
 use nalgebra::{Rotation3, SymmetricEigen};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// One rigid body made of spheres. Serde (all of it, the loads of the last evaluation included), so that a
@@ -103,8 +105,9 @@ impl Clump {
         let first = world.bodies.list[self.body].first;
         self.force = Vec3::zeros();
         self.torque = Vec3::zeros();
+        let rotation = self.orientation.to_rotation_matrix();
         for (k, offset) in self.offsets.iter().enumerate() {
-            let branch_vector = self.orientation.transform_vector(offset);
+            let branch_vector = rotation * offset;
             self.force += s.force[first + k];
             self.torque += branch_vector.cross(&s.force[first + k]) + s.torque[first + k];
         }
@@ -124,70 +127,151 @@ impl Clump {
     }
 
     /// Places the spheres rigidly on the clump: positions, velocities, angular velocities, orientations.
-    fn place<S: Space>(&self, world: &mut World<S>) {
-        let first = world.bodies.list[self.body].first;
+    /// `spheres` is a view of the sphere arrays whose index 0 is sphere `first`.
+    /// With `motion_only`, positions and orientations are left as they are (after a kick, which changes only
+    /// velocities; the position is still computed, to know the image each sphere's velocity is seen in).
+    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, motion_only: bool) {
+        let ((position, velocity), (angular_velocity, orientation)) = spheres;
         let w = self.angular_velocity();
-        let s = &mut world.spheres;
+        let rotation = self.orientation.to_rotation_matrix();
         for (k, offset) in self.offsets.iter().enumerate() {
-            let branch_vector = self.orientation.transform_vector(offset);
-            let mut position = self.centre + branch_vector;
-            let mut velocity = self.velocity + w.cross(&branch_vector);
-            world.space.wrap(&mut position, &mut velocity);
-            s.position[first + k] = position;
-            s.velocity[first + k] = velocity;
-            s.angular_velocity[first + k] = w;
-            s.orientation[first + k] = self.orientation * self.sphere_orientations[k];
+            let branch_vector = rotation * offset;
+            let mut x = self.centre + branch_vector;
+            let mut v = self.velocity + w.cross(&branch_vector);
+            space.wrap(&mut x, &mut v);
+            velocity[first + k] = v;
+            angular_velocity[first + k] = w;
+            if !motion_only {
+                position[first + k] = x;
+                orientation[first + k] = self.orientation * self.sphere_orientations[k];
+            }
         }
     }
 }
 
-/// The rigid bodies of a scene.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// The sphere arrays a clump writes when it places its spheres: `((x, v), (w, q))`.
+type SphereStateMut<'a> = ((&'a mut [Vec3], &'a mut [Vec3]), (&'a mut [Vec3], &'a mut [Quat]));
+
+/// Clumps per parallel task.
+const CLUMP_GRAIN: usize = 64;
+
+/// The rigid bodies of a scene (equal when their clumps are: the task runs are derived).
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Clumps {
     /// One clump per rigid body.
     pub list: Vec<Clump>,
+    /// Runs of clumps over disjoint sphere ranges, for parallel placement; rebuilt when the list changes.
+    #[serde(skip)]
+    tasks: Tasks,
+    #[serde(skip)]
+    task_clumps: usize,
+    #[serde(skip)]
+    task_slots: Vec<()>,
+}
+
+impl PartialEq for Clumps {
+    fn eq(&self, other: &Self) -> bool {
+        self.list == other.list
+    }
 }
 
 impl Clumps {
-    /// A clump for every body marked [`BodyKind::Rigid`], and its spheres placed rigidly on it.
+    /// A clump for every body marked [`BodyKind::Rigid`] with more than one sphere (a rigid body of one
+    /// sphere is a sphere, integrated as one), and its spheres placed rigidly on it.
     pub fn from_world<S: Space>(world: &mut World<S>) -> Self {
         let list: Vec<Clump> = (0..world.bodies.len())
-            .filter(|&b| world.bodies.list[b].kind == BodyKind::Rigid)
+            .filter(|&b| is_clump(&world.bodies.list[b]))
             .map(|b| Clump::from_body(world, b))
             .collect();
-        for clump in &list {
-            clump.place(world);
+        let mut clumps = Self { list, ..Self::default() };
+        clumps.place(world, false);
+        clumps
+    }
+
+    fn refresh_tasks<S>(&mut self, world: &World<S>) {
+        if self.task_clumps != self.list.len() || self.task_slots.len() != self.tasks.len() {
+            let spans: Vec<(usize, usize)> = self
+                .list
+                .iter()
+                .map(|c| {
+                    let body = &world.bodies.list[c.body];
+                    (body.first, body.first + body.count.max(1) - 1)
+                })
+                .collect();
+            self.tasks = Tasks::new(&spans, CLUMP_GRAIN);
+            self.task_slots = vec![(); self.tasks.len()];
+            self.task_clumps = self.list.len();
         }
-        Self { list }
     }
 
     /// A half kick with the loads of the last [`Clumps::gather`]; the spheres' velocities follow at the next
     /// [`Clumps::place`] or [`Clumps::drift`].
     pub(crate) fn kick(&mut self, h: f64) {
-        self.list.iter_mut().for_each(|c| c.kick(h));
+        self.list.par_iter_mut().with_min_len(CLUMP_GRAIN).for_each(|c| c.kick(h));
     }
 
-    /// Drift, and placement of the spheres.
+    /// Drift, and placement of the spheres (clumps in parallel: each writes only its own spheres).
     pub(crate) fn drift<S: Space>(&mut self, world: &mut World<S>, dt: f64) {
-        for clump in &mut self.list {
-            clump.drift(&world.space, dt);
-            clump.place(world);
+        if self.list.is_empty() {
+            return;
         }
+        self.refresh_tasks(world);
+        let World { spheres, bodies, space, .. } = world;
+        let (space, bodies) = (&*space, &*bodies);
+        let spheres = sphere_state_of(spheres);
+        let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], _: &mut ()| {
+            let mut view = view;
+            for clump in clumps.iter_mut() {
+                clump.drift(space, dt);
+                let first = bodies.list[clump.body].first - task.first_sphere;
+                clump.place(space, first, reborrow(&mut view), false);
+            }
+        };
+        self.tasks.run(spheres, &mut self.list[..], &mut self.task_slots, &work);
     }
 
-    /// Places every clump's spheres (after a kick changed the velocities).
-    pub(crate) fn place<S: Space>(&self, world: &mut World<S>) {
-        self.list.iter().for_each(|c| c.place(world));
+    /// Places every clump's spheres: all of their state, or with `motion_only` their velocities and angular
+    /// velocities alone (after a kick).
+    pub(crate) fn place<S: Space>(&mut self, world: &mut World<S>, motion_only: bool) {
+        if self.list.is_empty() {
+            return;
+        }
+        self.refresh_tasks(world);
+        let World { spheres, bodies, space, .. } = world;
+        let (space, bodies) = (&*space, &*bodies);
+        let spheres = sphere_state_of(spheres);
+        let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], _: &mut ()| {
+            let mut view = view;
+            for clump in clumps.iter() {
+                let first = bodies.list[clump.body].first - task.first_sphere;
+                clump.place(space, first, reborrow(&mut view), motion_only);
+            }
+        };
+        self.tasks.run(spheres, &mut self.list[..], &mut self.task_slots, &work);
     }
 
     /// Sums the loads on each clump's spheres.
-    pub(crate) fn gather<S>(&mut self, world: &World<S>) {
-        self.list.iter_mut().for_each(|c| c.gather(world));
+    pub(crate) fn gather<S: Sync>(&mut self, world: &World<S>) {
+        self.list.par_iter_mut().with_min_len(CLUMP_GRAIN).for_each(|c| c.gather(world));
     }
 
     /// Kinetic energy of all clumps, J.
     pub fn kinetic_energy(&self) -> f64 {
         self.list.iter().map(Clump::kinetic_energy).sum()
     }
+}
+
+/// Whether the stepper integrates `body` as a clump: rigid, and of more than one sphere.
+pub fn is_clump(body: &dem_core::Body) -> bool {
+    body.kind == BodyKind::Rigid && body.count > 1
+}
+
+fn sphere_state_of(s: &mut dem_core::Spheres) -> SphereStateMut<'_> {
+    ((&mut s.position[..], &mut s.velocity[..]), (&mut s.angular_velocity[..], &mut s.orientation[..]))
+}
+
+fn reborrow<'a>(view: &'a mut SphereStateMut<'_>) -> SphereStateMut<'a> {
+    let ((x, v), (w, q)) = view;
+    ((&mut **x, &mut **v), (&mut **w, &mut **q))
 }

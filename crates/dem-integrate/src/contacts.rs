@@ -69,7 +69,18 @@ pub struct Contacts<C: ContactLaw> {
     /// Body mass of each sphere (for the contact's effective body mass).
     body_mass: Vec<f64>,
     self_contact: SelfContact,
+    /// The pairs of each sphere, ascending (compressed rows: sphere `k`'s are
+    /// `sphere_pairs[sphere_rows[k]..sphere_rows[k + 1]]`), each as `2 p + side`, `side` 0 when the sphere is
+    /// the pair's `i`: the per-sphere sum of [`Contacts::apply`] walks them in pair order.
+    sphere_rows: Vec<u32>,
+    sphere_pairs: Vec<u32>,
+    /// Per-chunk energy sums of the last evaluation (scratch, kept to allocate nothing per step).
+    partials: Vec<(f64, f64)>,
 }
+
+/// Spheres per chunk of the per-sphere sum of contact loads (a fixed size, so that the energy sums are
+/// the same for any number of threads).
+const SPHERE_CHUNK: usize = 1024;
 
 impl<C: ContactLaw> Contacts<C> {
     /// Contacts with a Verlet skin, m.
@@ -82,6 +93,9 @@ impl<C: ContactLaw> Contacts<C> {
             old_history: Vec::new(),
             body_mass: Vec::new(),
             self_contact,
+            sphere_rows: Vec::new(),
+            sphere_pairs: Vec::new(),
+            partials: Vec::new(),
         }
     }
 
@@ -101,7 +115,7 @@ impl<C: ContactLaw> Contacts<C> {
     }
 
     /// Rebuilds the list if needed, carrying each surviving pair's history over.
-    fn update<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
+    pub(crate) fn update<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
         if self.body_mass.len() != world.spheres.len() {
             self.body_mass = world.body_mass_of_spheres();
         }
@@ -134,6 +148,25 @@ impl<C: ContactLaw> Contacts<C> {
             .build(&world.space, &spheres.position, &spheres.radius, may_touch)
             .map_err(|source| StepError::Geometry { step: world.step, source })?;
         let pairs = self.list.pairs();
+        let n = spheres.len();
+        self.sphere_rows.clear();
+        self.sphere_rows.resize(n + 1, 0);
+        for &(i, j) in pairs {
+            self.sphere_rows[i as usize + 1] += 1;
+            self.sphere_rows[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            self.sphere_rows[k + 1] += self.sphere_rows[k];
+        }
+        self.sphere_pairs.clear();
+        self.sphere_pairs.resize(2 * pairs.len(), 0);
+        let mut next: Vec<u32> = self.sphere_rows[..n].to_vec();
+        for (p, &(i, j)) in pairs.iter().enumerate() {
+            for (sphere, side) in [(i as usize, 0), (j as usize, 1)] {
+                self.sphere_pairs[next[sphere] as usize] = 2 * p as u32 + side;
+                next[sphere] += 1;
+            }
+        }
         self.records.clear();
         self.records.resize(pairs.len(), ContactRecord::default());
         self.history.clear();
@@ -187,16 +220,10 @@ impl<C: ContactLaw> Contacts<C> {
         Ok(contacts)
     }
 
-    /// Evaluates every candidate pair and adds the loads of touching ones to the spheres, in pair order.
-    /// Returns the contact elastic energy and the power dissipated in contacts.
-    pub(crate) fn apply<S: Space, B: BondLaw>(
-        &mut self,
-        law: &C,
-        world: &mut World<S>,
-        bonds: &Bonds<B>,
-        time_step: f64,
-    ) -> Result<(f64, f64), StepError> {
-        self.update(world, bonds)?;
+    /// Evaluates every candidate pair and sets each sphere's load to the sum over its touching pairs, in
+    /// pair order (what a serial pass adding pair after pair would give, bit for bit). Returns the
+    /// contact elastic energy and the power dissipated in contacts. [`Contacts::update`] must have run.
+    pub(crate) fn apply<S: Space>(&mut self, law: &C, world: &mut World<S>, time_step: f64) -> (f64, f64) {
         {
             let spheres = &world.spheres;
             let space = &world.space;
@@ -240,17 +267,39 @@ impl<C: ContactLaw> Contacts<C> {
                     };
                 });
         }
-        let (mut elastic, mut dissipation) = (0.0, 0.0);
+        let (records, rows, entries) = (&self.records, &self.sphere_rows, &self.sphere_pairs);
         let spheres = &mut world.spheres;
-        for record in self.records.iter().filter(|r| r.touching) {
-            let (i, j) = (record.i as usize, record.j as usize);
-            spheres.force[i] += record.force;
-            spheres.force[j] -= record.force;
-            spheres.torque[i] += record.torque_i;
-            spheres.torque[j] += record.torque_j;
-            elastic += record.elastic_energy;
-            dissipation += record.dissipation_power;
-        }
-        Ok((elastic, dissipation))
+        spheres
+            .force
+            .par_chunks_mut(SPHERE_CHUNK)
+            .zip(spheres.torque.par_chunks_mut(SPHERE_CHUNK))
+            .enumerate()
+            .map(|(chunk, (forces, torques))| {
+                let (mut elastic, mut dissipation) = (0.0, 0.0);
+                for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
+                    let k = chunk * SPHERE_CHUNK + offset;
+                    let (mut f, mut t) = (Vec3::zeros(), Vec3::zeros());
+                    for &entry in &entries[rows[k] as usize..rows[k + 1] as usize] {
+                        let record = &records[(entry >> 1) as usize];
+                        if !record.touching {
+                            continue;
+                        }
+                        if entry & 1 == 0 {
+                            f += record.force;
+                            t += record.torque_i;
+                            elastic += record.elastic_energy;
+                            dissipation += record.dissipation_power;
+                        } else {
+                            f -= record.force;
+                            t += record.torque_j;
+                        }
+                    }
+                    *force = f;
+                    *torque = t;
+                }
+                (elastic, dissipation)
+            })
+            .collect_into_vec(&mut self.partials);
+        self.partials.iter().fold((0.0, 0.0), |(e, d), (pe, pd)| (e + pe, d + pd))
     }
 }

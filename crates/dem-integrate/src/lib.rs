@@ -15,8 +15,10 @@ pub mod energy;
 pub mod error;
 pub mod guard;
 pub mod hooks;
+pub mod phases;
 pub mod rotation;
 pub mod stepper;
+mod tasks;
 pub mod timestep;
 pub mod world;
 
@@ -28,6 +30,7 @@ pub use energy::{EnergyLedger, RodEnergy, rod_energy};
 pub use error::StepError;
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
+pub use phases::{Phase, PhaseTimes};
 pub use stepper::Simulation;
 pub use timestep::{LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step};
 pub use world::World;

@@ -6,12 +6,27 @@
 //! Hamiltonian `L_k^2 / (2 I_k)` (a rotation about principal axis `k` by `t L_k / I_k`), is symplectic and
 //! time-reversible and keeps `|L|` exactly: energy errors stay bounded instead of drifting.
 
-use dem_core::{Quat, Vec3};
-use nalgebra::Unit;
+use dem_core::{Quat, Vec3, sin_cos};
+use nalgebra::Quaternion;
+
+/// The unit quaternion of the rotation vector `v` (angle `|v|` about `v/|v|`),
+/// `(cos(|v|/2), sin(|v|/2) v/|v|)`. Per-step rotations are tiny, so below `|v| = 1e-3` both parts come from
+/// series in `|v|^2` (no square root, no library call): `cos(t/2) = 1 - t^2/8 + t^4/384`,
+/// `sin(t/2)/t = 1/2 - t^2/48 + t^4/3840`, truncated below `t^6/46080 < 3e-23`, far under round-off.
+pub fn rotation_quaternion(v: &Vec3) -> Quat {
+    let t2 = v.norm_squared();
+    if t2 < 1e-6 {
+        let scalar = 1.0 - t2 * (1.0 / 8.0) * (1.0 - t2 * (1.0 / 48.0));
+        let vector_scale = 0.5 - t2 * (1.0 / 48.0) * (1.0 - t2 * (1.0 / 80.0));
+        Quat::new_unchecked(Quaternion::from_parts(scalar, v * vector_scale))
+    } else {
+        Quat::from_scaled_axis(*v)
+    }
+}
 
 /// Turns `orientation` by angular velocity `w` (world frame) for time `dt`: `q <- exp(w dt) q`, normalised.
 pub fn turn(orientation: &Quat, angular_velocity: &Vec3, dt: f64) -> Quat {
-    let mut turned = Quat::from_scaled_axis(angular_velocity * dt) * orientation;
+    let mut turned = rotation_quaternion(&(angular_velocity * dt)) * orientation;
     turned.renormalize();
     turned
 }
@@ -21,8 +36,8 @@ pub fn turn(orientation: &Quat, angular_velocity: &Vec3, dt: f64) -> Quat {
 pub fn free_rotor_step(orientation: &mut Quat, momentum: &mut Vec3, inertia: &Vec3, h: f64) {
     for (axis, fraction) in [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)] {
         let angle = fraction * h * momentum[axis] / inertia[axis];
-        let principal_axis = Unit::new_unchecked(Vec3::ith(axis, 1.0));
-        let rotation = Quat::from_axis_angle(&principal_axis, angle);
+        let (sin, cos) = sin_cos(0.5 * angle);
+        let rotation = Quat::new_unchecked(Quaternion::from_parts(cos, Vec3::ith(axis, sin)));
         // The body turns by +angle about the axis, so its momentum seen in the body frame turns back.
         *momentum = rotation.inverse_transform_vector(momentum);
         *orientation *= rotation;

@@ -17,17 +17,19 @@
 //! so are bonds to a sphere of a rigid clump.
 
 use crate::bonds::Bonds;
-use crate::clump::Clumps;
+use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
 use crate::energy::{EnergyLedger, rod_energy};
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
+use crate::phases::{Phase, PhaseClock, PhaseTimes};
 use crate::rotation::turn;
+use crate::tasks::ordered_sum;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{BodyKind, Vec3};
+use dem_core::Vec3;
 use dem_geometry::Space;
 use rayon::prelude::*;
 
@@ -59,12 +61,15 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) dissipated_bond: f64,
     pub(crate) forces_ready: bool,
     pub(crate) initial_total: Option<f64>,
+    pub(crate) phase_times: PhaseTimes,
+    /// Per-chunk partial sums of the kicks' damper work (scratch, so a step allocates nothing).
+    pub(crate) partials: Vec<f64>,
 }
 
 /// Which spheres the stepper integrates on their own (all but those of rigid clumps).
 pub(crate) fn integrated_alone<S>(world: &World<S>) -> Vec<bool> {
     let mut alone = vec![true; world.spheres.len()];
-    for body in world.bodies.list.iter().filter(|b| b.kind == BodyKind::Rigid) {
+    for body in world.bodies.list.iter().filter(|b| is_clump(b)) {
         alone[body.spheres()].fill(false);
     }
     alone
@@ -107,6 +112,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             dissipated_bond: 0.0,
             forces_ready: false,
             initial_total: None,
+            phase_times: PhaseTimes::default(),
+            partials: Vec::new(),
         }
     }
 
@@ -126,6 +133,16 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// The time step, s.
     pub fn time_step(&self) -> f64 {
         self.time_step
+    }
+
+    /// Wall time per phase of the steps since the start or the last [`Simulation::reset_phase_times`].
+    pub fn phase_times(&self) -> &PhaseTimes {
+        &self.phase_times
+    }
+
+    /// Starts the phase breakdown afresh (after a warm-up, say).
+    pub fn reset_phase_times(&mut self) {
+        self.phase_times = PhaseTimes::default();
     }
 
     /// The contacts of the last force evaluation.
@@ -165,7 +182,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// Evaluates the loads at the present state (done once before the first step).
     pub fn prepare(&mut self) -> Result<(), StepError> {
         if !self.forces_ready {
-            self.compute_forces()?;
+            let mut times = PhaseTimes::default();
+            self.compute_forces(&mut PhaseClock::start(&mut times))?;
             self.forces_ready = true;
             self.initial_total = Some(self.energy().total());
         }
@@ -175,31 +193,69 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// One velocity-Verlet step.
     pub fn step(&mut self) -> Result<(), StepError> {
         self.prepare()?;
+        let mut times = self.phase_times;
+        let mut clock = PhaseClock::start(&mut times);
+        let outcome = self.timed_step(&mut clock);
+        times.steps += 1;
+        self.phase_times = times;
+        outcome
+    }
+
+    fn timed_step(&mut self, clock: &mut PhaseClock<'_>) -> Result<(), StepError> {
         let dt = self.time_step;
         self.kick(0.5 * dt);
         self.drift(dt);
+        clock.charge(Phase::Integration);
+        self.clumps.kick(0.5 * dt);
+        self.clumps.drift(&mut self.world, dt);
+        clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
         self.hook.before_forces(&mut self.world);
-        let (contact_power, clump_bond_power) = self.compute_forces()?;
+        clock.charge(Phase::Integration);
+        let (contact_power, clump_bond_power) = self.compute_forces(clock)?;
         self.kick(0.5 * dt);
-        self.clumps.place(&mut self.world);
+        clock.charge(Phase::Integration);
+        self.clumps.kick(0.5 * dt);
+        self.clumps.place(&mut self.world, true);
+        clock.charge(Phase::Clumps);
         self.dissipated_contact += contact_power * dt;
         self.dissipated_bond += clump_bond_power * dt;
-        self.check()
+        let checked = self.check();
+        clock.charge(Phase::Integration);
+        checked
     }
 
+    /// Half kick of the spheres integrated alone, `v += F/m h`, `w += T/J h`; with bond dampers it first
+    /// books their work over the kick, `v_new = v_old + F h/m`, so the mean velocity over the kick is
+    /// `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`, so its work is the spheres'
+    /// share plus `F_d . J`. The work is summed in fixed chunks of spheres (bit-identical results for any
+    /// thread count). Clumps are kicked apart ([`Clumps::kick`]).
     fn kick(&mut self, h: f64) {
-        if self.bonds.damped() {
-            self.book_bond_damping(h);
-        }
+        let alone = &self.integrated_alone;
         let s = &mut self.world.spheres;
+        if self.bonds.damped() {
+            let dampers = self.bonds.damper_loads();
+            let (velocity, angular_velocity) = (&s.velocity, &s.angular_velocity);
+            let (force, torque, mass, inertia) = (&s.force, &s.torque, &s.mass, &s.inertia);
+            let sphere_work = ordered_sum(s.len(), PARALLEL_GRAIN, &mut self.partials, |range| {
+                let mut work = 0.0;
+                for k in range.filter(|&k| alone[k]) {
+                    let mean_velocity = velocity[k] + force[k] * (0.5 * h / mass[k]);
+                    let mean_angular_velocity = angular_velocity[k] + torque[k] * (0.5 * h / inertia[k]);
+                    work += dampers.force[k].dot(&mean_velocity) + dampers.torque[k].dot(&mean_angular_velocity);
+                }
+                work
+            });
+            // The dampers' work on the spheres is negative; what they dissipate is its opposite.
+            self.dissipated_bond -= (dampers.jump_power + sphere_work) * h;
+        }
         s.velocity
             .par_iter_mut()
             .zip(s.angular_velocity.par_iter_mut())
             .zip(s.force.par_iter().zip(s.torque.par_iter()))
             .zip(s.mass.par_iter().zip(s.inertia.par_iter()))
-            .zip(self.integrated_alone.par_iter())
+            .zip(alone.par_iter())
             .with_min_len(PARALLEL_GRAIN)
             .for_each(|((((v, w), (f, t)), (m, j)), &alone)| {
                 if alone {
@@ -207,24 +263,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     *w += t * (h / j);
                 }
             });
-        self.clumps.kick(h);
-    }
-
-    /// Books the work the bond dampers do in a kick of length `h`, before it: `v_new = v_old + F h/m`, so the
-    /// mean velocity over the kick is `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`,
-    /// so its work is the spheres' share plus `F_d . J`. Serial, in sphere order (bit-identical results for
-    /// any thread count).
-    fn book_bond_damping(&mut self, h: f64) {
-        let s = &self.world.spheres;
-        let dampers = self.bonds.damper_loads();
-        let mut work = dampers.jump_power;
-        for k in (0..s.len()).filter(|&k| self.integrated_alone[k]) {
-            let mean_velocity = s.velocity[k] + s.force[k] * (0.5 * h / s.mass[k]);
-            let mean_angular_velocity = s.angular_velocity[k] + s.torque[k] * (0.5 * h / s.inertia[k]);
-            work += dampers.force[k].dot(&mean_velocity) + dampers.torque[k].dot(&mean_angular_velocity);
-        }
-        // The dampers' work on the spheres is negative; what they dissipate is its opposite.
-        self.dissipated_bond -= work * h;
     }
 
     fn drift(&mut self, dt: f64) {
@@ -243,21 +281,29 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     *q = turn(q, w, dt);
                 }
             });
-        self.clumps.drift(&mut self.world, dt);
     }
 
     /// Loads at the present state; returns the power dissipated in contacts and in bonds to clump spheres
     /// (the work of the other bonds' dampers is booked in the kicks).
-    fn compute_forces(&mut self) -> Result<(f64, f64), StepError> {
-        self.world.spheres.clear_loads();
-        let (elastic, contact_power) =
-            self.contacts.apply(&self.contact_law, &mut self.world, &self.bonds, self.time_step)?;
-        let bond_totals = self.bonds.apply(&self.bond_law, &mut self.world, self.time_step);
+    fn compute_forces(&mut self, clock: &mut PhaseClock<'_>) -> Result<(f64, f64), StepError> {
+        self.contacts.update(&self.world, &self.bonds)?;
+        clock.charge(Phase::Neighbours);
+        // The contact sum sets every sphere's load; bonds and body forces add to it.
+        let (elastic, contact_power) = self.contacts.apply(&self.contact_law, &mut self.world, self.time_step);
+        clock.charge(Phase::Contacts);
+        let bond_totals = if self.bonds.is_empty() {
+            Default::default()
+        } else {
+            self.bonds.apply(&self.bond_law, &mut self.world, &self.integrated_alone, self.time_step)
+        };
+        clock.charge(Phase::Bonds);
         if let Some(g) = self.world.gravity {
             let s = &mut self.world.spheres;
-            s.force.par_iter_mut().zip(s.mass.par_iter()).for_each(|(f, m)| *f += g * *m);
+            s.force.par_iter_mut().zip(s.mass.par_iter()).with_min_len(PARALLEL_GRAIN).for_each(|(f, m)| *f += g * *m);
+            clock.charge(Phase::Integration);
         }
         self.clumps.gather(&self.world);
+        clock.charge(Phase::Clumps);
         self.contact_elastic = elastic;
         self.bond_potential = bond_totals.potential_energy;
         Ok((contact_power, bond_totals.clump_damper_power))

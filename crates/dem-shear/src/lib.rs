@@ -11,6 +11,7 @@ pub mod restitution;
 pub mod rods;
 pub mod scene_error;
 pub mod shear_averages;
+pub mod shear_bench;
 pub mod shear_cell;
 pub mod shear_checkpoint;
 pub mod statistics;
@@ -26,6 +27,7 @@ pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};
 pub use scene_error::SceneError;
 pub use shear_averages::{ShearAverages, ShearSample, WorkBalance};
+pub use shear_bench::{ShearBench, bench_shear_cell};
 pub use shear_cell::{
     BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,
     run_shear_cell_with_checkpoints,

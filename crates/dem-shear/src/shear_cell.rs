@@ -328,7 +328,8 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<'_, C, B> {
     }
 }
 
-fn sample<C: ContactLaw, B: BondLaw>(
+/// One sample of the cell: stress (per rod and per sphere), energies, contacts.
+pub(crate) fn sample<C: ContactLaw, B: BondLaw>(
     simulation: &Simulation<ShearedBox, C, B, LeesEdwards>,
     frame: &ShearFrame,
 ) -> ShearSample {
