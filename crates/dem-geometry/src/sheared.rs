@@ -6,19 +6,44 @@
 //! the x and z wraps; the relative velocity loses `k U e_x`. A sphere leaving through the top re-enters at
 //! the bottom with `x -= s`, `v_x -= U`, and the reverse through the bottom.
 
-use crate::space::{GeometryError, PairImage, Space, check_length, nearest, round_to_integer, wrap_coordinate};
+use crate::space::{GeometryError, PairImage, Space, check_length, round_to_integer, wrap_coordinate};
 use dem_core::Vec3;
 
 /// Periodic box whose y-images slide in x. Serde keeps the shift and the velocity jump, so a checkpoint
 /// resumes the images where they were.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(from = "ShearedBoxFields", into = "ShearedBoxFields")]
 pub struct ShearedBox {
     lengths: Vec3,
+    /// `1/L` per axis (derived: the minimum image multiplies instead of dividing).
+    inverse_lengths: Vec3,
     shift: f64,
     jump_velocity: f64,
     /// The shift as set, not reduced modulo `L_x` (the distance the image above has slid), m.
+    sliding: f64,
+}
+
+/// What a [`ShearedBox`] is stored as.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+struct ShearedBoxFields {
+    lengths: Vec3,
+    shift: f64,
+    jump_velocity: f64,
     #[serde(default)]
     sliding: f64,
+}
+
+impl From<ShearedBoxFields> for ShearedBox {
+    fn from(f: ShearedBoxFields) -> Self {
+        let inverse_lengths = f.lengths.map(|l| 1.0 / l);
+        Self { lengths: f.lengths, inverse_lengths, shift: f.shift, jump_velocity: f.jump_velocity, sliding: f.sliding }
+    }
+}
+
+impl From<ShearedBox> for ShearedBoxFields {
+    fn from(b: ShearedBox) -> Self {
+        Self { lengths: b.lengths, shift: b.shift, jump_velocity: b.jump_velocity, sliding: b.sliding }
+    }
 }
 
 impl ShearedBox {
@@ -27,7 +52,7 @@ impl ShearedBox {
         for (axis, length) in ['x', 'y', 'z'].into_iter().zip(lengths.iter()) {
             check_length(axis, *length)?;
         }
-        Ok(Self { lengths, shift: 0.0, jump_velocity: 0.0, sliding: 0.0 })
+        Ok(ShearedBoxFields { lengths, shift: 0.0, jump_velocity: 0.0, sliding: 0.0 }.into())
     }
 
     /// Edge lengths, m.
@@ -55,13 +80,15 @@ impl ShearedBox {
 impl Space for ShearedBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         let d = a - b;
-        let image = round_to_integer(d.y / self.lengths.y);
+        let (l, inverse) = (&self.lengths, &self.inverse_lengths);
+        let image = round_to_integer(d.y * inverse.y);
         let k = image as i32;
+        let x = d.x - image * self.shift;
         PairImage {
             displacement: Vec3::new(
-                nearest(d.x - image * self.shift, self.lengths.x),
-                d.y - image * self.lengths.y,
-                nearest(d.z, self.lengths.z),
+                x - l.x * round_to_integer(x * inverse.x),
+                d.y - image * l.y,
+                d.z - l.z * round_to_integer(d.z * inverse.z),
             ),
             image: k,
         }

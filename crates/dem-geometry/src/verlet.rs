@@ -81,16 +81,21 @@ impl VerletList {
             Some(height) => ((space.image_sliding() - self.reference_sliding) / height, 0.5 * height),
             None => (0.0, 0.0),
         };
+        // The two largest squared displacements, per chunk then merged; NaN is kept as the largest.
         let (first, second) = positions
             .par_iter()
             .zip(&self.reference_positions)
             .with_min_len(4096)
-            .map(|(x, x0)| {
-                let mut u = space.displacement(x, x0);
-                u.x -= strain * (x0.y - mid_height);
-                (u.norm(), 0.0)
-            })
-            .reduce(|| (0.0, 0.0), top_two);
+            .fold(
+                || (0.0, 0.0),
+                |top, (x, x0)| {
+                    let mut u = space.displacement(x, x0);
+                    u.x -= strain * (x0.y - mid_height);
+                    insert(top, u.norm_squared())
+                },
+            )
+            .reduce(|| (0.0, 0.0), |a, b| insert(insert(a, b.0), b.1));
+        let (first, second) = (first.sqrt(), second.sqrt());
         let least_stretch = (1.0 + 0.25 * strain * strain).sqrt() - 0.5 * strain.abs();
         let used = first + second + (1.0 - least_stretch) * self.range;
         if used.is_nan() { f64::INFINITY } else { used }
@@ -138,9 +143,13 @@ impl VerletList {
     }
 }
 
-/// Merges two (largest, second largest) pairs.
-fn top_two(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
-    let mut all = [a.0, a.1, b.0, b.1];
-    all.sort_unstable_by(|x, y| y.total_cmp(x));
-    (all[0], all[1])
+/// `(largest, second largest)` after seeing `value`; a NaN counts as larger than anything.
+fn insert((first, second): (f64, f64), value: f64) -> (f64, f64) {
+    if value > first || value.is_nan() {
+        (value, first)
+    } else if value > second {
+        (first, value)
+    } else {
+        (first, second)
+    }
 }

@@ -14,7 +14,7 @@ use crate::contacts::{Contacts, ContactsCheckpoint};
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::StepHook;
-use crate::stepper::{Simulation, integrated_alone};
+use crate::stepper::{Simulation, integrated_alone, inverse_masses};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -172,8 +172,12 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
         checkpoint.check()?;
         let bonds = Bonds::resume(checkpoint.bonds);
         let contacts = Contacts::resume(checkpoint.contacts, &checkpoint.world, &bonds)?;
+        let integrated_alone = integrated_alone(&checkpoint.world);
+        let (inverse_mass, inverse_inertia) = inverse_masses(&checkpoint.world, &integrated_alone);
         Ok(Self {
-            integrated_alone: integrated_alone(&checkpoint.world),
+            inverse_mass,
+            inverse_inertia,
+            integrated_alone,
             world: checkpoint.world,
             contact_law,
             bond_law,

@@ -25,7 +25,6 @@ use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
 use crate::rotation::turn;
-use crate::tasks::ordered_sum;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -55,6 +54,9 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) contacts: Contacts<C>,
     pub(crate) time_step: f64,
     pub(crate) integrated_alone: Vec<bool>,
+    /// `1/m` and `1/J` of each sphere integrated alone, 0 for a clump's (derived at construction).
+    pub(crate) inverse_mass: Vec<f64>,
+    pub(crate) inverse_inertia: Vec<f64>,
     pub(crate) bond_potential: f64,
     pub(crate) contact_elastic: f64,
     pub(crate) dissipated_contact: f64,
@@ -64,6 +66,13 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) phase_times: PhaseTimes,
     /// Per-chunk partial sums of the kicks' damper work (scratch, so a step allocates nothing).
     pub(crate) partials: Vec<f64>,
+}
+
+/// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
+pub(crate) fn inverse_masses<S>(world: &World<S>, alone: &[bool]) -> (Vec<f64>, Vec<f64>) {
+    let s = &world.spheres;
+    let inverse = |values: &[f64]| values.iter().zip(alone).map(|(m, &a)| if a { 1.0 / m } else { 0.0 }).collect();
+    (inverse(&s.mass), inverse(&s.inertia))
 }
 
 /// Which spheres the stepper integrates on their own (all but those of rigid clumps).
@@ -94,6 +103,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     ) -> Self {
         let clumps = Clumps::from_world(&mut world);
         let integrated_alone = integrated_alone(&world);
+        let (inverse_mass, inverse_inertia) = inverse_masses(&world, &integrated_alone);
         let skin = 0.1 * world.spheres.max_radius();
         Self {
             world,
@@ -106,6 +116,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             contacts: Contacts::new(skin, SelfContact::Exclude),
             time_step,
             integrated_alone,
+            inverse_mass,
+            inverse_inertia,
             bond_potential: 0.0,
             contact_elastic: 0.0,
             dissipated_contact: 0.0,
@@ -232,37 +244,39 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// share plus `F_d . J`. The work is summed in fixed chunks of spheres (bit-identical results for any
     /// thread count). Clumps are kicked apart ([`Clumps::kick`]).
     fn kick(&mut self, h: f64) {
-        let alone = &self.integrated_alone;
+        let damped = self.bonds.damped();
+        let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
+        let dampers = self.bonds.damper_loads();
         let s = &mut self.world.spheres;
-        if self.bonds.damped() {
-            let dampers = self.bonds.damper_loads();
-            let (velocity, angular_velocity) = (&s.velocity, &s.angular_velocity);
-            let (force, torque, mass, inertia) = (&s.force, &s.torque, &s.mass, &s.inertia);
-            let sphere_work = ordered_sum(s.len(), PARALLEL_GRAIN, &mut self.partials, |range| {
+        let (force, torque) = (&s.force, &s.torque);
+        s.velocity
+            .par_chunks_mut(PARALLEL_GRAIN)
+            .zip(s.angular_velocity.par_chunks_mut(PARALLEL_GRAIN))
+            .enumerate()
+            .map(|(chunk, (velocities, angular_velocities))| {
                 let mut work = 0.0;
-                for k in range.filter(|&k| alone[k]) {
-                    let mean_velocity = velocity[k] + force[k] * (0.5 * h / mass[k]);
-                    let mean_angular_velocity = angular_velocity[k] + torque[k] * (0.5 * h / inertia[k]);
-                    work += dampers.force[k].dot(&mean_velocity) + dampers.torque[k].dot(&mean_angular_velocity);
+                let first = chunk * PARALLEL_GRAIN;
+                for (offset, (v, w)) in velocities.iter_mut().zip(angular_velocities.iter_mut()).enumerate() {
+                    let k = first + offset;
+                    if inverse_mass[k] == 0.0 {
+                        continue;
+                    }
+                    let dv = force[k] * (h * inverse_mass[k]);
+                    let dw = torque[k] * (h * inverse_inertia[k]);
+                    if damped {
+                        work += dampers.force[k].dot(&(*v + dv * 0.5)) + dampers.torque[k].dot(&(*w + dw * 0.5));
+                    }
+                    *v += dv;
+                    *w += dw;
                 }
                 work
-            });
+            })
+            .collect_into_vec(&mut self.partials);
+        if damped {
+            let sphere_work: f64 = self.partials.iter().sum();
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
             self.dissipated_bond -= (dampers.jump_power + sphere_work) * h;
         }
-        s.velocity
-            .par_iter_mut()
-            .zip(s.angular_velocity.par_iter_mut())
-            .zip(s.force.par_iter().zip(s.torque.par_iter()))
-            .zip(s.mass.par_iter().zip(s.inertia.par_iter()))
-            .zip(alone.par_iter())
-            .with_min_len(PARALLEL_GRAIN)
-            .for_each(|((((v, w), (f, t)), (m, j)), &alone)| {
-                if alone {
-                    *v += f * (h / m);
-                    *w += t * (h / j);
-                }
-            });
     }
 
     fn drift(&mut self, dt: f64) {
@@ -312,7 +326,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     fn check(&self) -> Result<(), StepError> {
         let s = &self.world.spheres;
         let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        if let Some(sphere) = s.first_non_finite() {
+        let all_finite = s
+            .position
+            .par_iter()
+            .zip(s.velocity.par_iter().zip(s.angular_velocity.par_iter()))
+            .with_min_len(4 * PARALLEL_GRAIN)
+            .all(|(x, (v, w))| finite(x) && finite(v) && finite(w));
+        if !all_finite && let Some(sphere) = s.first_non_finite() {
             let quantity = if !finite(&s.position[sphere]) {
                 "position"
             } else if !finite(&s.velocity[sphere]) {

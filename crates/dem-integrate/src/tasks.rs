@@ -117,24 +117,6 @@ where
     );
 }
 
-/// A sum over `0..len` in fixed chunks of `chunk` terms: each chunk in order, in parallel, then the chunk
-/// sums in order, so the result depends on the data alone, never on the number of threads. `partials` is
-/// the caller's scratch (kept between steps so the sum allocates nothing once warm).
-pub(crate) fn ordered_sum(
-    len: usize,
-    chunk: usize,
-    partials: &mut Vec<f64>,
-    term_sum: impl Fn(std::ops::Range<usize>) -> f64 + Sync,
-) -> f64 {
-    use rayon::prelude::*;
-    partials.resize(len.div_ceil(chunk), 0.0);
-    partials
-        .par_iter_mut()
-        .enumerate()
-        .for_each(|(c, partial)| *partial = term_sum(c * chunk..len.min((c + 1) * chunk)));
-    partials.iter().sum()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
