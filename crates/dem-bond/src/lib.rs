@@ -25,5 +25,5 @@ pub use bond_law::{BondKinematics, BondLaw, BondResponse};
 pub use breakage::{BondFailure, BondStrength};
 pub use potyondy_cundall::{PotyondyCundall, PotyondyCundallState};
 pub use properties::BondProperties;
-pub use time_step::{BondMode, critical_time_step};
+pub use time_step::{BondMode, critical_time_step, mode_limits};
 pub use total_rotation::{TotalRotation, TotalRotationState};

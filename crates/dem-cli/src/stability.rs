@@ -13,7 +13,11 @@
 //!   damping seen at the half step the scheme is stable for `omega dt < 2 (sqrt(1 + zeta^2) - zeta)`, i.e.
 //!   `f < (sqrt(1 + zeta^2) - zeta) / cos(pi / 2N)` (physics.md's long-chain form drops the cosine);
 //! - general: random 3-D velocities and spins, which excite the shear–bending branch too; it is compared
-//!   with the engine's time-step advisor, whose limit must lie below the measured one.
+//!   with the engine's time-step advisor (`dem_bond::mode_limits`: the exact discrete stability of the
+//!   infinite chain, damped shear–bending branch included), whose limit must lie below the measured one.
+//!   The free rod's limit is at least the infinite chain's; measured, it is 1.012 times it undamped (the
+//!   axial mode of 10 spheres, `1/cos(pi/20)`) and 1.000–1.004 times it with damping, where the branch of
+//!   the spheres turning against the bonds' shear sets it.
 
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::output::write_csv;
@@ -86,10 +90,10 @@ fn axial_theory(damping_ratio: f64) -> (f64, f64) {
     (zeta, ((1.0 + zeta * zeta).sqrt() - zeta) / cosine)
 }
 
-/// The largest stable fraction, by bisection to 0.5 % in [0.02, 3].
+/// The largest stable fraction, by bisection to 0.02 % in [0.02, 3] (the advisor is within 0.5 % of it).
 fn measured_limit(excitation: Excitation, damping_ratio: f64) -> f64 {
     let (mut stable, mut unstable) = (0.02, 3.0);
-    while unstable - stable > 0.005 * stable {
+    while unstable - stable > 2e-4 * stable {
         let middle = 0.5 * (stable + unstable);
         if trial(excitation, damping_ratio, middle) { stable = middle } else { unstable = middle }
     }
@@ -110,7 +114,22 @@ pub fn stability(out: &Path) -> Result<()> {
             vec![beta, zeta, theory, axial, advisor, general]
         })
         .collect();
-    let header = ["bond_damping_ratio", "axial_zeta", "axial_theory", "axial_measured", "advisor", "general_measured"];
+    let header = [
+        "bond_damping_ratio",
+        "axial_zeta",
+        "axial_theory",
+        "axial_measured",
+        "advisor",
+        "general_measured",
+        "general_measured_over_advisor",
+    ];
+    let rows: Vec<Vec<f64>> = rows
+        .into_iter()
+        .map(|mut r| {
+            r.push(r[5] / r[4]);
+            r
+        })
+        .collect();
     write_csv(&out.join("stability.csv"), &header, &rows)?;
     let curve = |label: &str, column: usize| Curve {
         label: label.to_string(),
@@ -128,15 +147,15 @@ pub fn stability(out: &Path) -> Result<()> {
                 curve("axial theory: (sqrt(1 + zeta^2) - zeta) / cos(pi/2N)", 2),
                 curve("measured, axial excitation", 3),
                 curve("measured, general excitation", 5),
-                curve("engine's advisor (all modes)", 4),
+                curve("engine's advisor (all modes, exact for the infinite chain)", 4),
             ],
             legend: SeriesLabelPosition::UpperRight,
             reference: None,
         },
     )?;
-    println!("beta_b  axial theory  axial measured  general measured  advisor");
+    println!("beta_b  axial theory  axial measured  general measured  advisor  measured/advisor");
     for r in &rows {
-        println!("{:6.3}  {:12.4}  {:14.4}  {:16.4}  {:7.4}", r[0], r[2], r[3], r[5], r[4]);
+        println!("{:6.3}  {:12.4}  {:14.4}  {:16.4}  {:7.4}  {:16.4}", r[0], r[2], r[3], r[5], r[4], r[6]);
     }
     println!("results in {}", out.display());
     Ok(())
@@ -157,13 +176,15 @@ mod tests {
         }
     }
 
-    /// The advisor's limit covers every mode: a generally excited rod is stable at 0.99 of it.
+    /// The advisor's limit covers every mode: a generally excited rod is stable at 0.99 of it; and it is
+    /// not too careful: the rod is unstable at 1.1 times it (the brief's 10 %; measured 1.000–1.013).
     #[test]
-    fn the_advisor_limit_is_stable_for_a_general_vibration() {
+    fn the_advisor_limit_is_stable_for_a_general_vibration_and_within_10_percent_of_the_measured() {
         for beta in [0.0, 0.3, 1.0] {
             let (world, bonds, axial_time) = vibrating_rod(Excitation::General, beta);
             let advisor = bonds.time_step_advice(&world, None, 1.0).stable.limit / axial_time;
             assert!(trial(Excitation::General, beta, 0.99 * advisor), "beta_b = {beta}");
+            assert!(!trial(Excitation::General, beta, 1.1 * advisor), "beta_b = {beta}: stable at 1.1 x advisor");
         }
     }
 }

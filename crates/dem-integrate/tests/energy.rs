@@ -51,10 +51,11 @@ fn undamped_free_rod_keeps_the_ledger_total_to_second_order_without_drift() {
 fn damped_free_rod_keeps_the_total_including_dissipated_to_second_order() {
     let (coarse, _) = single_threaded(|| free_rod_total_drift(0.3, 0.1, 20_000));
     let (fine, dissipated) = single_threaded(|| free_rod_total_drift(0.3, 0.05, 40_000));
-    let (practical, _) = single_threaded(|| free_rod_total_drift(0.676, 0.5, 4_000));
+    // 0.315 of the (exact) limit is the step that 0.5 of the former, 1.59 times too careful, limit gave.
+    let (practical, _) = single_threaded(|| free_rod_total_drift(0.676, 0.315, 4_000));
     println!(
         "beta_b = 0.3: 0.1 of limit {coarse:.3e}, 0.05 {fine:.3e}; dissipated {dissipated:.3} of E_0; \
-         beta_b = 0.676 at 0.5 of the limit {practical:.3e}"
+         beta_b = 0.676 at 0.315 of the limit {practical:.3e}"
     );
     // The run does dissipate (else the ledger is not tested): 90 % of the energy.
     assert!(dissipated > 0.5, "only {dissipated} dissipated");
@@ -65,11 +66,12 @@ fn damped_free_rod_keeps_the_total_including_dissipated_to_second_order() {
     assert!(fine < 1e-4, "total moved by {fine:e} at 0.05 of the limit");
     // Second order: a first-order defect in the bookkeeping would give a ratio of 2.
     assert!(coarse / fine > 3.5, "not second order: {coarse:e} at dt, {fine:e} at dt/2");
-    // A practical step: issue 5 asks for 1e-3 at 0.5 of the limit. Measured 8.3e-4 for the paper's
+    // A practical step: issue 5 asks for 1e-3 at 0.5 of the limit as it then was (0.315 of the exact one;
+    // at 0.5 of the exact limit this worst case moves by 3.4e-3, see the advisor's report). Measured 8.3e-4 for the paper's
     // beta_b = 0.676, on this worst case (the shake puts the energy in the highest modes, where Verlet's
     // fluctuation is largest: at beta_b = 0.3, with those modes ringing longer, 2.9e-3). The collision
     // below is the practical scene: 1.2e-4 at Auto.
-    assert!(practical < 1e-3, "total moved by {practical:e} at 0.5 of the limit");
+    assert!(practical < 1e-3, "total moved by {practical:e} at 0.315 of the limit");
 }
 
 /// Two coaxial 6-sphere flexible rods (E_b = 1e8 Pa, undamped) meeting end to end at 1 m/s, frictionless

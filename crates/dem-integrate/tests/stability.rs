@@ -13,6 +13,11 @@ use support::{
 /// A free 6-sphere rod (E_b = 1e8 Pa, damping `beta_b`) shaken at random (every mode excited), run for
 /// `steps` at `fraction` of the advisor's stable limit. Returns the run's outcome and the advisor's limit.
 fn run_at(beta_b: f64, fraction: f64, steps: u64) -> (Result<(), StepError>, f64) {
+    run_guarded(beta_b, fraction, steps, 2.0)
+}
+
+/// [`run_at`] with the guard at `growth` times the initial energy.
+fn run_guarded(beta_b: f64, fraction: f64, steps: u64, growth: f64) -> (Result<(), StepError>, f64) {
     let mut world = rod_world(6, BodyKind::Flexible, OpenSpace);
     shake(&mut world, 0.01, &mut Random::new(11));
     // No mean spin: the scene of the fractions measured below. (Spinning no longer matters: the incremental
@@ -24,7 +29,7 @@ fn run_at(beta_b: f64, fraction: f64, steps: u64) -> (Result<(), StepError>, f64
     let limit = advice(&world, &bonds, None, 1.0).stable.limit;
     // A guard at twice the initial energy (stricter than the default ten): "bounded" below means the total
     // never doubled.
-    let guard = Guard { energy_growth_factor: Some(2.0), energy_check_interval: 50 };
+    let guard = Guard { energy_growth_factor: Some(growth), energy_check_interval: 50 };
     let mut sim =
         simulation(world, frictionless_hertz(&contact_material(0.0)), bonds, fraction * limit).with_guard(guard);
     let outcome = sim.run(steps);
@@ -35,12 +40,15 @@ fn run_at(beta_b: f64, fraction: f64, steps: u64) -> (Result<(), StepError>, f64
     (outcome, limit)
 }
 
-/// The largest stable fraction of the advisor's limit, by bisection to 0.1 %, over `steps` steps.
+/// The largest stable fraction of the advisor's limit, by bisection to 0.1 %, over `steps` steps. The
+/// guard is at 1e3 here, as in `dem stability`: within a few per mille of the limit a stable run's measured
+/// energy swings by more than the factor 2 of [`run_at`] (1/(1 - (omega dt/2)^2) for its top mode), and an
+/// unstable one grows by e^20 or more over the run.
 fn measured_stable_fraction(beta_b: f64, steps: u64) -> f64 {
     let (mut stable, mut unstable) = (0.5, 4.0);
     while unstable - stable > 1e-3 * stable {
         let middle = 0.5 * (stable + unstable);
-        if run_at(beta_b, middle, steps).0.is_ok() { stable = middle } else { unstable = middle }
+        if run_guarded(beta_b, middle, steps, 1e3).0.is_ok() { stable = middle } else { unstable = middle }
     }
     stable
 }
@@ -53,10 +61,13 @@ fn advisor_limit_is_conservative_for_undamped_and_damped_bonds() {
             "beta_b = {beta_b}: stable up to {fraction:.4} x the advisor's limit {:.4e} s",
             run_at(beta_b, 1.0, 1).1
         );
-        // Conservative (>= 1), and not wastefully so (< 2). The Gershgorin bound on the shear–bending
-        // frequency costs 1.25 undamped; bounding zeta by (c/K)_max omega / 2 costs 1.59 at beta_b = 0.676
-        // (before that bound the advisor said 1.10 x the true limit there: 0.908 was the stable fraction).
-        assert!((1.0..2.0).contains(&fraction), "stable up to {fraction} x the advisor's limit");
+        // Conservative (>= 1), and within the brief's 10 % (< 1.1). The advisor's limit is the infinite
+        // chain's, which a free chain's is at least (dem_bond::time_step): undamped the 6-sphere rod's
+        // highest axial mode allows up to 1/cos(pi/12) = 1.035 (measured 1.020); damped (measured 1.010 at
+        // beta_b = 0.676), the shear–bending branch sets both to
+        // within a per mille. (The former Gershgorin bound cost 1.25 undamped, its damping-ratio bound 1.59
+        // at beta_b = 0.676.)
+        assert!((1.0..1.1).contains(&fraction), "stable up to {fraction} x the advisor's limit");
     }
 }
 
@@ -73,8 +84,7 @@ fn free_rod_just_under_the_advisor_limit_stays_bounded_for_1e5_steps() {
 
 #[test]
 fn run_above_the_true_limit_is_stopped_by_the_guard_never_ok_with_nans() {
-    // 1.2 x the measured true limit (1.252 and 1.594 x the advisor's, see above). At 1.2 x the advisor's
-    // limit the undamped rod is still stable (it is below 1.25): the advisor is the conservative side.
+    // 1.2 x the measured true limit (1.020 and 1.010 x the advisor's, see above).
     for beta_b in [0.0, 0.676] {
         let true_fraction = single_threaded(|| measured_stable_fraction(beta_b, 20_000));
         let (outcome, _) = single_threaded(|| run_at(beta_b, 1.2 * true_fraction, 100_000));
