@@ -175,6 +175,7 @@ impl<B: BondLaw> Bonds<B> {
             bond_properties: &self.properties,
             contact,
             impact_speed,
+            displacement: &|a, b| world.space.displacement(a, b),
         })
     }
 

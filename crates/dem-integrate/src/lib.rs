@@ -29,5 +29,8 @@ pub use error::StepError;
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
 pub use stepper::Simulation;
-pub use timestep::{LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step};
+pub use timestep::{
+    ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
+    contact_mobility,
+};
 pub use world::World;

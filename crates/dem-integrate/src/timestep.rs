@@ -1,27 +1,35 @@
 //! The time-step advisor: the stable limit of the explicit scheme for what a scene actually contains, the
 //! recommended step, and which element sets it (physics.md §4).
 //!
-//! Each element is an oscillator of highest angular frequency `omega` and damping ratio `zeta` whose
-//! damping is evaluated from the lagged (half-step) velocity. Velocity Verlet is then stable for
-//! `omega dt < 2 (sqrt(1 + zeta^2) - zeta)` (`omega dt < 2` undamped).
+//! Velocity Verlet with damping taken from the lagged (half-step) velocity is stable exactly while
+//! `dt^2 K + 2 dt C < 4 M` (see `dem_bond::time_step`); for one oscillator of `omega` and damping ratio
+//! `zeta` this is `omega dt < 2 (sqrt(1 + zeta^2) - zeta)` (`omega dt < 2` undamped).
 //!
-//! - Bonds, per mode, in a chain of spheres of mass `m` and inertia `J` (the smaller of the two ends):
-//!   axial `omega^2 = 4 K_n / m` (the zone-boundary mode of a chain; `zeta = c_n / sqrt(K_n m)`, which is
-//!   `sqrt(2) beta_b` for equal spheres); twisting `omega^2 = 4 K_tor / J`; shear and bending are coupled
-//!   through the lever arm `r = l_b / 2`, and their highest frequency is bounded (Gershgorin, on the
-//!   mass-normalised stiffness rows) by `4 K_t / m + 4 K_t r / sqrt(m J)` and
-//!   `(2 K_t r^2 + 2 K_ben + 2 |K_t r^2 - K_ben|) / J + 4 K_t r / sqrt(m J)`. A mode's damping ratio is at
-//!   most `(c/K)_max omega / 2` over the springs it works; for the shear–bending modes `omega` is far
-//!   above `sqrt(4 K_t / m)`, so their `zeta` is about twice the axial one (taking `sqrt(2) beta_b` there
-//!   let a run at 0.95 of the limit blow up at `beta_b = 0.676`).
+//! - Bonds: the axial, shear–bending and twisting branches of a chain of spheres like the lighter end of
+//!   each bond, from [`dem_bond::mode_limits`] (the one formula; it solves the damped shear–bending branch
+//!   exactly, and a free 10-sphere rod is measured stable up to 1.000–1.013 times its limit for
+//!   `beta_b` in [0, 1], `dem stability`).
 //! - Contacts: the Hertz tangent stiffness at the peak overlap of an impact at the expected speed,
-//!   `K = 2 E* sqrt(R* delta_max)`, acting on the pair mass at the contact; the contact time `t_c` at that
-//!   speed must also be resolved (the recommended step is at most `t_c / 50`).
+//!   `K = 2 E* sqrt(R* delta_max)`, on the pair mobility `2 w` of two of the most mobile points a contact
+//!   can hit ([`contact_mobility`]): `w = 1/m` on a flexible sphere; on sphere `k` of a rigid body of mass
+//!   `M` and inertia tensor `I`, the normal force acts through the sphere's centre `r_k` (from the centre
+//!   of mass), so `w = 1/M + lambda_max(S_k^T I^-1 S_k)`, `S_k = skew(r_k)`, the largest over the body's
+//!   spheres (a 6-sphere rod's end: `0.512/m_s`, heavier than a free sphere; the clump test measures it).
+//!   The contact time `t_c` at that speed must also be resolved (the recommended step is at most
+//!   `t_c / 50`).
+//! - Friction: a sticking Mindlin contact is a second spring, `K_t = 8 G* a` (`0.82 K` at `nu = 0.3`), at
+//!   the contact point, where a sphere's own rotation makes it lighter: `w_t = 1/m + R^2/J = 3.5/m` for a
+//!   free sphere, so `omega_t = 1.70 omega_n` for two free spheres. Measured (the `friction_*` test of
+//!   `tests/clump.rs`): a sphere rolling between two held spheres follows the tangential spring's limit,
+//!   not the normal one, and runs between the two blow up. So with `mu > 0` the advisor adds
+//!   `K_t` on `2 w_t` (`w_t` of a rigid body from `1/M + (p x t)^T I^-1 (p x t)`, `p = r_k + R n`, largest
+//!   over `n` and `t`). Without friction there is no tangential spring and no such limit.
 //! - Rigid clumps add no limit of their own: a scene of rigid rods is limited by contacts alone.
 
-use dem_bond::BondProperties;
-use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres};
+use dem_bond::{BondMode, BondProperties};
+use dem_core::{Bodies, Body, BodyKind, ContactMaterial, Mat3, Spheres, Vec3};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
 use thiserror::Error;
 
 /// Steps per contact duration that the recommended step resolves (accurate restitution needs ≥ 30).
@@ -32,25 +40,27 @@ pub const STEPS_PER_CONTACT: f64 = 50.0;
 pub enum LimitSource {
     /// Stretching of bond `bond`.
     BondAxial { bond: usize },
-    /// Shear (with the rotation it couples to) of bond `bond`.
-    BondShear { bond: usize },
-    /// Bending (with the shear it couples to) of bond `bond`.
+    /// Bending, and the shear and sphere rotation it couples to, of bond `bond`.
     BondBending { bond: usize },
     /// Twisting of bond `bond`.
     BondTwisting { bond: usize },
     /// Hertz contact stiffness at the peak overlap of an impact at `impact_speed`.
     Contact { impact_speed: f64 },
+    /// Mindlin tangential (sticking friction) stiffness at the peak overlap of an impact at `impact_speed`.
+    ContactTangential { impact_speed: f64 },
 }
 
 impl std::fmt::Display for LimitSource {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             LimitSource::BondAxial { bond } => write!(f, "the stretching of bond {bond}"),
-            LimitSource::BondShear { bond } => write!(f, "the shear of bond {bond}"),
             LimitSource::BondBending { bond } => write!(f, "the bending of bond {bond}"),
             LimitSource::BondTwisting { bond } => write!(f, "the twisting of bond {bond}"),
             LimitSource::Contact { impact_speed } => {
                 write!(f, "the Hertz contact stiffness at an impact speed of {impact_speed} m/s")
+            }
+            LimitSource::ContactTangential { impact_speed } => {
+                write!(f, "the sticking-friction contact stiffness at an impact speed of {impact_speed} m/s")
             }
         }
     }
@@ -148,50 +158,27 @@ pub fn oscillator_limit(omega_squared: f64, zeta: f64) -> f64 {
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega_squared.sqrt()
 }
 
-/// Largest stable step of a mode of `omega^2` whose dampers have damping times `c/K` of at most
-/// `damping_time`: the mode's damping ratio is `zeta = (phi^T C phi) omega / (2 phi^T K phi)`, at most
-/// `damping_time omega / 2`, and the limit falls as `omega` and `zeta` grow, so bounds on both bound it.
-fn mode_limit(omega_squared: f64, damping_time: f64) -> f64 {
-    oscillator_limit(omega_squared, 0.5 * damping_time * omega_squared.sqrt())
+/// The stability limits of one bond's modes, for end masses `m` and inertias `J` (the smaller ones): the
+/// branches of [`dem_bond::mode_limits`] (axial, shear–bending, twisting), the one formula for bonds.
+pub fn bond_limits(properties: &BondProperties, bond: usize, mass: f64, inertia: f64) -> [StabilityLimit; 3] {
+    dem_bond::mode_limits(properties, mass, inertia).map(|(limit, mode)| StabilityLimit {
+        limit,
+        source: match mode {
+            BondMode::Axial => LimitSource::BondAxial { bond },
+            BondMode::Bending => LimitSource::BondBending { bond },
+            BondMode::Twisting => LimitSource::BondTwisting { bond },
+        },
+    })
 }
 
-/// The stability limits of one bond's four modes, for end masses `m` and inertias `J` (the smaller ones).
-///
-/// Each mode's damping ratio is bounded by `zeta <= (c/K)_max omega / 2` over the springs the mode works
-/// ([`mode_limit`]): for the axial and twisting modes this is `c / sqrt(K m)` (`sqrt(2) beta_b` for equal
-/// spheres); the shear–rotation modes work the soft shear spring through the lever arm at a frequency far
-/// above `sqrt(4 K_t / m)`, so their damping ratio is larger (about `2.9 beta_b` for the paper's bonds) and
-/// their limit shorter than `sqrt(2) beta_b` would give.
-pub fn bond_limits(properties: &BondProperties, bond: usize, mass: f64, inertia: f64) -> [StabilityLimit; 4] {
-    let p = properties;
-    let lever = 0.5 * p.rest_length;
-    let coupling = 4.0 * p.shear_stiffness * lever / (mass * inertia).sqrt();
-    let shear_rotation = p.shear_stiffness * lever * lever;
-    // The shear and bending modes are coupled: both see the slower of the two dampers.
-    let bending_shear_damping_time = (p.shear_damping / p.shear_stiffness).max(p.bending_damping / p.bending_stiffness);
-    [
-        StabilityLimit {
-            limit: mode_limit(4.0 * p.normal_stiffness / mass, p.normal_damping / p.normal_stiffness),
-            source: LimitSource::BondAxial { bond },
-        },
-        StabilityLimit {
-            limit: mode_limit(4.0 * p.shear_stiffness / mass + coupling, bending_shear_damping_time),
-            source: LimitSource::BondShear { bond },
-        },
-        StabilityLimit {
-            limit: mode_limit(
-                (2.0 * shear_rotation + 2.0 * p.bending_stiffness + 2.0 * (shear_rotation - p.bending_stiffness).abs())
-                    / inertia
-                    + coupling,
-                bending_shear_damping_time,
-            ),
-            source: LimitSource::BondBending { bond },
-        },
-        StabilityLimit {
-            limit: mode_limit(4.0 * p.twist_stiffness / inertia, p.twist_damping / p.twist_stiffness),
-            source: LimitSource::BondTwisting { bond },
-        },
-    ]
+/// `source` with its bond index replaced by `bond`.
+fn renumbered(source: LimitSource, bond: usize) -> LimitSource {
+    match source {
+        LimitSource::BondAxial { .. } => LimitSource::BondAxial { bond },
+        LimitSource::BondBending { .. } => LimitSource::BondBending { bond },
+        LimitSource::BondTwisting { .. } => LimitSource::BondTwisting { bond },
+        other => other,
+    }
 }
 
 /// Everything the advisor needs to know about a scene.
@@ -208,15 +195,117 @@ pub struct TimeStepInputs<'a> {
     pub contact: Option<&'a ContactMaterial>,
     /// The highest impact speed expected, m/s.
     pub impact_speed: f64,
+    /// The space's minimum-image displacement `a - b` (a rigid body may straddle a periodic boundary).
+    pub displacement: &'a dyn Fn(&Vec3, &Vec3) -> Vec3,
+}
+
+/// How easily a contact force moves the point it acts on, `1/m_eff` (1/kg): the largest over a body's
+/// spheres and over the directions of the force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactMobility {
+    /// For a normal force (through a sphere's centre).
+    pub normal: f64,
+    /// For a tangential force (at the contact point, a radius from the centre).
+    pub tangential: f64,
+}
+
+/// The largest contact mobilities of `body`.
+///
+/// A flexible sphere (or a rigid body of one sphere) of mass `m`, inertia `J` and radius `R`: `1/m` for a
+/// normal force, `1/m + R^2/J` (`3.5/m` for a solid sphere) for a tangential one. A rigid body of mass `M`
+/// and inertia tensor `I` about its centre of mass, hit on sphere `k` at `r_k` from the centre along `n`:
+/// `1/M + (r_k x n)^T I^-1 (r_k x n)`, largest over `n` at `1/M + lambda_max(S_k^T I^-1 S_k)`,
+/// `S_k = skew(r_k)`; tangentially, force `t` at `p = r_k + R n` (`t . n = 0`):
+/// `1/M + (p x t)^T I^-1 (p x t)`, the largest over `t` for each `n` in closed form, over `n` searched
+/// (a 24 x 48 grid of directions, then a pattern search that halves its step 30 times).
+pub fn contact_mobility(
+    body: &Body,
+    spheres: &Spheres,
+    displacement: &dyn Fn(&Vec3, &Vec3) -> Vec3,
+) -> ContactMobility {
+    let s = spheres;
+    if body.kind != BodyKind::Rigid || body.count == 1 {
+        return body.spheres().fold(ContactMobility { normal: 0.0, tangential: 0.0 }, |most, k| ContactMobility {
+            normal: most.normal.max(1.0 / s.mass[k]),
+            tangential: most.tangential.max(1.0 / s.mass[k] + s.radius[k] * s.radius[k] / s.inertia[k]),
+        });
+    }
+    let mass = body.mass(s);
+    let centre = body.centre_of_mass(s, displacement);
+    let inverse_inertia = body
+        .inertia_tensor(s, displacement)
+        .try_inverse()
+        .expect("a body of spheres has a positive-definite inertia tensor");
+    let mut most = ContactMobility { normal: 0.0, tangential: 0.0 };
+    for k in body.spheres() {
+        let branch_vector = displacement(&s.position[k], &centre);
+        let skew = branch_vector.cross_matrix();
+        let normal = 1.0 / mass + (skew.transpose() * inverse_inertia * skew).symmetric_eigenvalues().max();
+        let tangential = 1.0 / mass + largest_tangential_rotation(&branch_vector, s.radius[k], &inverse_inertia);
+        most.normal = most.normal.max(normal);
+        most.tangential = most.tangential.max(tangential);
+    }
+    most
+}
+
+/// `max (p x t)^T I^-1 (p x t)` over unit normals `n` and unit `t` normal to `n`, `p = r + R n`.
+fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inertia: &Mat3) -> f64 {
+    let at = |polar: f64, azimuth: f64| {
+        let n = Vec3::new(polar.sin() * azimuth.cos(), polar.sin() * azimuth.sin(), polar.cos());
+        let p = branch_vector + n * radius;
+        let form = p.cross_matrix().transpose() * inverse_inertia * p.cross_matrix();
+        // An orthonormal pair normal to n, and the largest eigenvalue of the form restricted to it.
+        let e1 = if n.x.abs() < 0.9 { n.cross(&Vec3::x()) } else { n.cross(&Vec3::y()) }.normalize();
+        let e2 = n.cross(&e1);
+        let (a, b, c) = (e1.dot(&(form * e1)), e1.dot(&(form * e2)), e2.dot(&(form * e2)));
+        0.5 * (a + c) + (0.25 * (a - c) * (a - c) + b * b).sqrt()
+    };
+    let (polar_steps, azimuth_steps) = (24, 48);
+    let (mut best, mut polar, mut azimuth) = (f64::NEG_INFINITY, 0.0, 0.0);
+    for i in 0..=polar_steps {
+        for j in 0..azimuth_steps {
+            let (u, v) = (PI * i as f64 / polar_steps as f64, 2.0 * PI * j as f64 / azimuth_steps as f64);
+            let value = at(u, v);
+            if value > best {
+                (best, polar, azimuth) = (value, u, v);
+            }
+        }
+    }
+    let mut step = PI / polar_steps as f64;
+    for _ in 0..30 {
+        let mut moved = true;
+        while moved {
+            moved = false;
+            for (du, dv) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
+                let value = at(polar + du, azimuth + dv);
+                if value > best {
+                    (best, polar, azimuth, moved) = (value, polar + du, azimuth + dv, true);
+                }
+            }
+        }
+        step *= 0.5;
+    }
+    best
 }
 
 /// The stable limit, the recommended step and what sets them.
 pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
     let s = inputs.spheres;
     let mut limits: Vec<StabilityLimit> = Vec::new();
+    // The bonds of a scene are mostly alike: a bond like the last one (same constants and end spheres)
+    // has its limits, and only its index differs.
+    let mut last: Option<(&BondProperties, f64, f64, [StabilityLimit; 3])> = None;
     for (bond, ((i, j), properties)) in inputs.bond_pairs.iter().zip(inputs.bond_properties).enumerate() {
         let (i, j) = (*i as usize, *j as usize);
-        limits.extend(bond_limits(properties, bond, s.mass[i].min(s.mass[j]), s.inertia[i].min(s.inertia[j])));
+        let (mass, inertia) = (s.mass[i].min(s.mass[j]), s.inertia[i].min(s.inertia[j]));
+        let these = match last {
+            Some((p, m, j, l)) if p == properties && m == mass && j == inertia => {
+                l.map(|limit| StabilityLimit { source: renumbered(limit.source, bond), ..limit })
+            }
+            _ => bond_limits(properties, bond, mass, inertia),
+        };
+        last = Some((properties, mass, inertia, these));
+        limits.extend(these);
     }
     let mut contact_time = None;
     if let Some(material) = inputs.contact
@@ -226,34 +315,38 @@ pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
         let radius = s.radius.iter().copied().fold(f64::INFINITY, f64::min);
         let effective_radius = 0.5 * radius;
         let effective_modulus = material.effective_modulus(material);
-        // The lightest thing that can be hit: a flexible sphere, or the surface of a rigid body (whose
-        // rotation makes it lighter than its mass, 1/m = 1/M + l^2/I_min).
-        let mut struck_mass = f64::INFINITY;
+        // The most mobile point that can be hit, on either side of the contact (both sides alike).
+        let mut mobility = ContactMobility { normal: 0.0, tangential: 0.0 };
         let mut body_mass = f64::INFINITY;
         for body in &inputs.bodies.list {
-            let mass = body.mass(s);
-            body_mass = body_mass.min(mass);
-            let surface_mass = if body.kind == BodyKind::Rigid && body.count > 1 {
-                let plain = |a: &dem_core::Vec3, b: &dem_core::Vec3| a - b;
-                let centre = body.centre_of_mass(s, plain);
-                let reach = body.spheres().map(|k| (s.position[k] - centre).norm() + s.radius[k]).fold(0.0, f64::max);
-                let least_inertia = body.inertia_tensor(s, plain).symmetric_eigenvalues().min();
-                1.0 / (1.0 / mass + reach * reach / least_inertia)
-            } else {
-                body.spheres().map(|k| s.mass[k]).fold(f64::INFINITY, f64::min)
-            };
-            struck_mass = struck_mass.min(surface_mass);
+            body_mass = body_mass.min(body.mass(s));
+            let this = contact_mobility(body, s, inputs.displacement);
+            mobility.normal = mobility.normal.max(this.normal);
+            mobility.tangential = mobility.tangential.max(this.tangential);
         }
-        let pair_mass = 0.5 * struck_mass;
         let pair_body_mass = 0.5 * body_mass;
         let peak_overlap = dem_contact::hertz_peak_overlap(pair_body_mass, effective_radius, effective_modulus, speed);
-        let stiffness = 2.0 * effective_modulus * (effective_radius * peak_overlap).sqrt();
-        // Damping beta sqrt(4 m*_body K) on the pair mass m*: zeta = beta sqrt(m*_body / m*).
-        let zeta = material.damping_ratio * (pair_body_mass / pair_mass).sqrt();
+        let contact_radius = (effective_radius * peak_overlap).sqrt();
+        let stiffness = 2.0 * effective_modulus * contact_radius;
+        // The pair mobility of two such points is twice one's. Damping beta sqrt(4 m*_body K) on the
+        // effective mass 1/(2 mobility): zeta = beta sqrt(m*_body 2 mobility).
+        let pair_normal = 2.0 * mobility.normal;
+        let zeta = material.damping_ratio * (pair_body_mass * pair_normal).sqrt();
         limits.push(StabilityLimit {
-            limit: oscillator_limit(stiffness / pair_mass, zeta),
+            limit: oscillator_limit(stiffness * pair_normal, zeta),
             source: LimitSource::Contact { impact_speed: inputs.impact_speed },
         });
+        if material.friction > 0.0 {
+            // Mindlin's sticking spring K_t = 8 G* a at the contact point (a = sqrt(R* delta_max)), damped
+            // like the normal one.
+            let tangential_stiffness = 8.0 * material.effective_shear_modulus(material) * contact_radius;
+            let pair_tangential = 2.0 * mobility.tangential;
+            let zeta = material.damping_ratio * (pair_body_mass * pair_tangential).sqrt();
+            limits.push(StabilityLimit {
+                limit: oscillator_limit(tangential_stiffness * pair_tangential, zeta),
+                source: LimitSource::ContactTangential { impact_speed: inputs.impact_speed },
+            });
+        }
         contact_time =
             Some(dem_contact::hertz_contact_time(pair_body_mass, effective_radius, effective_modulus, speed));
     }
