@@ -32,5 +32,8 @@ pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
 pub use phases::{Phase, PhaseTimes};
 pub use stepper::Simulation;
-pub use timestep::{LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step};
+pub use timestep::{
+    ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
+    contact_mobility,
+};
 pub use world::World;
