@@ -86,6 +86,10 @@ pub trait BondLaw: Send + Sync {
     /// What the bond remembers between steps. Serde, so that a checkpoint of a run can store it.
     type State: Clone + Send + Sync + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned;
 
+    /// Whether the law reads the spheres' orientations (`BondKinematics::orientation_i/j`). An engine may
+    /// skip integrating orientations that no law reads; a law that needs them keeps the default.
+    const USES_ORIENTATION: bool = true;
+
     /// State of a fresh, unstressed bond made from the current kinematics.
     fn new_state(&self, properties: &BondProperties, kinematics: &BondKinematics) -> Self::State;
 

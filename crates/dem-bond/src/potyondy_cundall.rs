@@ -58,11 +58,11 @@ pub struct PotyondyCundallState {
     pub broken: bool,
 }
 
-/// Rotates `v` by the smallest rotation taking unit `from` onto unit `to`, given `k = from x to` and
-/// `cos = from . to`: `v + k x v + k x (k x v) / (1 + cos)` (Rodrigues with `sin = |k|`).
-fn tumble(v: Vec3, k: &Vec3, cos: f64) -> Vec3 {
-    let kv = k.cross(&v);
-    v + kv + k.cross(&kv) * (1.0 / (1.0 + cos))
+/// Rotates `v` by the smallest rotation taking unit `from` onto unit `to`, given `k = from x to`,
+/// `cos = from . to` and `1/(1 + cos)`: Rodrigues' `v cos + k x v + k (k . v) / (1 + cos)` (with `sin = |k|`,
+/// `(1 - cos) k̂ k̂^T = k k^T / (1 + cos)`), one cross product where `k x (k x v)` takes two.
+fn tumble(v: Vec3, k: &Vec3, cos: f64, inverse_one_plus_cos: f64) -> Vec3 {
+    v * cos + k.cross(&v) + k * (k.dot(&v) * inverse_one_plus_cos)
 }
 
 /// Rotates `v`, perpendicular to unit `axis`, about `axis` by the angle with `cos` and `sin`.
@@ -77,6 +77,8 @@ fn perpendicular(v: Vec3, axis: &Vec3) -> Vec3 {
 
 impl BondLaw for PotyondyCundall {
     type State = PotyondyCundallState;
+    /// Incremental: it follows the bond axis and the spins, never the orientations.
+    const USES_ORIENTATION: bool = false;
 
     fn new_state(&self, _properties: &BondProperties, kinematics: &BondKinematics) -> Self::State {
         PotyondyCundallState {
@@ -107,11 +109,14 @@ impl BondLaw for PotyondyCundall {
         let mid_axis = (previous_axis + n).normalize();
         let half_tumble = previous_axis.cross(&mid_axis);
         let half_tumble_cos = previous_axis.dot(&mid_axis);
+        let inverse = 1.0 / (1.0 + half_tumble_cos);
         let half_spin_angle =
             dt * 0.25 * (kinematics.angular_velocity_i + kinematics.angular_velocity_j).dot(&mid_axis);
         let (sin, cos) = sin_cos(half_spin_angle);
-        let mut shear_force = spin(tumble(state.shear_force, &half_tumble, half_tumble_cos), &mid_axis, cos, sin);
-        let mut bending_moment = spin(tumble(state.bending_moment, &half_tumble, half_tumble_cos), &mid_axis, cos, sin);
+        let mut shear_force =
+            spin(tumble(state.shear_force, &half_tumble, half_tumble_cos, inverse), &mid_axis, cos, sin);
+        let mut bending_moment =
+            spin(tumble(state.bending_moment, &half_tumble, half_tumble_cos, inverse), &mid_axis, cos, sin);
 
         // 2. Increments of Eqs. 2–4 in the mid-step frame, the spin term with the mid-step lever arm.
         let mid_half_displacement = (state.displacement + kinematics.displacement) * 0.25;
@@ -123,8 +128,8 @@ impl BondLaw for PotyondyCundall {
         let twist_moment = state.twist_moment + properties.twist_stiffness * relative_spin.dot(&mid_axis) * dt;
 
         // 3. Second half of the turn, onto the new axis (the two halves of the arc are the same rotation).
-        shear_force = spin(tumble(shear_force, &half_tumble, half_tumble_cos), &n, cos, sin);
-        bending_moment = spin(tumble(bending_moment, &half_tumble, half_tumble_cos), &n, cos, sin);
+        shear_force = spin(tumble(shear_force, &half_tumble, half_tumble_cos, inverse), &n, cos, sin);
+        bending_moment = spin(tumble(bending_moment, &half_tumble, half_tumble_cos, inverse), &n, cos, sin);
 
         // 4. Keep the stored vectors in the cross-section plane; Eq. 1 kept total.
         shear_force = perpendicular(shear_force, &n);

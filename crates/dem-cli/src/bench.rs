@@ -29,6 +29,9 @@ pub struct BenchOptions {
     pub warmup: u64,
     /// Thread counts to run each scene with.
     pub threads: Vec<usize>,
+    /// Volume factor: every box edge is multiplied by its cube root, so the scene has this many times the
+    /// spheres at the same solid fraction.
+    pub scale: f64,
 }
 
 struct Timed<'a> {
@@ -66,10 +69,18 @@ pub fn bench(options: &BenchOptions) -> Result<()> {
             scenes.push((path.display().to_string(), crate::scene::load(path)?));
         }
     }
+    if !(options.scale.is_finite() && options.scale > 0.0 && options.scale <= 1e3) {
+        bail!("--scale is {}, but it must be a volume factor in (0, 1000]", options.scale);
+    }
     for (name, scene) in &scenes {
         let SceneFile::ShearFlow(scene) = scene else {
             bail!("{name}: `dem bench` times shear flows (`ShearFlow(...)`), and this file holds another scene kind");
         };
+        let mut scene = scene.clone();
+        let lengths = scene.box_lengths() * options.scale.cbrt();
+        scene.box_edges = dem_shear::BoxEdges::Metres(lengths.x, lengths.y, lengths.z);
+        scene.validate().with_context(|| format!("{name} scaled by {}", options.scale))?;
+        let scene = &scene;
         let mut digests = Vec::new();
         for &threads in &options.threads {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
@@ -85,6 +96,14 @@ pub fn bench(options: &BenchOptions) -> Result<()> {
         }
         if digests.len() > 1 {
             println!("  final state bit-identical on {:?} threads", options.threads);
+        }
+        if let Some(peak) = peak_memory() {
+            let spheres = scene.rod_count() * scene.rod.spheres;
+            println!(
+                "  peak memory of the process {:.1} MiB, {:.0} bytes per sphere",
+                peak as f64 / 1048576.0,
+                peak as f64 / spheres as f64
+            );
         }
     }
     Ok(())
@@ -118,4 +137,12 @@ fn report(name: &str, threads: usize, result: &ShearBench) {
     }
     line += &format!(" analysis {:.3}", per_step(result.analysis));
     println!("{line}");
+}
+
+/// The process's peak resident memory, bytes (Linux: `VmHWM` of `/proc/self/status`).
+fn peak_memory() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024)
 }

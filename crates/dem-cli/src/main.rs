@@ -90,6 +90,9 @@ enum Command {
         /// Thread counts, comma-separated.
         #[arg(long, value_delimiter = ',', default_values_t = [1, 2])]
         threads: Vec<usize>,
+        /// Scale each scene's volume (and so its number of spheres) by this factor.
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
     },
 }
 
@@ -106,8 +109,8 @@ fn main() -> ExitCode {
         Command::Check { files } => {
             files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))
         }
-        Command::Bench { files, steps, warmup, threads } => {
-            bench::bench(&bench::BenchOptions { files, steps, warmup, threads })
+        Command::Bench { files, steps, warmup, threads, scale } => {
+            bench::bench(&bench::BenchOptions { files, steps, warmup, threads, scale })
         }
         Command::Stability { out } => stability::stability(&out),
         Command::Accuracy { out } => accuracy::accuracy(&out),

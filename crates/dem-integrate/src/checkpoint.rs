@@ -177,6 +177,7 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
         Ok(Self {
             inverse_mass,
             inverse_inertia,
+            track_orientations: None,
             integrated_alone,
             world: checkpoint.world,
             contact_law,

@@ -130,15 +130,18 @@ impl Clump {
     /// `spheres` is a view of the sphere arrays whose index 0 is sphere `first`.
     /// With `motion_only`, positions and orientations are left as they are (after a kick, which changes only
     /// velocities; the position is still computed, to know the image each sphere's velocity is seen in).
-    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, motion_only: bool) {
+    /// Returns whether everything placed is finite.
+    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, motion_only: bool) -> bool {
         let ((position, velocity), (angular_velocity, orientation)) = spheres;
         let w = self.angular_velocity();
         let rotation = self.orientation.to_rotation_matrix();
+        let mut finite = true;
         for (k, offset) in self.offsets.iter().enumerate() {
             let branch_vector = rotation * offset;
             let mut x = self.centre + branch_vector;
             let mut v = self.velocity + w.cross(&branch_vector);
             space.wrap(&mut x, &mut v);
+            finite &= x.iter().chain(v.iter()).all(|c| c.is_finite());
             velocity[first + k] = v;
             angular_velocity[first + k] = w;
             if !motion_only {
@@ -146,6 +149,7 @@ impl Clump {
                 orientation[first + k] = self.orientation * self.sphere_orientations[k];
             }
         }
+        finite && w.iter().all(|c| c.is_finite())
     }
 }
 
@@ -167,7 +171,7 @@ pub struct Clumps {
     #[serde(skip)]
     task_clumps: usize,
     #[serde(skip)]
-    task_slots: Vec<()>,
+    task_slots: Vec<bool>,
 }
 
 impl PartialEq for Clumps {
@@ -200,7 +204,7 @@ impl Clumps {
                 })
                 .collect();
             self.tasks = Tasks::new(&spans, CLUMP_GRAIN);
-            self.task_slots = vec![(); self.tasks.len()];
+            self.task_slots = vec![true; self.tasks.len()];
             self.task_clumps = self.list.len();
         }
     }
@@ -211,44 +215,39 @@ impl Clumps {
         self.list.par_iter_mut().with_min_len(CLUMP_GRAIN).for_each(|c| c.kick(h));
     }
 
-    /// Drift, and placement of the spheres (clumps in parallel: each writes only its own spheres).
-    pub(crate) fn drift<S: Space>(&mut self, world: &mut World<S>, dt: f64) {
-        if self.list.is_empty() {
-            return;
-        }
-        self.refresh_tasks(world);
-        let World { spheres, bodies, space, .. } = world;
-        let (space, bodies) = (&*space, &*bodies);
-        let spheres = sphere_state_of(spheres);
-        let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], _: &mut ()| {
-            let mut view = view;
-            for clump in clumps.iter_mut() {
-                clump.drift(space, dt);
-                let first = bodies.list[clump.body].first - task.first_sphere;
-                clump.place(space, first, reborrow(&mut view), false);
-            }
-        };
-        self.tasks.run(spheres, &mut self.list[..], &mut self.task_slots, &work);
+    /// Drift, and placement of the spheres (clumps in parallel: each writes only its own spheres). Returns
+    /// whether every placed sphere is finite.
+    pub(crate) fn drift<S: Space>(&mut self, world: &mut World<S>, dt: f64) -> bool {
+        self.update(world, Some(dt), false)
     }
 
     /// Places every clump's spheres: all of their state, or with `motion_only` their velocities and angular
-    /// velocities alone (after a kick).
-    pub(crate) fn place<S: Space>(&mut self, world: &mut World<S>, motion_only: bool) {
+    /// velocities alone (after a kick). Returns whether every placed sphere is finite.
+    pub(crate) fn place<S: Space>(&mut self, world: &mut World<S>, motion_only: bool) -> bool {
+        self.update(world, None, motion_only)
+    }
+
+    fn update<S: Space>(&mut self, world: &mut World<S>, drift: Option<f64>, motion_only: bool) -> bool {
         if self.list.is_empty() {
-            return;
+            return true;
         }
         self.refresh_tasks(world);
         let World { spheres, bodies, space, .. } = world;
         let (space, bodies) = (&*space, &*bodies);
         let spheres = sphere_state_of(spheres);
-        let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], _: &mut ()| {
+        let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], finite: &mut bool| {
             let mut view = view;
-            for clump in clumps.iter() {
+            *finite = true;
+            for clump in clumps.iter_mut() {
+                if let Some(dt) = drift {
+                    clump.drift(space, dt);
+                }
                 let first = bodies.list[clump.body].first - task.first_sphere;
-                clump.place(space, first, reborrow(&mut view), motion_only);
+                *finite &= clump.place(space, first, reborrow(&mut view), motion_only);
             }
         };
         self.tasks.run(spheres, &mut self.list[..], &mut self.task_slots, &work);
+        self.task_slots.iter().all(|&f| f)
     }
 
     /// Sums the loads on each clump's spheres.

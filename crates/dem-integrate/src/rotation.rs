@@ -24,10 +24,13 @@ pub fn rotation_quaternion(v: &Vec3) -> Quat {
     }
 }
 
-/// Turns `orientation` by angular velocity `w` (world frame) for time `dt`: `q <- exp(w dt) q`, normalised.
+/// Turns `orientation` by angular velocity `w` (world frame) for time `dt`: `q <- exp(w dt) q`, brought back
+/// to unit length by one Newton step, `q (3 - |q|^2)/2`: the product of two unit quaternions is off unit
+/// length by round-off only (~1e-16), and the step squares that error, so no square root or division is
+/// needed.
 pub fn turn(orientation: &Quat, angular_velocity: &Vec3, dt: f64) -> Quat {
     let mut turned = rotation_quaternion(&(angular_velocity * dt)) * orientation;
-    turned.renormalize();
+    turned.renormalize_fast();
     turned
 }
 
@@ -42,5 +45,5 @@ pub fn free_rotor_step(orientation: &mut Quat, momentum: &mut Vec3, inertia: &Ve
         *momentum = rotation.inverse_transform_vector(momentum);
         *orientation *= rotation;
     }
-    orientation.renormalize();
+    orientation.renormalize_fast();
 }

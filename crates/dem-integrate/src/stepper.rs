@@ -57,6 +57,8 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     /// `1/m` and `1/J` of each sphere integrated alone, 0 for a clump's (derived at construction).
     pub(crate) inverse_mass: Vec<f64>,
     pub(crate) inverse_inertia: Vec<f64>,
+    /// Orientations integrated or not, by the caller's choice (`None`: as the laws need).
+    pub(crate) track_orientations: Option<bool>,
     pub(crate) bond_potential: f64,
     pub(crate) contact_elastic: f64,
     pub(crate) dissipated_contact: f64,
@@ -65,7 +67,7 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) initial_total: Option<f64>,
     pub(crate) phase_times: PhaseTimes,
     /// Per-chunk partial sums of the kicks' damper work (scratch, so a step allocates nothing).
-    pub(crate) partials: Vec<f64>,
+    pub(crate) partials: Vec<(f64, bool)>,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -118,6 +120,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             integrated_alone,
             inverse_mass,
             inverse_inertia,
+            track_orientations: None,
             bond_potential: 0.0,
             contact_elastic: 0.0,
             dissipated_contact: 0.0,
@@ -215,48 +218,57 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     fn timed_step(&mut self, clock: &mut PhaseClock<'_>) -> Result<(), StepError> {
         let dt = self.time_step;
-        self.kick(0.5 * dt);
-        self.drift(dt);
+        let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
         clock.charge(Phase::Integration);
         self.clumps.kick(0.5 * dt);
-        self.clumps.drift(&mut self.world, dt);
+        let drifted_finite = self.clumps.drift(&mut self.world, dt) && drifted_finite;
         clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
         let (contact_power, clump_bond_power) = self.compute_forces(clock)?;
-        self.kick(0.5 * dt);
+        let kicked_finite = self.kick_pass(0.5 * dt, None);
         clock.charge(Phase::Integration);
         self.clumps.kick(0.5 * dt);
-        self.clumps.place(&mut self.world, true);
+        let clumps_finite = self.clumps.place(&mut self.world, true);
         clock.charge(Phase::Clumps);
         self.dissipated_contact += contact_power * dt;
         self.dissipated_bond += clump_bond_power * dt;
-        let checked = self.check();
+        let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
         clock.charge(Phase::Integration);
         checked
     }
 
-    /// Half kick of the spheres integrated alone, `v += F/m h`, `w += T/J h`; with bond dampers it first
-    /// books their work over the kick, `v_new = v_old + F h/m`, so the mean velocity over the kick is
-    /// `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`, so its work is the spheres'
-    /// share plus `F_d . J`. The work is summed in fixed chunks of spheres (bit-identical results for any
-    /// thread count). Clumps are kicked apart ([`Clumps::kick`]).
-    fn kick(&mut self, h: f64) {
+    /// One pass over the spheres integrated alone: a half kick `v += F/m h`, `w += T/J h`, then, when
+    /// `drift` is `Some(dt)`, the drift `x += v dt` (wrapped into the cell) and `q <- exp(w dt) q` (when
+    /// orientations are tracked). Clumps are kicked and drifted apart ([`Clumps`]). One parallel region does
+    /// all of it: on a small scene each region costs a wake-up of the thread pool.
+    ///
+    /// With bond dampers the pass first books their work over the kick: `v_new = v_old + F h/m`, so the mean
+    /// velocity over the kick is `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`, so
+    /// its work is the spheres' share plus `F_d . J`. The work is summed in fixed chunks of spheres
+    /// (bit-identical results for any thread count). Returns whether every sphere it moved is finite.
+    fn kick_pass(&mut self, h: f64, drift: Option<f64>) -> bool {
         let damped = self.bonds.damped();
+        let track_orientations = self.tracks_orientations();
         let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
         let dampers = self.bonds.damper_loads();
+        let space = &self.world.space;
         let s = &mut self.world.spheres;
         let (force, torque) = (&s.force, &s.torque);
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)
             .zip(s.angular_velocity.par_chunks_mut(PARALLEL_GRAIN))
+            .zip(s.position.par_chunks_mut(PARALLEL_GRAIN).zip(s.orientation.par_chunks_mut(PARALLEL_GRAIN)))
             .enumerate()
-            .map(|(chunk, (velocities, angular_velocities))| {
-                let mut work = 0.0;
+            .map(|(chunk, ((velocities, angular_velocities), (positions, orientations)))| {
+                let (mut work, mut all_finite) = (0.0, true);
                 let first = chunk * PARALLEL_GRAIN;
-                for (offset, (v, w)) in velocities.iter_mut().zip(angular_velocities.iter_mut()).enumerate() {
+                let spheres = velocities.iter_mut().zip(angular_velocities.iter_mut());
+                let states = positions.iter_mut().zip(orientations.iter_mut());
+                for (offset, ((v, w), (x, q))) in spheres.zip(states).enumerate() {
                     let k = first + offset;
                     if inverse_mass[k] == 0.0 {
                         continue;
@@ -268,33 +280,37 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     }
                     *v += dv;
                     *w += dw;
+                    if let Some(dt) = drift {
+                        *x += *v * dt;
+                        space.wrap(x, v);
+                        if track_orientations {
+                            *q = turn(q, w, dt);
+                        }
+                    }
+                    all_finite &= finite(x) && finite(v) && finite(w);
                 }
-                work
+                (work, all_finite)
             })
             .collect_into_vec(&mut self.partials);
         if damped {
-            let sphere_work: f64 = self.partials.iter().sum();
+            let sphere_work: f64 = self.partials.iter().map(|p| p.0).sum();
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
             self.dissipated_bond -= (dampers.jump_power + sphere_work) * h;
         }
+        self.partials.iter().all(|p| p.1)
     }
 
-    fn drift(&mut self, dt: f64) {
-        let space = &self.world.space;
-        let s = &mut self.world.spheres;
-        s.position
-            .par_iter_mut()
-            .zip(s.velocity.par_iter_mut())
-            .zip(s.orientation.par_iter_mut().zip(s.angular_velocity.par_iter()))
-            .zip(self.integrated_alone.par_iter())
-            .with_min_len(PARALLEL_GRAIN)
-            .for_each(|(((x, v), (q, w)), &alone)| {
-                if alone {
-                    *x += *v * dt;
-                    space.wrap(x, v);
-                    *q = turn(q, w, dt);
-                }
-            });
+    /// Whether the spheres' orientations are integrated: only when the bond law reads them (contacts
+    /// never do), or when the caller asked ([`Simulation::with_orientations`]). Otherwise they keep the
+    /// values they had, at no cost.
+    pub fn tracks_orientations(&self) -> bool {
+        self.track_orientations.unwrap_or(B::USES_ORIENTATION && !self.bonds.is_empty())
+    }
+
+    /// Integrates the spheres' orientations (`true`) or not (`false`) whatever the laws need.
+    pub fn with_orientations(mut self, track: bool) -> Self {
+        self.track_orientations = Some(track);
+        self
     }
 
     /// Loads at the present state; returns the power dissipated in contacts and in bonds to clump spheres
@@ -323,15 +339,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         Ok((contact_power, bond_totals.clump_damper_power))
     }
 
-    fn check(&self) -> Result<(), StepError> {
+    /// The blow-up guard, after a step whose passes found every sphere finite (`all_finite`) or not.
+    fn check(&self, all_finite: bool) -> Result<(), StepError> {
         let s = &self.world.spheres;
         let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        let all_finite = s
-            .position
-            .par_iter()
-            .zip(s.velocity.par_iter().zip(s.angular_velocity.par_iter()))
-            .with_min_len(4 * PARALLEL_GRAIN)
-            .all(|(x, (v, w))| finite(x) && finite(v) && finite(w));
         if !all_finite && let Some(sphere) = s.first_non_finite() {
             let quantity = if !finite(&s.position[sphere]) {
                 "position"

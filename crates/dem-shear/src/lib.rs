@@ -30,7 +30,7 @@ pub use shear_averages::{ShearAverages, ShearSample, WorkBalance};
 pub use shear_bench::{ShearBench, bench_shear_cell};
 pub use shear_cell::{
     BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,
-    run_shear_cell_with_checkpoints,
+    run_shear_cell_with_checkpoints, shear_cell_simulation,
 };
 pub use shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint, resume_shear_cell};
 pub use statistics::Estimate;

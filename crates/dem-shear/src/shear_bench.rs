@@ -3,14 +3,12 @@
 //! sphere-steps per second, the stepper's phase breakdown plus the sampling ("analysis"), and a digest of
 //! the final state (so runs on different thread counts can be checked bit for bit).
 
-use crate::collision::RodModel;
-use crate::lees_edwards::LeesEdwards;
-use crate::shear_cell::{ShearCellError, ShearCellScene, build_shear_cell, sample};
+use crate::shear_cell::{ShearCellError, ShearCellScene, sample, shear_cell_simulation};
 use crate::stress::ShearFrame;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
-use dem_integrate::{Bonds, Guard, PhaseTimes, Simulation};
+use dem_integrate::PhaseTimes;
 use std::time::{Duration, Instant};
 
 /// What a timed shear cell gave.
@@ -53,19 +51,9 @@ pub fn bench_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     warmup: u64,
     steps: u64,
 ) -> Result<ShearBench, ShearCellError> {
-    let world = build_shear_cell(scene)?;
-    let bonds = match &scene.model {
-        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
-        RodModel::Rigid => Bonds::new(),
-    };
-    let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed());
-    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
-    let frame = ShearFrame::of_box(&world.space, scene.shear_rate);
-    let driver = LeesEdwards { shear_rate: scene.shear_rate };
-    let bond_count = bonds.len();
-    let mut simulation =
-        Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
-            .with_guard(Guard::driven());
+    let (mut simulation, _) = shear_cell_simulation(scene, make_contact, bond_law)?;
+    let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
+    let (bond_count, dt) = (simulation.bonds.len(), simulation.time_step());
     simulation.prepare()?;
     let sample_every = ((scene.sample_interval_strain / (scene.shear_rate * dt)).round() as u64).max(1);
     simulation.run(warmup)?;

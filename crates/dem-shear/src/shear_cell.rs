@@ -250,6 +250,25 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
     checkpoint_every: usize,
     save: &mut SaveCheckpoint<'_, C::History, B::State>,
 ) -> Result<ShearCellResult, ShearCellError> {
+    let (mut simulation, stable_time_step) = shear_cell_simulation(scene, make_contact, bond_law)?;
+    let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
+    simulation.prepare()?;
+    let samples = vec![sample(&simulation, &frame)];
+    observe(&simulation.world, &simulation.bonds.pairs);
+    let run = ShearRun { scene, simulation, samples, stable_time_step };
+    run.finish(observe, checkpoint_every, save)
+}
+
+/// A simulation of a sheared box driven by Lees–Edwards images.
+pub type ShearSimulation<C, B> = Simulation<ShearedBox, C, B, LeesEdwards>;
+
+/// The simulation of a shear cell at strain 0, ready to step: the built world, its bonds, the laws, the
+/// Lees–Edwards driver and the time step the scene asks for; and the advisor's stable limit.
+pub fn shear_cell_simulation<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &ShearCellScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<(ShearSimulation<C, B>, f64), ShearCellError> {
     let world = build_shear_cell(scene)?;
     let bonds = match &scene.model {
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
@@ -257,22 +276,16 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
     };
     let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed());
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
-    let frame = ShearFrame::of_box(&world.space, scene.shear_rate);
     let driver = LeesEdwards { shear_rate: scene.shear_rate };
-    let mut simulation =
-        Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
-            .with_guard(Guard::driven());
-    simulation.prepare()?;
-    let samples = vec![sample(&simulation, &frame)];
-    observe(&simulation.world, &simulation.bonds.pairs);
-    let run = ShearRun { scene, simulation, samples, stable_time_step: advice.stable.limit };
-    run.finish(observe, checkpoint_every, save)
+    let simulation = Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
+        .with_guard(Guard::driven());
+    Ok((simulation, advice.stable.limit))
 }
 
 /// A shear cell under way: the scene, the simulation, the samples so far and the advisor's limit.
 pub(crate) struct ShearRun<'a, C: ContactLaw, B: BondLaw> {
     pub scene: &'a ShearCellScene,
-    pub simulation: Simulation<ShearedBox, C, B, LeesEdwards>,
+    pub simulation: ShearSimulation<C, B>,
     pub samples: Vec<ShearSample>,
     pub stable_time_step: f64,
 }

@@ -1,0 +1,60 @@
+//! One whole step of each benchmark scene (`configs/bench_shear_*.ron`): 2000 rods of 6 spheres (12,000
+//! spheres) at solid fraction 0.1 in a 39.755 mm cube sheared at 100 1/s with Hertz–Mindlin contacts
+//! (mu = 0.3): flexible rods with Potyondy–Cundall bonds at dt = 3.6e-7 s, the same spheres unbonded, and
+//! the rods as rigid clumps at the advisor's step. Throughput is reported in spheres per second of one step
+//! (sphere-steps per second). `dem bench` gives the same figures with the phase breakdown.
+//!
+//! Run with `cargo bench --bench step` (about a minute).
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use dem::bond::{BondLaw, PotyondyCundall};
+use dem::contact::{ContactLaw, hertz_mindlin};
+use dem::core::{BondMaterial, ContactMaterial};
+use dem::integrate::TimeStep;
+use dem::shear::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
+
+fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene {
+    ShearCellScene {
+        rod: RodGeometry { spheres, sphere_diameter: 1e-3, density: 2500.0 },
+        model,
+        bond_law: Default::default(),
+        contact: ContactMaterial::new(1e8, 0.3, 0.3, 0.03).unwrap(),
+        solid_fraction: 0.1,
+        box_edges: BoxEdges::Metres(0.039755, 0.039755, 0.039755),
+        shear_rate: 100.0,
+        seed: 1,
+        time_step,
+        allow_unstable_time_step: false,
+        total_strain: 0.1872,
+        averaging_start_strain: 0.05,
+        sample_interval_strain: 0.01,
+        averaging_blocks: 2,
+    }
+}
+
+fn bench_scene<C: ContactLaw, B: BondLaw + Clone>(
+    c: &mut Criterion,
+    name: &str,
+    scene: &ShearCellScene,
+    contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) {
+    let (mut simulation, _) = shear_cell_simulation(scene, contact, bond_law).unwrap();
+    simulation.run(200).unwrap();
+    let mut group = c.benchmark_group("step");
+    group.sample_size(20);
+    group.throughput(Throughput::Elements(simulation.world.spheres.len() as u64));
+    group.bench_function(name, |b| b.iter(|| simulation.step().unwrap()));
+    group.finish();
+}
+
+fn step(c: &mut Criterion) {
+    let bonds = RodModel::Flexible(BondMaterial::new(1e8, 0.3, 0.1).unwrap());
+    let fixed = TimeStep::Fixed(3.6e-7);
+    bench_scene(c, "shear_rods", &scene(6, bonds, fixed), &hertz_mindlin, &PotyondyCundall);
+    bench_scene(c, "shear_spheres", &scene(1, bonds, fixed), &hertz_mindlin, &PotyondyCundall);
+    bench_scene(c, "shear_rigid", &scene(6, RodModel::Rigid, TimeStep::Auto), &hertz_mindlin, &PotyondyCundall);
+}
+
+criterion_group!(benches, step);
+criterion_main!(benches);
