@@ -221,3 +221,63 @@ fn a_box_smaller_than_twice_the_range_is_refused() {
     let error = VerletList::new(0.0).build(&space, &x, &[1.0, 1.0], |_, _| true).unwrap_err();
     assert!(error.to_string().contains("along x"), "{error}");
 }
+
+/// Spheres streaming with a simple shear `u_x = gamma_dot (y - L_y/2)` plus small fluctuations, in a
+/// Lees–Edwards box whose images slide at `gamma_dot L_y`: returns the number of list builds after checking
+/// at every step that every touching pair is listed.
+fn sheared_flow_builds(seed: u64, steps: usize) -> Result<usize, TestCaseError> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let l = Vec3::new(20.0, 20.0, 20.0);
+    let shear_rate = 0.5;
+    let mut space = sheared(l, 0.0);
+    space.set_jump_velocity(shear_rate * l.y);
+    let n = 400;
+    let mut x: Vec<Vec3> = (0..n)
+        .map(|_| Vec3::new(rng.random::<f64>() * l.x, rng.random::<f64>() * l.y, rng.random::<f64>() * l.z))
+        .collect();
+    let mut v: Vec<Vec3> = x
+        .iter()
+        .map(|p| {
+            let fluctuation = Vec3::new(rng.random(), rng.random(), rng.random()) * 0.1 - Vec3::repeat(0.05);
+            Vec3::new(shear_rate * (p.y - 0.5 * l.y), 0.0, 0.0) + fluctuation
+        })
+        .collect();
+    let r = vec![0.5; n];
+    let mut list = VerletList::new(0.2);
+    let dt = 0.01;
+    for step in 1..=steps {
+        // The images of the new time first, so that re-entering spheres are placed by them (as the stepper does).
+        space.set_shift(shear_rate * l.y * dt * step as f64);
+        for i in 0..n {
+            x[i] += v[i] * dt;
+            space.wrap(&mut x[i], &mut v[i]);
+        }
+        list.update(&space, &x, &r, |_, _| true).unwrap();
+        let touching = brute_force_pairs(&space, &x, &r, 0.0, |_, _| true);
+        for pair in touching {
+            prop_assert!(
+                list.pairs().binary_search(&pair).is_ok(),
+                "step {step}: pair {pair:?} touches but is not listed"
+            );
+        }
+    }
+    Ok(list.builds())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(8))]
+
+    /// The skin rule charges only the motion apart from the mean shear: in a sheared suspension it misses no
+    /// contact, and rebuilds rarely although the top and bottom stream at ±5 m/s against a skin of 0.2 m.
+    /// Per step the fluctuations (|v'| <= 0.05 sqrt 3) use at most 2 × 0.087 × 0.01 = 1.73e-3 of the skin and
+    /// the shear's stretch `(1 - σ(ε)) r_c <= ε/2 × 1.2` with `ε = 0.005` per step another 3e-3, so one build
+    /// lasts at least 0.2 / 4.73e-3 = 42 steps: at most 10 rebuilds in 400 steps, plus the first build.
+    /// Charging the mean flow (0.05 per step at the walls) or the slide of the images (0.1 per step) would
+    /// rebuild every step or two.
+    #[test]
+    fn a_sheared_suspension_rebuilds_only_for_its_fluctuations(seed in any::<u64>()) {
+        let builds = sheared_flow_builds(seed, 400)?;
+        prop_assert!(builds <= 11, "{builds} builds in 400 steps");
+    }
+}

@@ -1,9 +1,10 @@
 //! Time stepping of bonded spheres and rigid clumps: the engine's step loop.
 //!
-//! One step of [`Simulation::step`], top to bottom: half kick → drift (and wrap) → hooks (a shear cell moves
-//! its images) → neighbour update → contact forces → bond forces → body forces → half kick → energy ledger
-//! and blow-up guard. Forces are computed per pair in parallel and summed per sphere in pair order, so the
-//! result is bit-for-bit the same for any number of threads.
+//! One step of [`Simulation::step`], top to bottom: the hook moves the space to the new time (a shear cell's
+//! images) → half kick and drift (and wrap) → hook → neighbour update → contact forces → bond forces → body
+//! forces → half kick → energy ledger and blow-up guard. Contact forces are computed per pair in parallel and
+//! summed per sphere in pair order, bonds per rod in parallel and in bond order, so the result is
+//! bit-for-bit the same for any number of threads.
 //!
 //! The state is the caller's ([`World`]); the laws are type parameters (no dynamic dispatch per pair).
 

@@ -2,12 +2,16 @@
 //! the contact law `C`, the bond law `B`, the space `S` and a hook `H`.
 //!
 //! ```text
+//! hook.advance_space(t + dt)             (a shear cell moves its images to the new time)
 //! v += F/m dt/2,  w += T/J dt/2          clumps: V += F/M dt/2, L += T dt/2
 //! x += v dt,  q <- exp(w dt) q, wrap     clumps: X += V dt, free rotor, spheres placed
 //! t += dt;  hook.before_forces
 //! F, T <- contacts + bonds + m g         (damping sees the half-step velocities)
 //! v += F/m dt/2,  w += T/J dt/2          clumps likewise
 //! ```
+//!
+//! Each half step is one parallel pass over the spheres (kick and drift together, the finiteness check
+//! folded in), and orientations are integrated only when a law reads them ([`Simulation::tracks_orientations`]).
 //!
 //! The bond dampers' work is booked in every kick as the kinetic energy their part of the load changes
 //! there, `F_d . (v_old + v_new)/2 h + T_d . (w_old + w_new)/2 h` per sphere, so that `E_kin + E_pot +
@@ -218,6 +222,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     fn timed_step(&mut self, clock: &mut PhaseClock<'_>) -> Result<(), StepError> {
         let dt = self.time_step;
+        self.hook.advance_space(&mut self.world.space, self.world.time + dt);
         let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
         clock.charge(Phase::Integration);
         self.clumps.kick(0.5 * dt);

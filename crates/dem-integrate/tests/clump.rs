@@ -70,3 +70,26 @@ fn torque_free_asymmetric_clump_keeps_kinetic_energy_and_angular_momentum() {
     // The motion is not trivial: w tumbles away from its start (else the test proves little).
     assert!(w_turn > 0.1, "w turned by only {w_turn} rad");
 }
+
+/// A rigid body of one sphere is a sphere: it is integrated as one, not as a clump, and moves exactly as the
+/// same sphere in a flexible body does.
+#[test]
+fn a_one_sphere_rigid_body_moves_as_a_sphere() {
+    let run = |kind| {
+        let (mut spheres, mut bodies) = (Spheres::with_capacity(2), Bodies::default());
+        for (k, x) in [0.0, 1.9 * RADIUS].into_iter().enumerate() {
+            let body = bodies.push(1, kind);
+            spheres.push(Vec3::new(x, 0.1 * RADIUS * k as f64, 0.0), RADIUS, DENSITY, body);
+        }
+        spheres.velocity[0] = Vec3::new(0.3, 0.0, 0.01);
+        spheres.angular_velocity[1] = Vec3::new(0.0, 0.0, 40.0);
+        let world = World::new(spheres, bodies, OpenSpace);
+        let mut sim = simulation(world, frictionless_hertz(&contact_material(0.0)), Bonds::new(), 1e-7);
+        sim.run(2000).unwrap();
+        (sim.clumps.list.len(), sim.world.spheres.position.clone(), sim.world.spheres.velocity.clone())
+    };
+    let (clumps, rigid_x, rigid_v) = run(BodyKind::Rigid);
+    let (_, flexible_x, flexible_v) = run(BodyKind::Flexible);
+    assert_eq!(clumps, 0);
+    assert_eq!((rigid_x, rigid_v), (flexible_x, flexible_v));
+}

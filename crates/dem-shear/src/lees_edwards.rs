@@ -1,10 +1,11 @@
 //! The Lees–Edwards driver: moves the images of a [`ShearedBox`] so that the box shears at `gamma_dot`.
 //!
-//! `s(t) = gamma_dot L_y t mod L_x`, velocity jump `U = gamma_dot L_y` (physics.md §5). It runs as the
-//! stepper's hook, after the drift and before forces, so every pair of a step sees the same shift.
+//! `s(t) = gamma_dot L_y t mod L_x`, velocity jump `U = gamma_dot L_y`. It runs as the stepper's hook
+//! before the drift, with the time the step ends at, so that spheres re-entering during the drift and every
+//! pair of the step see the same, current, shift.
 
 use dem_geometry::ShearedBox;
-use dem_integrate::{StepHook, World};
+use dem_integrate::StepHook;
 
 /// Simple shear at a fixed rate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -23,7 +24,7 @@ impl LeesEdwards {
 }
 
 impl StepHook<ShearedBox> for LeesEdwards {
-    fn before_forces(&mut self, world: &mut World<ShearedBox>) {
-        self.apply(&mut world.space, world.time);
+    fn advance_space(&mut self, space: &mut ShearedBox, time: f64) {
+        self.apply(space, time);
     }
 }
