@@ -29,6 +29,7 @@
 use dem_bond::{BondMode, BondProperties};
 use dem_core::{Bodies, Body, BodyKind, ContactMaterial, Mat3, Spheres, Vec3};
 use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
 use std::f64::consts::PI;
 use thiserror::Error;
 
@@ -292,19 +293,41 @@ fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inerti
 pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
     let s = inputs.spheres;
     let mut limits: Vec<StabilityLimit> = Vec::new();
-    // The bonds of a scene are mostly alike: a bond like the last one (same constants and end spheres)
-    // has its limits, and only its index differs.
-    let mut last: Option<(&BondProperties, f64, f64, [StabilityLimit; 3])> = None;
+    // The bonds of a scene are mostly alike, but their rest lengths (measured when they were made) differ in
+    // the last bits, and one bond's limits cost a search over the chain's waves. Bonds whose constants and
+    // end spheres agree to 2^-32 share one computation; a shared limit is lowered by 1e-8 relative, far more
+    // than 2^-32 can move it (the limits scale as sqrt(m/K)), so it stays a lower bound for every bond.
+    let mut computed: HashMap<[u64; 11], [StabilityLimit; 3]> = HashMap::new();
     for (bond, ((i, j), properties)) in inputs.bond_pairs.iter().zip(inputs.bond_properties).enumerate() {
         let (i, j) = (*i as usize, *j as usize);
         let (mass, inertia) = (s.mass[i].min(s.mass[j]), s.inertia[i].min(s.inertia[j]));
-        let these = match last {
-            Some((p, m, j, l)) if p == properties && m == mass && j == inertia => {
-                l.map(|limit| StabilityLimit { source: renumbered(limit.source, bond), ..limit })
+        let p = properties;
+        let coarse = |x: f64| x.to_bits() >> 20;
+        let key = [
+            p.rest_length,
+            p.normal_stiffness,
+            p.shear_stiffness,
+            p.twist_stiffness,
+            p.bending_stiffness,
+            p.normal_damping,
+            p.shear_damping,
+            p.twist_damping,
+            p.bending_damping,
+            mass,
+            inertia,
+        ]
+        .map(coarse);
+        let these = match computed.get(&key) {
+            Some(shared) => shared.map(|limit| StabilityLimit {
+                limit: limit.limit * (1.0 - 1e-8),
+                source: renumbered(limit.source, bond),
+            }),
+            None => {
+                let own = bond_limits(properties, bond, mass, inertia);
+                computed.insert(key, own);
+                own
             }
-            _ => bond_limits(properties, bond, mass, inertia),
         };
-        last = Some((properties, mass, inertia, these));
         limits.extend(these);
     }
     let mut contact_time = None;
