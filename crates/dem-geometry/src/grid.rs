@@ -83,7 +83,10 @@ impl CellGrid {
                 };
                 let count = ((extent / width).floor() as usize).max(1);
                 self.counts[axis] = count;
-                self.widths[axis] = if lengths[axis].is_some() { extent / count as f64 } else { width };
+                // The cells tile the whole extent, open axes too: with cells of exactly `width` the spheres
+                // past `count * width` were clamped into the last cell, which a range box reaching in from
+                // beyond the grid's end then missed (a touching pair lost in open space).
+                self.widths[axis] = extent / count as f64;
                 self.origin[axis] = origin;
                 self.periodic[axis] = lengths[axis].is_some();
                 total *= count as f64;

@@ -99,17 +99,16 @@ impl Clump {
         0.5 * self.mass * self.velocity.norm_squared() + 0.5 * self.angular_velocity().dot(&self.angular_momentum)
     }
 
-    /// Sums the loads on the clump's spheres into a force and a torque about the centre of mass.
-    fn gather<S>(&mut self, world: &World<S>) {
-        let s = &world.spheres;
-        let first = world.bodies.list[self.body].first;
+    /// Sums the loads on the clump's spheres (`force`, `torque`: every sphere's; the clump's start at
+    /// `first`) into a force and a torque about the centre of mass.
+    fn gather(&mut self, first: usize, force: &[Vec3], torque: &[Vec3]) {
         self.force = Vec3::zeros();
         self.torque = Vec3::zeros();
         let rotation = self.orientation.to_rotation_matrix();
         for (k, offset) in self.offsets.iter().enumerate() {
             let branch_vector = rotation * offset;
-            self.force += s.force[first + k];
-            self.torque += branch_vector.cross(&s.force[first + k]) + s.torque[first + k];
+            self.force += force[first + k];
+            self.torque += branch_vector.cross(&force[first + k]) + torque[first + k];
         }
     }
 
@@ -153,6 +152,14 @@ impl Clump {
     }
 }
 
+/// Which half of a step [`Clumps::update`] does.
+#[derive(Clone, Copy)]
+enum HalfStep {
+    First { h: f64, dt: f64 },
+    Second { h: f64 },
+    Place,
+}
+
 /// The sphere arrays a clump writes when it places its spheres: `((x, v), (w, q))`.
 type SphereStateMut<'a> = ((&'a mut [Vec3], &'a mut [Vec3]), (&'a mut [Vec3], &'a mut [Quat]));
 
@@ -189,7 +196,7 @@ impl Clumps {
             .map(|b| Clump::from_body(world, b))
             .collect();
         let mut clumps = Self { list, ..Self::default() };
-        clumps.place(world, false);
+        clumps.place_all(world);
         clumps
     }
 
@@ -209,50 +216,70 @@ impl Clumps {
         }
     }
 
-    /// A half kick with the loads of the last [`Clumps::gather`]; the spheres' velocities follow at the next
-    /// [`Clumps::place`] or [`Clumps::drift`].
-    pub(crate) fn kick(&mut self, h: f64) {
-        self.list.par_iter_mut().with_min_len(CLUMP_GRAIN).for_each(|c| c.kick(h));
+    /// The first half of a step, one parallel pass over the clumps: a half kick `h` with the loads of the
+    /// last gather, the drift `dt` (free rotor), and the placement of every sphere. Returns whether every
+    /// placed sphere is finite.
+    pub(crate) fn first_half<S: Space>(&mut self, world: &mut World<S>, h: f64, dt: f64) -> bool {
+        self.update(world, HalfStep::First { h, dt })
     }
 
-    /// Drift, and placement of the spheres (clumps in parallel: each writes only its own spheres). Returns
-    /// whether every placed sphere is finite.
-    pub(crate) fn drift<S: Space>(&mut self, world: &mut World<S>, dt: f64) -> bool {
-        self.update(world, Some(dt), false)
+    /// The second half: the loads gathered from the spheres, a half kick `h`, and the spheres' velocities and
+    /// angular velocities placed (positions and orientations do not change in a kick).
+    pub(crate) fn second_half<S: Space>(&mut self, world: &mut World<S>, h: f64) -> bool {
+        self.update(world, HalfStep::Second { h })
     }
 
-    /// Places every clump's spheres: all of their state, or with `motion_only` their velocities and angular
-    /// velocities alone (after a kick). Returns whether every placed sphere is finite.
-    pub(crate) fn place<S: Space>(&mut self, world: &mut World<S>, motion_only: bool) -> bool {
-        self.update(world, None, motion_only)
+    /// Places every clump's spheres, all of their state (at the start).
+    fn place_all<S: Space>(&mut self, world: &mut World<S>) -> bool {
+        self.update(world, HalfStep::Place)
     }
 
-    fn update<S: Space>(&mut self, world: &mut World<S>, drift: Option<f64>, motion_only: bool) -> bool {
+    fn update<S: Space>(&mut self, world: &mut World<S>, half: HalfStep) -> bool {
         if self.list.is_empty() {
             return true;
         }
         self.refresh_tasks(world);
         let World { spheres, bodies, space, .. } = world;
         let (space, bodies) = (&*space, &*bodies);
-        let spheres = sphere_state_of(spheres);
+        let (force, torque) = (&spheres.force, &spheres.torque);
+        let view = (
+            (&mut spheres.position[..], &mut spheres.velocity[..]),
+            (&mut spheres.angular_velocity[..], &mut spheres.orientation[..]),
+        );
         let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], finite: &mut bool| {
             let mut view = view;
             *finite = true;
             for clump in clumps.iter_mut() {
-                if let Some(dt) = drift {
-                    clump.drift(space, dt);
-                }
-                let first = bodies.list[clump.body].first - task.first_sphere;
-                *finite &= clump.place(space, first, reborrow(&mut view), motion_only);
+                let first = bodies.list[clump.body].first;
+                let motion_only = match half {
+                    HalfStep::First { h, dt } => {
+                        clump.kick(h);
+                        clump.drift(space, dt);
+                        false
+                    }
+                    HalfStep::Second { h } => {
+                        clump.gather(first, force, torque);
+                        clump.kick(h);
+                        true
+                    }
+                    HalfStep::Place => false,
+                };
+                *finite &= clump.place(space, first - task.first_sphere, reborrow(&mut view), motion_only);
             }
         };
-        self.tasks.run(spheres, &mut self.list[..], &mut self.task_slots, &work);
+        self.tasks.run(view, &mut self.list[..], &mut self.task_slots, &work);
         self.task_slots.iter().all(|&f| f)
     }
 
-    /// Sums the loads on each clump's spheres.
+    /// Sums the loads on each clump's spheres (before the first step; the steps gather in
+    /// [`Clumps::second_half`]).
     pub(crate) fn gather<S: Sync>(&mut self, world: &World<S>) {
-        self.list.par_iter_mut().with_min_len(CLUMP_GRAIN).for_each(|c| c.gather(world));
+        let bodies = &world.bodies;
+        let (force, torque) = (&world.spheres.force, &world.spheres.torque);
+        self.list
+            .par_iter_mut()
+            .with_min_len(CLUMP_GRAIN)
+            .for_each(|c| c.gather(bodies.list[c.body].first, force, torque));
     }
 
     /// Kinetic energy of all clumps, J.
@@ -264,10 +291,6 @@ impl Clumps {
 /// Whether the stepper integrates `body` as a clump: rigid, and of more than one sphere.
 pub fn is_clump(body: &dem_core::Body) -> bool {
     body.kind == BodyKind::Rigid && body.count > 1
-}
-
-fn sphere_state_of(s: &mut dem_core::Spheres) -> SphereStateMut<'_> {
-    ((&mut s.position[..], &mut s.velocity[..]), (&mut s.angular_velocity[..], &mut s.orientation[..]))
 }
 
 fn reborrow<'a>(view: &'a mut SphereStateMut<'_>) -> SphereStateMut<'a> {

@@ -36,14 +36,30 @@ pub fn turn(orientation: &Quat, angular_velocity: &Vec3, dt: f64) -> Quat {
 
 /// One free-rotor step of length `h` for a body whose principal frame is `orientation` (principal → world)
 /// with principal moments `inertia` and body-frame angular momentum `momentum`. Both are updated.
+///
+/// Each sub-rotation is about a principal axis `k` by `a = t L_k / I_k`: the quaternion is multiplied by
+/// `(cos(a/2), sin(a/2) e_k)`, written out for an axis quaternion (8 products, not 16), and the body-frame
+/// momentum turns back by `a` in the plane of the other two axes, with `cos a = c^2 - s^2`, `sin a = 2 s c`.
 pub fn free_rotor_step(orientation: &mut Quat, momentum: &mut Vec3, inertia: &Vec3, h: f64) {
+    let mut q = *orientation.quaternion();
+    // Off the chain of dependent sub-steps: the three divisions at once, then products only.
+    let rate = Vec3::new(h / inertia.x, h / inertia.y, h / inertia.z);
     for (axis, fraction) in [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)] {
-        let angle = fraction * h * momentum[axis] / inertia[axis];
-        let (sin, cos) = sin_cos(0.5 * angle);
-        let rotation = Quat::new_unchecked(Quaternion::from_parts(cos, Vec3::ith(axis, sin)));
+        let angle = fraction * rate[axis] * momentum[axis];
+        let (s, c) = sin_cos(0.5 * angle);
+        let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
         // The body turns by +angle about the axis, so its momentum seen in the body frame turns back.
-        *momentum = rotation.inverse_transform_vector(momentum);
-        *orientation *= rotation;
+        let (cos, sin) = (c * c - s * s, 2.0 * s * c);
+        let (m_a, m_b) = (momentum[a], momentum[b]);
+        momentum[a] = cos * m_a + sin * m_b;
+        momentum[b] = cos * m_b - sin * m_a;
+        // q <- q (c, s e_k): w' = c w - s v_k, v'_k = c v_k + s w, v'_a = c v_a + s v_b, v'_b = c v_b - s v_a.
+        let (w, v) = (q.w, q.imag());
+        q.w = c * w - s * v[axis];
+        q.coords[axis] = c * v[axis] + s * w;
+        q.coords[a] = c * v[a] + s * v[b];
+        q.coords[b] = c * v[b] - s * v[a];
     }
+    *orientation = Quat::new_unchecked(q);
     orientation.renormalize_fast();
 }

@@ -203,6 +203,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         if !self.forces_ready {
             let mut times = PhaseTimes::default();
             self.compute_forces(&mut PhaseClock::start(&mut times))?;
+            self.clumps.gather(&self.world);
             self.forces_ready = true;
             self.initial_total = Some(self.energy().total());
         }
@@ -225,8 +226,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.hook.advance_space(&mut self.world.space, self.world.time + dt);
         let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
         clock.charge(Phase::Integration);
-        self.clumps.kick(0.5 * dt);
-        let drifted_finite = self.clumps.drift(&mut self.world, dt) && drifted_finite;
+        let drifted_finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt) && drifted_finite;
         clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
@@ -235,8 +235,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let (contact_power, clump_bond_power) = self.compute_forces(clock)?;
         let kicked_finite = self.kick_pass(0.5 * dt, None);
         clock.charge(Phase::Integration);
-        self.clumps.kick(0.5 * dt);
-        let clumps_finite = self.clumps.place(&mut self.world, true);
+        let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
         self.dissipated_contact += contact_power * dt;
         self.dissipated_bond += clump_bond_power * dt;
@@ -337,8 +336,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             s.force.par_iter_mut().zip(s.mass.par_iter()).with_min_len(PARALLEL_GRAIN).for_each(|(f, m)| *f += g * *m);
             clock.charge(Phase::Integration);
         }
-        self.clumps.gather(&self.world);
-        clock.charge(Phase::Clumps);
         self.contact_elastic = elastic;
         self.bond_potential = bond_totals.potential_energy;
         Ok((contact_power, bond_totals.clump_damper_power))

@@ -249,6 +249,26 @@ pub fn contact_mobility(
     most
 }
 
+/// What fixes a rigid body's contact mobilities up to a rotation or reflection: its spheres' masses, radii
+/// and inertias (to 2^-32 relative) and the Gram matrix `r_a . r_b` of their branch vectors from the centre
+/// of mass (to 1e-9 of the largest `|r|^2 + R^2`).
+fn shape_key(body: &Body, spheres: &Spheres, displacement: &dyn Fn(&Vec3, &Vec3) -> Vec3) -> Vec<i64> {
+    let s = spheres;
+    let centre = body.centre_of_mass(s, displacement);
+    let branch: Vec<Vec3> = body.spheres().map(|k| displacement(&s.position[k], &centre)).collect();
+    let size =
+        body.spheres().zip(&branch).map(|(k, r)| r.norm_squared() + s.radius[k] * s.radius[k]).fold(0.0, f64::max);
+    let coarse = |x: f64| (x.to_bits() >> 20) as i64;
+    let mut key = vec![body.count as i64];
+    for k in body.spheres() {
+        key.extend([coarse(s.mass[k]), coarse(s.radius[k]), coarse(s.inertia[k])]);
+    }
+    for a in &branch {
+        key.extend(branch.iter().map(|b| (a.dot(b) / (1e-9 * size)).round() as i64));
+    }
+    key
+}
+
 /// `max (p x t)^T I^-1 (p x t)` over unit normals `n` and unit `t` normal to `n`, `p = r + R n`.
 fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inertia: &Mat3) -> f64 {
     let at = |polar: f64, azimuth: f64| {
@@ -341,9 +361,28 @@ pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
         // The most mobile point that can be hit, on either side of the contact (both sides alike).
         let mut mobility = ContactMobility { normal: 0.0, tangential: 0.0 };
         let mut body_mass = f64::INFINITY;
+        // Clumps of one shape (the same spheres at the same distances from one another, in any orientation)
+        // have the same mobilities, which cost a search over directions: computed once per shape, and a
+        // shared value raised by 1e-8 relative, far more than the 1e-9 to which the shapes agree can move it.
+        let mut shapes: HashMap<Vec<i64>, ContactMobility> = HashMap::new();
         for body in &inputs.bodies.list {
             body_mass = body_mass.min(body.mass(s));
-            let this = contact_mobility(body, s, inputs.displacement);
+            let this = if body.kind == BodyKind::Rigid && body.count > 1 {
+                let key = shape_key(body, s, inputs.displacement);
+                match shapes.get(&key) {
+                    Some(shared) => ContactMobility {
+                        normal: shared.normal * (1.0 + 1e-8),
+                        tangential: shared.tangential * (1.0 + 1e-8),
+                    },
+                    None => {
+                        let own = contact_mobility(body, s, inputs.displacement);
+                        shapes.insert(key, own);
+                        own
+                    }
+                }
+            } else {
+                contact_mobility(body, s, inputs.displacement)
+            };
             mobility.normal = mobility.normal.max(this.normal);
             mobility.tangential = mobility.tangential.max(this.tangential);
         }
