@@ -98,6 +98,21 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    // A run owns its output folder while it writes it (two runs into one folder used to mix their files).
+    let out = match &cli.command {
+        Command::Run { out, .. }
+        | Command::Sweep { out, .. }
+        | Command::Stability { out }
+        | Command::Accuracy { out } => Some(out.clone()),
+        Command::Check { .. } | Command::Bench { .. } => None,
+    };
+    let _lock = match out.as_deref().map(output::OutputLock::acquire).transpose() {
+        Ok(lock) => lock,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            return ExitCode::FAILURE;
+        }
+    };
     let outcome = match cli.command {
         Command::Run { resume: Some(checkpoint), out, snapshot_every, checkpoint_every, .. } => {
             run::resume(&checkpoint, &out, snapshot_every, checkpoint_every)
