@@ -311,7 +311,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.track_orientations.unwrap_or(B::USES_ORIENTATION && !self.bonds.is_empty())
     }
 
-    /// Integrates the spheres' orientations (`true`) or not (`false`) whatever the laws need.
+    /// Integrates the spheres' orientations (`true`) or not (`false`) whatever the laws need. The choice is
+    /// not part of a checkpoint: set it again on a resumed simulation.
     pub fn with_orientations(mut self, track: bool) -> Self {
         self.track_orientations = Some(track);
         self
