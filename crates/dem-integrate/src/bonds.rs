@@ -68,9 +68,8 @@ pub struct Bonds<B: BondLaw> {
     pub broken: Vec<bool>,
     dampers: DamperLoadsPerSphere,
     /// Runs of bonds over disjoint sphere ranges (one rod's bonds never share a sphere with another's), for
-    /// [`Bonds::apply`]; rebuilt when the number of bonds changes.
+    /// [`Bonds::apply`], and their sums; cut again when the number of bonds changes.
     tasks: Tasks,
-    task_bonds: usize,
     task_totals: Vec<BondTotals>,
     damped: bool,
     /// `(min, max)` sphere pair and bond index, sorted: the bonded-pair lookup.
@@ -86,7 +85,6 @@ impl<B: BondLaw> Default for Bonds<B> {
             broken: Vec::new(),
             dampers: DamperLoadsPerSphere::default(),
             tasks: Tasks::default(),
-            task_bonds: 0,
             task_totals: Vec::new(),
             damped: false,
             sorted_pairs: Vec::new(),
@@ -232,7 +230,6 @@ impl<B: BondLaw> Bonds<B> {
             states: checkpoint.states,
             broken: checkpoint.broken,
             tasks: Tasks::default(),
-            task_bonds: 0,
             task_totals: Vec::new(),
             dampers: DamperLoadsPerSphere {
                 force: checkpoint.damper_force,
@@ -271,12 +268,11 @@ impl<B: BondLaw> Bonds<B> {
         integrated_alone: &[bool],
         time_step: f64,
     ) -> BondTotals {
-        if self.task_bonds != self.pairs.len() || self.tasks.len() != self.task_totals.len() {
+        if !self.tasks.cover(self.pairs.len()) {
             let spans: Vec<(usize, usize)> =
                 self.pairs.iter().map(|&(i, j)| (i.min(j) as usize, i.max(j) as usize)).collect();
             self.tasks = Tasks::new(&spans, BOND_GRAIN);
             self.task_totals = vec![BondTotals::default(); self.tasks.len()];
-            self.task_bonds = self.pairs.len();
         }
         let damped = self.damped;
         let spheres = &mut world.spheres;

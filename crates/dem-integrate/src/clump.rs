@@ -175,8 +175,7 @@ pub struct Clumps {
     /// Runs of clumps over disjoint sphere ranges, for parallel placement; rebuilt when the list changes.
     #[serde(skip)]
     tasks: Tasks,
-    #[serde(skip)]
-    task_clumps: usize,
+    /// Whether each run's placed spheres were finite (one slot per run).
     #[serde(skip)]
     task_slots: Vec<bool>,
 }
@@ -201,7 +200,7 @@ impl Clumps {
     }
 
     fn refresh_tasks<S>(&mut self, world: &World<S>) {
-        if self.task_clumps != self.list.len() || self.task_slots.len() != self.tasks.len() {
+        if !self.tasks.cover(self.list.len()) {
             let spans: Vec<(usize, usize)> = self
                 .list
                 .iter()
@@ -212,7 +211,6 @@ impl Clumps {
                 .collect();
             self.tasks = Tasks::new(&spans, CLUMP_GRAIN);
             self.task_slots = vec![true; self.tasks.len()];
-            self.task_clumps = self.list.len();
         }
     }
 

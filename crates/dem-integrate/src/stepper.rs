@@ -70,7 +70,8 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) forces_ready: bool,
     pub(crate) initial_total: Option<f64>,
     pub(crate) phase_times: PhaseTimes,
-    /// Per-chunk partial sums of the kicks' damper work (scratch, so a step allocates nothing).
+    /// Per-chunk results of a kick pass, the dampers' work and whether all was finite (scratch, so a step
+    /// allocates nothing).
     pub(crate) partials: Vec<(f64, bool)>,
 }
 

@@ -41,6 +41,8 @@ pub(crate) struct Task {
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub(crate) struct Tasks {
     tasks: Vec<Task>,
+    /// How many items the runs cover.
+    items: usize,
 }
 
 impl Tasks {
@@ -70,12 +72,17 @@ impl Tasks {
         for k in 1..tasks.len() {
             tasks[k].first_sphere = lowest_after[tasks[k].items.start];
         }
-        Self { tasks }
+        Self { tasks, items: n }
     }
 
     /// Number of runs.
     pub fn len(&self) -> usize {
         self.tasks.len()
+    }
+
+    /// Whether the runs were cut for `items` items (else the caller cuts them again).
+    pub fn cover(&self, items: usize) -> bool {
+        self.items == items
     }
 
     /// Runs `work(task, spheres, items, slot)` for every run, in parallel: `spheres` is the run's part of

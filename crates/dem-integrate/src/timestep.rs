@@ -26,8 +26,9 @@
 //!   over `n` and `t`). Without friction there is no tangential spring and no such limit.
 //! - Rigid clumps add no limit of their own: a scene of rigid rods is limited by contacts alone.
 
+use crate::clump::is_clump;
 use dem_bond::{BondMode, BondProperties};
-use dem_core::{Bodies, Body, BodyKind, ContactMaterial, Mat3, Spheres, Vec3};
+use dem_core::{Bodies, Body, ContactMaterial, Mat3, Spheres, Vec3};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::f64::consts::PI;
@@ -225,7 +226,7 @@ pub fn contact_mobility(
     displacement: &dyn Fn(&Vec3, &Vec3) -> Vec3,
 ) -> ContactMobility {
     let s = spheres;
-    if body.kind != BodyKind::Rigid || body.count == 1 {
+    if !is_clump(body) {
         return body.spheres().fold(ContactMobility { normal: 0.0, tangential: 0.0 }, |most, k| ContactMobility {
             normal: most.normal.max(1.0 / s.mass[k]),
             tangential: most.tangential.max(1.0 / s.mass[k] + s.radius[k] * s.radius[k] / s.inertia[k]),
@@ -367,7 +368,7 @@ pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
         let mut shapes: HashMap<Vec<i64>, ContactMobility> = HashMap::new();
         for body in &inputs.bodies.list {
             body_mass = body_mass.min(body.mass(s));
-            let this = if body.kind == BodyKind::Rigid && body.count > 1 {
+            let this = if is_clump(body) {
                 let key = shape_key(body, s, inputs.displacement);
                 match shapes.get(&key) {
                     Some(shared) => ContactMobility {
