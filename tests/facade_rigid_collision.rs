@@ -20,6 +20,7 @@ fn undamped_rigid_rods_bounce_with_unit_restitution() {
         separation_distance: 0.2e-3,
         max_time: 0.01,
         sample_interval: 1e-5,
+        max_estimated_hours: 24.0,
     };
     let result = run_collision(&scene, &frictionless_hertz, &PotyondyCundall, &mut |_, _| {}).unwrap();
     // No damper, no friction, no vibration in a clump: all kinetic energy returns. Velocity Verlet at 50 or

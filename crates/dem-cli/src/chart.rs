@@ -56,8 +56,21 @@ fn tick_label(value: &f64) -> String {
     }
 }
 
-/// Draws `chart` to an SVG file at `path` (atomically).
+/// Draws `chart` to an SVG file at `path` (atomically). A chart without a finite point to draw is refused
+/// (its axis ranges would be infinite: plotters then tried to allocate gigabytes).
 pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
+    let drawable = |(x, y): &(f64, f64)| {
+        x.is_finite() && y.is_finite() && (!chart.log_x || *x > 0.0) && (!chart.log_y || *y > 0.0)
+    };
+    let points = chart.curves.iter().flat_map(|c| c.points.iter()).filter(|p| drawable(p)).count();
+    let total = chart.curves.iter().map(|c| c.points.len()).sum::<usize>();
+    if points == 0 || points != total {
+        anyhow::bail!(
+            "cannot draw {}: {} of its {total} points are drawable (finite, and > 0 on a log axis)",
+            path.display(),
+            points
+        );
+    }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();

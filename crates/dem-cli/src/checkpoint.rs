@@ -1,10 +1,11 @@
 //! Checkpoint files of `dem run`: `OUT/checkpoint.ron`, written atomically every `--checkpoint-every`
-//! samples of a shear flow, and read back by `--resume`. The file names its kind (`ShearFlow(…)`), so
-//! that a scene file or another kind of checkpoint is refused with the file, line and column.
+//! samples of a shear flow, and read back by `--resume`. The file names its kind (`ShearFlow(…)`), holds the
+//! options the run was started with (so a resume goes on as the run would have), and ends with a digest of
+//! everything before it, `// digest: fnv1a64 …`: a file edited or damaged after it was written is refused
+//! before its values are read (and the values are checked as strictly as a scene's as well).
 
 use crate::output::write_atomically;
-use crate::scene::SceneFile;
-use anyhow::Result;
+use anyhow::{Result, bail};
 use dem_shear::{SaveError, ShearCellScene, ShearCheckpoint, ShearSample};
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -14,7 +15,27 @@ use std::path::PathBuf;
 #[derive(Serialize, Deserialize)]
 pub enum CheckpointFile<C> {
     /// A shear flow after a sample.
-    ShearFlow(C),
+    ShearFlow(Resumable<C>),
+}
+
+/// A checkpoint and the options of the run that wrote it.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Resumable<C> {
+    /// The options the run was started with.
+    pub options: RunOptions,
+    /// The state.
+    pub checkpoint: C,
+}
+
+/// The options of `dem run` that shape its outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunOptions {
+    /// `--snapshot-every`.
+    pub snapshot_every: usize,
+    /// `--checkpoint-every`.
+    pub checkpoint_every: usize,
 }
 
 /// The scene and samples of a shear-flow checkpoint, the rest skipped: the scene names the laws, and so the
@@ -28,10 +49,46 @@ pub struct CheckpointProgress {
     pub samples: Vec<ShearSample>,
 }
 
-/// Parses `text` from `origin` as a checkpoint file; errors carry the file, line and column.
+/// The marker of the digest line.
+const DIGEST: &str = "// digest: fnv1a64 ";
+
+/// FNV-1a, 64 bits: enough to tell a damaged or edited file from the one written (it is not a defence
+/// against someone forging a checkpoint on purpose).
+fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &b| (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
+}
+
+/// `text` with its digest line appended.
+pub fn seal(text: &str) -> String {
+    format!("{text}\n{DIGEST}{:016x}\n", fnv1a64(text.as_bytes()))
+}
+
+/// Checks the digest line of `text` from `origin`.
+fn verify(text: &str, origin: &str) -> Result<()> {
+    let body = text.strip_suffix('\n').unwrap_or(text);
+    let Some((content, digest)) = body.rsplit_once('\n').filter(|(_, last)| last.starts_with(DIGEST)) else {
+        bail!(
+            "{origin} has no digest line: it is not a whole checkpoint of `dem run --checkpoint-every` (cut short, \
+             or not written by dem)"
+        );
+    };
+    let found = &digest[DIGEST.len()..];
+    let expected = format!("{:016x}", fnv1a64(content.as_bytes()));
+    if found != expected {
+        bail!(
+            "{origin}: the digest ({found}) does not match the content ({expected}): the file was edited or damaged \
+             after it was written; resume from an intact checkpoint or start the run again"
+        );
+    }
+    Ok(())
+}
+
+/// Parses `text` from `origin` as a checkpoint file; errors carry the file, line and column. The digest is
+/// checked after the parse, so that an impossible value is named by its field before the digest is
+/// blamed; the values themselves are checked by the resume.
 pub fn parse<C: DeserializeOwned>(text: &str, origin: &str) -> Result<CheckpointFile<C>> {
-    ron::from_str(text).map_err(|e| {
-        if ron::from_str::<SceneFile>(text).is_ok() {
+    let file = ron::from_str(text).map_err(|e| {
+        if crate::scene::parse(text, origin).is_ok() {
             anyhow::anyhow!("{origin} is a scene file, not a checkpoint: run it with `dem run {origin}`")
         } else {
             anyhow::anyhow!(
@@ -41,24 +98,44 @@ pub fn parse<C: DeserializeOwned>(text: &str, origin: &str) -> Result<Checkpoint
                 e.code
             )
         }
-    })
+    })?;
+    verify(text, origin)?;
+    Ok(file)
 }
 
-/// Where and how often checkpoints are written (every `every` samples; 0: never).
+/// Where and how often checkpoints are written (every `options.checkpoint_every` samples; 0: never).
 pub struct CheckpointWriter {
     /// The file, `OUT/checkpoint.ron`.
     pub path: PathBuf,
-    /// Samples between checkpoints.
-    pub every: usize,
+    /// The run's options, written into every checkpoint.
+    pub options: RunOptions,
 }
 
 impl CheckpointWriter {
     /// Writes `checkpoint` atomically over the previous one.
     pub fn save<H: Serialize, B: Serialize>(&self, checkpoint: &ShearCheckpoint<H, B>) -> Result<(), SaveError> {
         // Top levels indented for a reader; the long arrays of sphere data one line each.
-        let config = ron::ser::PrettyConfig::new().depth_limit(3);
-        let text = ron::ser::to_string_pretty(&CheckpointFile::ShearFlow(checkpoint), config)?;
+        let config = ron::ser::PrettyConfig::new().depth_limit(4);
+        let file = CheckpointFile::ShearFlow(Resumable { options: self.options, checkpoint });
+        let text = seal(&ron::ser::to_string_pretty(&file, config)?);
         write_atomically(&self.path, |out| out.write_all(text.as_bytes()))?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_sealed_text_verifies_and_any_edit_is_refused() {
+        let text = seal("ShearFlow((options: (snapshot_every: 1, checkpoint_every: 2), checkpoint: ()))");
+        verify(&text, "c.ron").unwrap();
+        let edited = text.replace("snapshot_every: 1", "snapshot_every: 2");
+        let error = verify(&edited, "c.ron").unwrap_err().to_string();
+        assert!(error.contains("edited or damaged"), "{error}");
+        let cut = &text[..text.len() / 2];
+        let error = verify(cut, "c.ron").unwrap_err().to_string();
+        assert!(error.contains("no digest line"), "{error}");
     }
 }

@@ -2,7 +2,7 @@
 //! (no tangential history is kept), Hertz–Mindlin otherwise; the bond law the scene names. Each choice
 //! monomorphises the whole run.
 
-use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter};
+use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
 use anyhow::{Context, Result};
 use dem_bond::{BondLaw, PotyondyCundall, TotalRotation};
 use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
@@ -41,12 +41,21 @@ pub fn collide(
     scene: &CollisionScene,
     observe: &mut Observer<'_, OpenSpace>,
 ) -> Result<CollisionResult, CollisionError> {
-    match (scene.contact.friction == 0.0, scene.bond_law) {
-        (true, BondLawChoice::PotyondyCundall) => run_collision(scene, &frictionless_hertz, &PotyondyCundall, observe),
-        (true, BondLawChoice::TotalRotation) => run_collision(scene, &frictionless_hertz, &TotalRotation, observe),
-        (false, BondLawChoice::PotyondyCundall) => run_collision(scene, &hertz_mindlin, &PotyondyCundall, observe),
-        (false, BondLawChoice::TotalRotation) => run_collision(scene, &hertz_mindlin, &TotalRotation, observe),
+    struct Collide<'a, 'o> {
+        scene: &'a CollisionScene,
+        observe: &'a mut Observer<'o, OpenSpace>,
     }
+    impl WithLaws for Collide<'_, '_> {
+        type Output = Result<CollisionResult, CollisionError>;
+        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            run_collision(self.scene, contact, bond, self.observe)
+        }
+    }
+    with_laws(scene.contact.friction, scene.bond_law, Collide { scene, observe })
 }
 
 /// Where a shear flow starts: its scene, or the text of a checkpoint file (and the file's name).
@@ -59,7 +68,7 @@ pub enum ShearStart<'a> {
 }
 
 /// Runs a shear flow with the laws its scene asks for; `observe` sees every sample, `checkpoints` gets
-/// every `checkpoints.every`-th.
+/// every `checkpoints.options.checkpoint_every`-th.
 pub fn shear(
     start: ShearStart<'_>,
     observe: &mut Observer<'_, ShearedBox>,
@@ -68,29 +77,34 @@ pub fn shear(
     let scene = match start {
         ShearStart::Scene(scene) => scene.clone(),
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(CheckpointProgress { scene, .. }) = crate::checkpoint::parse(text, origin)?;
+            let CheckpointFile::ShearFlow(Resumable { checkpoint: CheckpointProgress { scene, .. }, .. }) =
+                crate::checkpoint::parse(text, origin)?;
             scene
         }
     };
-    match (scene.contact.friction == 0.0, scene.bond_law) {
-        (true, BondLawChoice::PotyondyCundall) => {
-            shear_with(start, &frictionless_hertz, &PotyondyCundall, observe, checkpoints)
-        }
-        (true, BondLawChoice::TotalRotation) => {
-            shear_with(start, &frictionless_hertz, &TotalRotation, observe, checkpoints)
-        }
-        (false, BondLawChoice::PotyondyCundall) => {
-            shear_with(start, &hertz_mindlin, &PotyondyCundall, observe, checkpoints)
-        }
-        (false, BondLawChoice::TotalRotation) => {
-            shear_with(start, &hertz_mindlin, &TotalRotation, observe, checkpoints)
+    struct Shear<'a, 'o> {
+        start: ShearStart<'a>,
+        observe: &'a mut Observer<'o, ShearedBox>,
+        checkpoints: &'a CheckpointWriter,
+    }
+    impl WithLaws for Shear<'_, '_> {
+        type Output = Result<ShearCellResult>;
+        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            shear_with(self.start, contact, bond, self.observe, self.checkpoints)
         }
     }
+    with_laws(scene.contact.friction, scene.bond_law, Shear { start, observe, checkpoints })
 }
 
 /// Runs a shear flow without checkpoints (the sweeps).
 pub fn shear_scene(scene: &ShearCellScene, observe: &mut Observer<'_, ShearedBox>) -> Result<ShearCellResult> {
-    shear(ShearStart::Scene(scene), observe, &CheckpointWriter { path: Default::default(), every: 0 })
+    let none =
+        CheckpointWriter { path: Default::default(), options: RunOptions { snapshot_every: 0, checkpoint_every: 0 } };
+    shear(ShearStart::Scene(scene), observe, &none)
 }
 
 fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
@@ -100,14 +114,14 @@ fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
     observe: &mut Observer<'_, ShearedBox>,
     checkpoints: &CheckpointWriter,
 ) -> Result<ShearCellResult> {
-    let every = checkpoints.every;
+    let every = checkpoints.options.checkpoint_every;
     let save = &mut |c: &_| checkpoints.save(c);
     match start {
         ShearStart::Scene(scene) => {
             Ok(run_shear_cell_with_checkpoints(scene, make_contact, bond_law, observe, every, save)?)
         }
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(checkpoint) = crate::checkpoint::parse(text, origin)?;
+            let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) = crate::checkpoint::parse(text, origin)?;
             resume_shear_cell(checkpoint, make_contact, bond_law, observe, every, save)
                 .map_err(|e: ShearCellError| anyhow::Error::new(e))
                 .with_context(|| format!("cannot resume {origin}"))
@@ -117,10 +131,19 @@ fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
 
 /// Calibrates `beta_c` on rigid rods with the scene's contact law.
 pub fn calibrate(scene: &CollisionScene, target: f64) -> Result<f64, CollisionError> {
-    let calibration = if scene.contact.friction == 0.0 {
-        dem_shear::calibrate_contact_damping(scene, target, &frictionless_hertz, &PotyondyCundall)?
-    } else {
-        dem_shear::calibrate_contact_damping(scene, target, &hertz_mindlin, &PotyondyCundall)?
-    };
-    Ok(calibration.damping_ratio)
+    struct Calibrate<'a> {
+        scene: &'a CollisionScene,
+        target: f64,
+    }
+    impl WithLaws for Calibrate<'_> {
+        type Output = Result<f64, CollisionError>;
+        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            Ok(dem_shear::calibrate_contact_damping(self.scene, self.target, contact, bond)?.damping_ratio)
+        }
+    }
+    with_laws(scene.contact.friction, scene.bond_law, Calibrate { scene, target })
 }

@@ -9,10 +9,12 @@
 
 mod accuracy;
 mod bench;
+mod cases;
 mod chart;
 mod checkpoint;
 mod laws;
 mod output;
+mod plan;
 mod run;
 mod scene;
 mod shear;
@@ -21,7 +23,7 @@ mod stability;
 mod sweep;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -42,27 +44,37 @@ enum Command {
         /// was started with.
         #[arg(long)]
         resume: Option<PathBuf>,
-        /// Write `OUT/checkpoint.ron` every this many samples of a shear flow (0: none).
-        #[arg(long, default_value_t = 0)]
-        checkpoint_every: usize,
-        /// Output folder.
-        #[arg(long, default_value = "out/run")]
-        out: PathBuf,
-        /// Write a VTK snapshot every this many energy samples (0: none).
-        #[arg(long, default_value_t = 10)]
-        snapshot_every: usize,
+        /// Write `OUT/checkpoint.ron` every this many samples of a shear flow (0, the default: none; a
+        /// resumed run keeps the value it was started with).
+        #[arg(long)]
+        checkpoint_every: Option<usize>,
+        /// Output folder (default `out/run`; a resumed run writes into the folder of its checkpoint).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Write a VTK snapshot every this many samples (0: none; default 10; a resumed run keeps the value it
+        /// was started with).
+        #[arg(long)]
+        snapshot_every: Option<usize>,
+        /// Replace the results of an earlier run in the output folder.
+        #[arg(long)]
+        force: bool,
     },
     /// Run a sweep of scenes in parallel and chart the results.
     Sweep {
         /// Sweep file (RON).
         sweep: PathBuf,
-        /// Output folder.
+        /// Output folder (a sweep run again into its folder goes on from the cases already finished).
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
+        /// Replace the results of another run in the output folder.
+        #[arg(long)]
+        force: bool,
     },
-    /// Load and validate scene or sweep files without running them.
+    /// Load, validate and plan scene or sweep files without running them: every check `dem run` makes
+    /// before its first step, and what each file will compute and cost.
     Check {
-        /// Files to check.
+        /// Files to check (each is checked; the exit status is non-zero if any fails).
+        #[arg(required = true)]
         files: Vec<PathBuf>,
     },
     /// Stability map: the measured stable step of a free vibrating rod versus bond damping, against theory.
@@ -70,12 +82,18 @@ enum Command {
         /// Output folder.
         #[arg(long, default_value = "out/stability")]
         out: PathBuf,
+        /// Replace the results of an earlier run in the output folder.
+        #[arg(long)]
+        force: bool,
     },
     /// Speed against accuracy: COR error versus cost over time steps, and stiff bonds versus rigid clumps.
     Accuracy {
         /// Output folder.
         #[arg(long, default_value = "out/accuracy")]
         out: PathBuf,
+        /// Replace the results of an earlier run in the output folder.
+        #[arg(long)]
+        force: bool,
     },
     /// Measure throughput (sphere-steps per second) on the benchmark scenes, per thread count.
     Bench {
@@ -98,43 +116,72 @@ enum Command {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    // A run owns its output folder while it writes it (two runs into one folder used to mix their files).
-    let out = match &cli.command {
-        Command::Run { out, .. }
-        | Command::Sweep { out, .. }
-        | Command::Stability { out }
-        | Command::Accuracy { out } => Some(out.clone()),
-        Command::Check { .. } | Command::Bench { .. } => None,
-    };
-    let _lock = match out.as_deref().map(output::OutputLock::acquire).transpose() {
-        Ok(lock) => lock,
-        Err(error) => {
-            eprintln!("error: {error:#}");
-            return ExitCode::FAILURE;
-        }
-    };
+    // Each command checks its input first, then owns its output folder while it writes it (locked, with a
+    // manifest; see `output.rs`).
     let outcome = match cli.command {
-        Command::Run { resume: Some(checkpoint), out, snapshot_every, checkpoint_every, .. } => {
-            run::resume(&checkpoint, &out, snapshot_every, checkpoint_every)
+        Command::Run { resume: Some(checkpoint), out, snapshot_every, checkpoint_every, force, .. } => {
+            let flags = run::OptionFlags { snapshot_every, checkpoint_every };
+            run::resume(&checkpoint, out.as_deref(), flags, force)
         }
-        Command::Run { scene, resume: None, out, snapshot_every, checkpoint_every } => {
-            run::run(scene.as_deref(), &out, snapshot_every, checkpoint_every)
+        Command::Run { scene, resume: None, out, snapshot_every, checkpoint_every, force } => {
+            let flags = run::OptionFlags { snapshot_every, checkpoint_every };
+            run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force)
         }
-        Command::Sweep { sweep, out } => sweep::sweep(&sweep, &out),
-        Command::Check { files } => {
-            files.iter().try_for_each(|f| scene::load(f).map(|_| println!("ok: {}", f.display())))
-        }
+        Command::Sweep { sweep, out, force } => sweep::sweep(&sweep, &out, force),
+        Command::Check { files } => check(&files),
         Command::Bench { files, steps, warmup, threads, scale } => {
             bench::bench(&bench::BenchOptions { files, steps, warmup, threads, scale })
         }
-        Command::Stability { out } => stability::stability(&out),
-        Command::Accuracy { out } => accuracy::accuracy(&out),
+        Command::Stability { out, force } => builtin(&out, "stability", force, stability::stability),
+        Command::Accuracy { out, force } => builtin(&out, "accuracy", force, accuracy::accuracy),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {error:#}");
+            eprintln!("error: {}", message(&error));
             ExitCode::FAILURE
         }
     }
+}
+
+/// A built-in study into `out`.
+fn builtin(out: &Path, command: &str, force: bool, study: fn(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
+    let folder = output::OutputFolder::open(out, command, "built-in", "", output::Reuse::Fresh, force)?;
+    study(out)?;
+    folder.complete()
+}
+
+/// `dem check`: every file, each reported; an error if any fails.
+fn check(files: &[PathBuf]) -> anyhow::Result<()> {
+    let mut failed = 0;
+    for file in files {
+        match scene::load_planned(file) {
+            Ok((_, plan)) => println!("ok: {}\n{plan}", file.display()),
+            Err(error) => {
+                eprintln!("error: {}", message(&error));
+                failed += 1;
+            }
+        }
+    }
+    if failed > 0 {
+        anyhow::bail!("{failed} of {} files failed the check", files.len());
+    }
+    Ok(())
+}
+
+/// An error and its causes, `a: b: c`, each cause left out when the message before already says it (a
+/// wrapper that prints its source used to repeat it: `…has blown up: sphere 0 … has blown up`).
+fn message(error: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in error.chain() {
+        let part = cause.to_string();
+        if text.contains(&part) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&part);
+    }
+    text
 }

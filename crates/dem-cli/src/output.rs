@@ -2,11 +2,19 @@
 //! never sees half a file and an interrupted run leaves no truncated result. The temporary name is unique to
 //! the process and the write (`.NAME.PID.N.tmp`, created exclusively), so two writers of one file never share
 //! it; and an output folder is locked by the run that writes it ([`OutputLock`]).
+//!
+//! An output folder belongs to one run at a time ([`OutputFolder`]): `OUT/manifest.ron` names the command
+//! and input that wrote it, every file it wrote, and whether it completed. A folder holding another run's
+//! results is refused unless `--force` (which removes what that run wrote, and nothing else); a folder
+//! holding files dem did not write is refused; temporaries left by a killed run are removed.
 
 use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 /// Writes of this process so far: the `N` of the temporary names.
@@ -37,7 +45,201 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::
         // Leave nothing behind that could pass for a result.
         let _ = fs::remove_file(&temporary);
     }
-    written
+    written?;
+    note_written(path)
+}
+
+/// The manifest of this process's output folder, while one is open.
+static ACTIVE: Mutex<Option<(PathBuf, Manifest)>> = Mutex::new(None);
+
+/// The name of the manifest file.
+pub const MANIFEST: &str = "manifest.ron";
+
+/// What `OUT/manifest.ron` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// The command (`run`, `sweep`, …).
+    pub command: String,
+    /// The input file (or `embedded`).
+    pub input: String,
+    /// FNV-1a digest of the input's text.
+    pub input_digest: String,
+    /// The top-level files and folders written.
+    pub files: BTreeSet<String>,
+    /// Whether the run finished and wrote all its results.
+    pub complete: bool,
+}
+
+fn write_manifest(folder: &Path, manifest: &Manifest) -> Result<()> {
+    let text = ron::ser::to_string_pretty(manifest, Default::default())?;
+    write_plain(&folder.join(MANIFEST), text.as_bytes())
+}
+
+/// Writes `path` atomically without noting it in the manifest (the manifest itself).
+fn write_plain(path: &Path, bytes: &[u8]) -> Result<()> {
+    let temporary =
+        path.with_file_name(format!(".manifest.{}.{}.tmp", std::process::id(), WRITES.fetch_add(1, Ordering::Relaxed)));
+    fs::write(&temporary, bytes).with_context(|| format!("cannot write {}", temporary.display()))?;
+    fs::rename(&temporary, path).with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Notes `path` in the open manifest (rewritten at once when its top-level name is new, so that a killed
+/// run's manifest still lists what it wrote).
+fn note_written(path: &Path) -> Result<()> {
+    let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+    let Some((folder, manifest)) = active.as_mut() else { return Ok(()) };
+    let Ok(inside) = path.strip_prefix(&*folder) else { return Ok(()) };
+    let Some(top) = inside.components().next() else { return Ok(()) };
+    let name = top.as_os_str().to_string_lossy().into_owned();
+    if manifest.files.insert(name) {
+        write_manifest(folder, manifest)?;
+    }
+    Ok(())
+}
+
+/// FNV-1a, 64 bits, as 16 hex digits.
+pub fn digest(bytes: &[u8]) -> String {
+    let hash = bytes.iter().fold(0xcbf2_9ce4_8422_2325_u64, |h, &b| (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3));
+    format!("{hash:016x}")
+}
+
+/// How a run may use a folder that already holds results.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reuse {
+    /// Only an empty folder, or with `--force` one of dem's (its old results removed).
+    Fresh,
+    /// The folder of the same command and input goes on (a sweep run again).
+    Continue,
+    /// The folder of a run goes on from its checkpoint (whatever its input: the checkpoint holds the scene).
+    Resume,
+}
+
+/// A run's output folder: locked, checked, and its manifest kept.
+#[derive(Debug)]
+pub struct OutputFolder {
+    _lock: OutputLock,
+}
+
+impl OutputFolder {
+    /// Opens `folder` for `command` on `input` (whose text is `input_text`): locks it, removes temporaries
+    /// of killed runs, and refuses it if it holds other results (unless `force`) or files dem did not write.
+    pub fn open(
+        folder: &Path,
+        command: &str,
+        input: &str,
+        input_text: &str,
+        reuse: Reuse,
+        force: bool,
+    ) -> Result<Self> {
+        let lock = OutputLock::acquire(folder)?;
+        remove_stale_temporaries(folder);
+        let manifest_path = folder.join(MANIFEST);
+        let old: Option<Manifest> = match fs::read_to_string(&manifest_path) {
+            Ok(text) => Some(ron::from_str(&text).with_context(|| {
+                format!("{} is damaged; remove the folder or choose another --out", manifest_path.display())
+            })?),
+            Err(_) => None,
+        };
+        let others: Vec<String> = entries(folder)?
+            .into_iter()
+            .filter(|name| name != MANIFEST && old.as_ref().is_none_or(|m| !m.files.contains(name)))
+            .collect();
+        if !others.is_empty() {
+            let shown: Vec<&str> = others.iter().take(5).map(String::as_str).collect();
+            bail!(
+                "{} holds files that no dem run recorded ({}{}); choose an empty or new --out",
+                folder.display(),
+                shown.join(", "),
+                if others.len() > 5 { ", …" } else { "" }
+            );
+        }
+        let digest = digest(input_text.as_bytes());
+        let same = old.as_ref().is_some_and(|m| m.command == command && m.input_digest == digest);
+        let mut manifest = Manifest {
+            command: command.into(),
+            input: input.into(),
+            input_digest: digest,
+            files: BTreeSet::new(),
+            complete: false,
+        };
+        match old {
+            Some(old) if reuse == Reuse::Continue && same => manifest.files = old.files,
+            Some(old) if reuse == Reuse::Resume && old.command == command => {
+                manifest = Manifest { complete: false, ..old }
+            }
+            None if reuse == Reuse::Resume => bail!(
+                "{} has no manifest.ron: a checkpoint resumes in the folder of the run that wrote it",
+                folder.display()
+            ),
+            Some(old) if !old.files.is_empty() || old.complete => {
+                if !force {
+                    bail!(
+                        "{} holds the {} results of `dem {} {}`; use --force to replace them, or choose another --out",
+                        folder.display(),
+                        if old.complete { "complete" } else { "unfinished" },
+                        old.command,
+                        old.input
+                    );
+                }
+                for name in &old.files {
+                    let path = folder.join(name);
+                    let removed = if path.is_dir() { fs::remove_dir_all(&path) } else { fs::remove_file(&path) };
+                    removed
+                        .or_else(|e| if e.kind() == std::io::ErrorKind::NotFound { Ok(()) } else { Err(e) })
+                        .with_context(|| format!("cannot remove {}", path.display()))?;
+                }
+            }
+            _ => {}
+        }
+        write_manifest(folder, &manifest)
+            .with_context(|| format!("cannot write into {} (checked before any work)", folder.display()))?;
+        *ACTIVE.lock().unwrap_or_else(|e| e.into_inner()) = Some((folder.to_path_buf(), manifest));
+        Ok(Self { _lock: lock })
+    }
+
+    /// Marks the run complete in the manifest.
+    pub fn complete(self) -> Result<()> {
+        let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((folder, manifest)) = active.as_mut() {
+            manifest.complete = true;
+            write_manifest(folder, manifest)?;
+        }
+        *active = None;
+        Ok(())
+    }
+}
+
+/// The names in `folder` but the lock and temporaries.
+fn entries(folder: &Path) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    for entry in fs::read_dir(folder).with_context(|| format!("cannot read {}", folder.display()))? {
+        let name = entry?.file_name().to_string_lossy().into_owned();
+        if name != ".dem.lock" && !name.ends_with(".tmp") {
+            names.push(name);
+        }
+    }
+    names.sort();
+    Ok(names)
+}
+
+/// Removes `.NAME.PID.N.tmp` files (anywhere under `folder`) whose process is gone: a kill between the
+/// creation and the rename of a temporary left them.
+fn remove_stale_temporaries(folder: &Path) {
+    let Ok(list) = fs::read_dir(folder) else { return };
+    for entry in list.flatten() {
+        let path = entry.path();
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if path.is_dir() {
+            remove_stale_temporaries(&path);
+            continue;
+        }
+        let Some(stem) = name.strip_prefix('.').and_then(|n| n.strip_suffix(".tmp")) else { continue };
+        let pid = stem.rsplit('.').nth(1).and_then(|p| p.parse::<u32>().ok());
+        if pid.is_some_and(|pid| pid != std::process::id() && !running(pid)) {
+            let _ = fs::remove_file(&path);
+        }
+    }
 }
 
 /// A run's claim on its output folder: `DIR/.dem.lock`, created exclusively and holding the process id,

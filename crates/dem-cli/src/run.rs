@@ -1,9 +1,11 @@
 //! `dem run`: one scene, its energy history as CSV and a chart, its summary, and VTK snapshots.
 
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
+use crate::checkpoint::{CheckpointFile, Resumable, RunOptions};
 use crate::laws::ShearStart;
+use crate::output::{OutputFolder, Reuse};
 use crate::output::{write_atomically, write_csv};
-use crate::scene::{DEFAULT_SCENE, SceneFile, load, parse};
+use crate::scene::{DEFAULT_SCENE, SceneFile, parse, read};
 use crate::snapshots::Snapshots;
 use anyhow::{Context, Result, bail};
 use dem_shear::{CollisionResult, EnergySample};
@@ -67,34 +69,77 @@ fn summary(result: &CollisionResult, wall_seconds: f64) -> String {
     )
 }
 
-/// Continues the shear flow of the checkpoint file `checkpoint`, writing under `out` what the uninterrupted
-/// run writes.
-pub fn resume(checkpoint: &Path, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
+/// Continues the shear flow of the checkpoint file `checkpoint` in its own folder (the folder of the run
+/// that wrote it), with the options that run was started with: an option given again must agree.
+pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: bool) -> Result<()> {
     let text = std::fs::read_to_string(checkpoint).with_context(|| format!("cannot read {}", checkpoint.display()))?;
     let origin = checkpoint.display().to_string();
+    let CheckpointFile::ShearFlow(Resumable { options, .. }) =
+        crate::checkpoint::parse::<serde::de::IgnoredAny>(&text, &origin)?;
+    for (flag, given, kept) in [
+        ("--snapshot-every", given.snapshot_every, options.snapshot_every),
+        ("--checkpoint-every", given.checkpoint_every, options.checkpoint_every),
+    ] {
+        if given.is_some_and(|g| g != kept) {
+            bail!(
+                "the run of {origin} was started with `{flag} {kept}`: resume it with the same, or leave the option out"
+            );
+        }
+    }
+    let folder = checkpoint.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if let Some(out) = out
+        && std::fs::canonicalize(out).ok() != std::fs::canonicalize(folder).ok()
+    {
+        bail!(
+            "a run resumes in the folder of its checkpoint ({}), which holds its earlier results; leave --out out              or give that folder",
+            folder.display()
+        );
+    }
+    let output = OutputFolder::open(folder, "run", "(resumed)", "", Reuse::Resume, force)?;
     let start = ShearStart::Checkpoint { text: &text, origin: &origin };
-    crate::shear::run_shear(start, out, snapshot_every, checkpoint_every)
+    crate::shear::run_shear(start, folder, options)?;
+    output.complete()
+}
+
+/// `--snapshot-every` and `--checkpoint-every` as given on the command line (`None`: not given).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct OptionFlags {
+    /// `--snapshot-every`.
+    pub snapshot_every: Option<usize>,
+    /// `--checkpoint-every`.
+    pub checkpoint_every: Option<usize>,
 }
 
 /// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow writes
 /// `checkpoint.ron` every `checkpoint_every` samples (0: never).
-pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
-    let file = match scene {
-        Some(path) => load(path)?,
-        None => parse(DEFAULT_SCENE, "embedded configs/two_rod_collision.ron")?,
+pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) -> Result<()> {
+    let options = RunOptions {
+        snapshot_every: flags.snapshot_every.unwrap_or(10),
+        checkpoint_every: flags.checkpoint_every.unwrap_or(0),
     };
+    let (text, origin) = match scene {
+        Some(path) => read(path)?,
+        None => (DEFAULT_SCENE.to_string(), "embedded configs/two_rod_collision.ron".to_string()),
+    };
+    let file = parse(&text, &origin)?;
+    if let SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) = file {
+        bail!("{origin} holds a sweep: run it with `dem sweep {origin}`");
+    }
+    if matches!(file, SceneFile::TwoRodCollision(_)) && options.checkpoint_every > 0 {
+        bail!("`--checkpoint-every` is for shear flows; a two-rod collision takes seconds and is run again");
+    }
+    let plan = crate::plan::plan(&file, &text, &origin)?;
+    eprintln!("{plan}");
+    let output = OutputFolder::open(out, "run", &origin, &text, Reuse::Fresh, force)?;
     let scene = match file {
         SceneFile::TwoRodCollision(scene) => scene,
         SceneFile::ShearFlow(scene) => {
-            return crate::shear::run_shear(ShearStart::Scene(&scene), out, snapshot_every, checkpoint_every);
+            crate::shear::run_shear(ShearStart::Scene(&scene), out, options)?;
+            return output.complete();
         }
-        SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => {
-            bail!("this file holds a sweep: run it with `dem sweep`")
-        }
+        SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => unreachable!("refused above"),
     };
-    if checkpoint_every > 0 {
-        bail!("`--checkpoint-every` is for shear flows; a two-rod collision takes seconds and is run again");
-    }
+    let snapshot_every = options.snapshot_every;
     let mut snapshots = Snapshots::new(out.join("snapshots"), "collision", snapshot_every);
     let start = Instant::now();
     let result = crate::laws::collide(&scene, &mut |world, bonds| snapshots.observe(world, bonds))?;
@@ -106,5 +151,5 @@ pub fn run(scene: Option<&Path>, out: &Path, snapshot_every: usize, checkpoint_e
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
     print!("{text}");
     println!("results in {}", out.display());
-    Ok(())
+    output.complete()
 }

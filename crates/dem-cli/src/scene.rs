@@ -1,8 +1,8 @@
 //! Scene files: RON with serde, unknown fields rejected, every value validated before any work. Errors
 //! name the file, the line and column, and what would be valid.
 
-use anyhow::{Context, Result, bail};
-use dem_shear::{CollisionError, CollisionScene, ShearCellError, ShearCellScene};
+use anyhow::{Context, Result};
+use dem_shear::{CollisionScene, ShearCellScene};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -54,70 +54,85 @@ pub struct CollisionSweep {
 /// The embedded default scene: the two-rod collision of `configs/two_rod_collision.ron`.
 pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision.ron");
 
-/// Parses and validates `text` read from `origin`.
+/// Parses and validates `text` read from `origin` (a UTF-8 byte-order mark is skipped).
 pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
-    let scene: SceneFile = ron::from_str(text)
-        .map_err(|e| anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code))?;
-    let check = |scene: &CollisionScene| -> Result<()> {
-        scene.validate().map_err(|e| locate(text, origin, collision_field(&e), &e))
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    let scene: SceneFile = ron::from_str(text).map_err(|e| {
+        if text.trim_start().starts_with("ShearFlow") && text.contains("stable_time_step:") {
+            anyhow::anyhow!(
+                "{origin} is a checkpoint, not a scene file: continue it with `dem run --resume {origin} --out DIR`"
+            )
+        } else {
+            anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code)
+        }
+    })?;
+    let check =
+        |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
+    let check_shear =
+        |scene: &ShearCellScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
+    // Each list: a value out of range is located at its list; an empty list is refused (it gave a
+    // header-only CSV and a chart that tried to allocate 4 GiB).
+    let check_list = |field: &str, values: &[f64], lowest: f64, allowed: &str| -> Result<()> {
+        let at = |message: String| locate(text, origin, Some(field.to_string()), &message);
+        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= lowest)) {
+            return Err(at(format!("`{field}[{i}]` is {v}, but every value must be {allowed}")));
+        }
+        if values.is_empty() {
+            return Err(at(format!("`{field}` is empty, but it must list at least one value")));
+        }
+        Ok(())
     };
-    let check_shear = |scene: &ShearCellScene| -> Result<()> {
-        scene.validate().map_err(|e| locate(text, origin, shear_field(&e), &e))
-    };
-    let check_grid = |moduli: &[f64], ratios: &[f64], poisson_ratio: f64| -> Result<()> {
-        for (i, &e) in moduli.iter().enumerate() {
-            if !(e.is_finite() && e > 0.0) {
-                bail!("{origin}: `bond_youngs_moduli[{i}]` is {e}, but every modulus must be a finite number > 0");
-            }
-        }
-        for (i, &b) in ratios.iter().enumerate() {
-            if !(b.is_finite() && b >= 0.0) {
-                bail!("{origin}: damping ratio #{i} is {b}, but damping ratios must be finite numbers >= 0");
-            }
-        }
-        if moduli.is_empty() || ratios.is_empty() {
-            bail!("{origin}: `bond_youngs_moduli` and `bond_damping_ratios` must each list at least one value");
-        }
+    let check_poisson = |poisson_ratio: f64| -> Result<()> {
         dem_core::BondMaterial::new(1.0, poisson_ratio, 0.0)
             .map(|_| ())
-            .map_err(|e| anyhow::anyhow!("{origin}: bond_poisson_ratio: {e}"))
+            .map_err(|e| locate(text, origin, Some("bond_poisson_ratio".into()), &format!("`bond_poisson_ratio`: {e}")))
     };
+    let moduli = "a finite number > 0";
+    let ratios = "a finite number >= 0";
     match &scene {
         SceneFile::TwoRodCollision(scene) => check(scene)?,
         SceneFile::CollisionSweep(sweep) => {
             check(&sweep.base)?;
-            let ratios: Vec<f64> =
-                sweep.bond_damping_ratios.iter().chain(&sweep.energy_history_damping_ratios).copied().collect();
-            check_grid(&sweep.bond_youngs_moduli, &ratios, sweep.bond_poisson_ratio)?;
-            check_grid(&[sweep.energy_history_youngs_modulus], &ratios, sweep.bond_poisson_ratio)?;
+            check_list("bond_youngs_moduli", &sweep.bond_youngs_moduli, f64::MIN_POSITIVE, moduli)?;
+            check_list("bond_damping_ratios", &sweep.bond_damping_ratios, 0.0, ratios)?;
+            let e = [sweep.energy_history_youngs_modulus];
+            check_list("energy_history_youngs_modulus", &e, f64::MIN_POSITIVE, moduli)?;
+            check_list("energy_history_damping_ratios", &sweep.energy_history_damping_ratios, 0.0, ratios)?;
+            check_poisson(sweep.bond_poisson_ratio)?;
         }
         SceneFile::ShearFlow(scene) => check_shear(scene)?,
         SceneFile::ShearSweep(sweep) => {
             check_shear(&sweep.base)?;
-            check_grid(&sweep.bond_youngs_moduli, &sweep.bond_damping_ratios, sweep.bond_poisson_ratio)?;
+            check_list("bond_youngs_moduli", &sweep.bond_youngs_moduli, f64::MIN_POSITIVE, moduli)?;
+            check_list("bond_damping_ratios", &sweep.bond_damping_ratios, 0.0, ratios)?;
+            check_poisson(sweep.bond_poisson_ratio)?;
         }
     }
     Ok(scene)
 }
 
+/// Reads a file as text, with its name for messages.
+pub fn read(path: &Path) -> Result<(String, String)> {
+    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    Ok((text, path.display().to_string()))
+}
+
 /// Reads, parses and validates a scene file.
 pub fn load(path: &Path) -> Result<SceneFile> {
-    let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    parse(&text, &path.display().to_string())
+    let (text, origin) = read(path)?;
+    parse(&text, &origin)
 }
 
-/// The scene field a collision validation error is about.
-fn collision_field(error: &CollisionError) -> Option<String> {
-    if let CollisionError::Scene(scene) = error { Some(scene.field()) } else { None }
-}
-
-/// The scene field a shear-cell validation error is about.
-fn shear_field(error: &ShearCellError) -> Option<String> {
-    if let ShearCellError::Scene(scene) = error { Some(scene.field()) } else { None }
+/// Reads, parses, validates and plans a scene file: every check made before a first step.
+pub fn load_planned(path: &Path) -> Result<(SceneFile, crate::plan::FilePlan)> {
+    let (text, origin) = read(path)?;
+    let file = parse(&text, &origin)?;
+    let plan = crate::plan::plan(&file, &text, &origin)?;
+    Ok((file, plan))
 }
 
 /// Adds the file, line and column of the offending `field` to a validation error.
-fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
+pub fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
     let position = field.as_deref().and_then(|field| find_field(text, field));
     match position {
         Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),

@@ -1,19 +1,19 @@
 //! Shear-flow commands: one Lees–Edwards run (`dem run` on a `ShearFlow` scene) and the Fig. 5 sweep
 //! (`dem sweep` on a `ShearSweep`): stress time series and steady averages as CSV with charts.
 
+use crate::cases::run_cases;
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
-use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter};
+use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
 use crate::laws::{ShearStart, shear, shear_scene};
 use crate::output::{write_atomically, write_csv};
+use crate::plan::shear_cases;
 use crate::scene::ShearSweep;
 use crate::snapshots::Snapshots;
-use anyhow::{Context, Result};
-use dem_core::BondMaterial;
+use anyhow::Result;
 use dem_geometry::ShearedBox;
 use dem_integrate::World;
-use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
+use dem_shear::{Estimate, RodModel, ShearCellResult};
 use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
 use std::path::Path;
 use std::time::Instant;
 
@@ -61,19 +61,20 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
 
 /// Runs one shear flow from `start` and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots
 /// (every `snapshot_every`-th sample) under `out`, and `checkpoint.ron` every `checkpoint_every` samples.
-/// Resumed with the options it was started with, a run writes what the uninterrupted run writes (the wall
-/// time of `summary.txt` aside: it counts this process only).
-pub fn run_shear(start: ShearStart<'_>, out: &Path, snapshot_every: usize, checkpoint_every: usize) -> Result<()> {
+/// A resumed run goes on with the options it was started with (kept in its checkpoint) and writes what the
+/// uninterrupted run writes (the wall time of `summary.txt` aside: it counts this process only).
+pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Result<()> {
     let (total_strain, shear_rate, samples_done) = match start {
         ShearStart::Scene(scene) => (scene.total_strain, scene.shear_rate, 0),
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(progress) = crate::checkpoint::parse::<CheckpointProgress>(text, origin)?;
+            let CheckpointFile::ShearFlow(Resumable { checkpoint: progress, .. }) =
+                crate::checkpoint::parse::<CheckpointProgress>(text, origin)?;
             (progress.scene.total_strain, progress.scene.shear_rate, progress.samples.len())
         }
     };
     let progress = bar((total_strain * 100.0).ceil() as u64, "{bar:40} strain {msg}, ETA {eta}");
-    let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", snapshot_every).after(samples_done);
-    let checkpoints = CheckpointWriter { path: out.join("checkpoint.ron"), every: checkpoint_every };
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", options.snapshot_every).after(samples_done);
+    let checkpoints = CheckpointWriter { path: out.join("checkpoint.ron"), options };
     let start_time = Instant::now();
     let observe = &mut |world: &World<ShearedBox>, bonds: &[(u32, u32)]| {
         let strain = world.time * shear_rate;
@@ -139,50 +140,35 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, snapshot_every: usize, check
     Ok(())
 }
 
-/// Runs the Fig. 5 grid (and rigid rods) in parallel; writes `shear_sweep.csv` and `fig5_shear_stress.svg`.
+/// Runs the Fig. 5 grid (and rigid rods) in parallel, each case kept under `out/cases/` as it finishes;
+/// writes `shear_sweep.csv` and `fig5_shear_stress.svg`.
 pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
     let start = Instant::now();
-    let mut cases = vec![(f64::INFINITY, 0.0, ShearCellScene { model: RodModel::Rigid, ..sweep.base.clone() })];
-    for &b in &sweep.bond_damping_ratios {
-        for &e in &sweep.bond_youngs_moduli {
-            let bond = BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
-            cases.push((e, b, ShearCellScene { model: RodModel::Flexible(bond), ..sweep.base.clone() }));
-        }
-    }
-    let progress = bar(cases.len() as u64, "{bar:40} {pos}/{len} shear flows, ETA {eta}");
-    let results: Vec<Result<(ShearCellResult, f64)>> = cases
-        .par_iter()
-        .map(|(e, b, scene)| {
-            let t = Instant::now();
-            let result = shear_scene(scene, &mut |_, _| {})
-                .map(|r| (r, t.elapsed().as_secs_f64()))
-                .with_context(|| format!("case E_b = {e:e} Pa, beta_b = {b}"));
-            progress.inc(1);
-            result
-        })
-        .collect();
-    progress.finish_and_clear();
+    let cases = shear_cases(sweep)?;
+    let outcomes = run_cases(out, &cases, |scene| shear_scene(scene, &mut |_, _| {}));
     let mut rows = Vec::new();
     let mut rigid = None;
-    for ((e, b, _), result) in cases.iter().zip(results) {
-        let (r, wall) = result?;
+    for ((_, scene), (_, outcome)) in cases.iter().zip(&outcomes.cases) {
+        let Ok((r, wall)) = outcome else { continue };
         let a = r.averages;
-        if e.is_infinite() {
+        let RodModel::Flexible(bond) = scene.model else {
             rigid = Some(a.shear_stress);
             continue;
-        }
+        };
         rows.push(vec![
-            *e,
-            *b,
+            bond.youngs_modulus,
+            bond.damping_ratio,
             a.shear_stress.mean,
             a.shear_stress.error,
             a.shear_stress_kinetic.mean,
             a.shear_stress_collisional.mean,
             a.normal_stress[1].mean,
-            wall,
+            *wall,
         ]);
     }
-    let rigid = rigid.expect("the rigid case runs first");
+    if rows.is_empty() {
+        return outcomes.failures();
+    }
     let header = [
         "bond_youngs_modulus_pa",
         "bond_damping_ratio",
@@ -212,18 +198,19 @@ pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
             log_y: false,
             curves,
             legend: SeriesLabelPosition::LowerRight,
-            reference: Some((format!("rigid rods (clumps): {}", estimate(&rigid)), rigid.mean)),
+            reference: rigid.map(|rigid| (format!("rigid rods (clumps): {}", estimate(&rigid)), rigid.mean)),
         },
     )?;
     let text = format!(
-        "rigid rods tau* = {}\ncases: {} on {} threads\nwall time: {:.1} s\n",
-        estimate(&rigid),
-        rows.len() + 1,
+        "rigid rods tau* = {}\ncases: {} of {} finished, on {} threads\nwall time: {:.1} s\n",
+        rigid.map_or("(failed)".to_string(), |rigid| estimate(&rigid)),
+        outcomes.finished().count(),
+        cases.len(),
         rayon::current_num_threads(),
         start.elapsed().as_secs_f64()
     );
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
     print!("{text}");
     println!("results in {}", out.display());
-    Ok(())
+    outcomes.failures()
 }

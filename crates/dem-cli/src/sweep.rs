@@ -3,41 +3,39 @@
 //!
 //! `beta_c` is calibrated once on rigid rods and used by every flexible case, as the paper does.
 
+use crate::cases::run_cases;
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::laws::{calibrate, collide};
-use crate::output::{write_atomically, write_csv};
+use crate::output::{OutputFolder, Reuse, write_atomically, write_csv};
+use crate::plan::collision_cases;
 use crate::run::{ENERGY_HEADER, energy_chart, energy_rows};
-use crate::scene::{CollisionSweep, SceneFile, load};
+use crate::scene::{CollisionSweep, SceneFile, parse, read};
 use anyhow::{Context, Result, bail};
-use dem_core::BondMaterial;
-use dem_shear::{CollisionResult, CollisionScene, RodModel};
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
+use dem_shear::{CollisionScene, RodModel};
 use std::path::Path;
 use std::time::Instant;
 
-/// A case's bond modulus and damping, and its result with the wall time it took.
-type CaseOutcome = (f64, f64, Result<(CollisionResult, f64)>);
-
-fn flexible(
-    base: &CollisionScene,
-    sweep: &CollisionSweep,
-    youngs_modulus: f64,
-    damping_ratio: f64,
-) -> Result<CollisionScene> {
-    let bond = BondMaterial::new(youngs_modulus, sweep.bond_poisson_ratio, damping_ratio)?;
-    Ok(CollisionScene { model: RodModel::Flexible(bond), ..base.clone() })
+/// Runs the sweep in `path` and writes results under `out` (a sweep run again into its folder goes on from
+/// the cases already finished; `force` replaces another run's results).
+pub fn sweep(path: &Path, out: &Path, force: bool) -> Result<()> {
+    let (text, origin) = read(path)?;
+    let file = parse(&text, &origin)?;
+    if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) = file {
+        bail!("{origin} holds a single scene: run it with `dem run {origin}`");
+    }
+    let plan = crate::plan::plan(&file, &text, &origin)?;
+    eprintln!("{plan}");
+    let output = OutputFolder::open(out, "sweep", &origin, &text, Reuse::Continue, force)?;
+    match file {
+        SceneFile::CollisionSweep(sweep) => collision_sweep(&sweep, out)?,
+        SceneFile::ShearSweep(sweep) => crate::shear::sweep_shear(&sweep, out)?,
+        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) => unreachable!("refused above"),
+    }
+    output.complete()
 }
 
-/// Runs the sweep in `path` and writes results under `out`.
-pub fn sweep(path: &Path, out: &Path) -> Result<()> {
-    let sweep = match load(path)? {
-        SceneFile::CollisionSweep(sweep) => sweep,
-        SceneFile::ShearSweep(sweep) => return crate::shear::sweep_shear(&sweep, out),
-        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) => {
-            bail!("{} holds a single scene: run it with `dem run`", path.display())
-        }
-    };
+/// The Fig. 3 grid and the Fig. 2 energy histories.
+fn collision_sweep(sweep: &CollisionSweep, out: &Path) -> Result<()> {
     let start = Instant::now();
     let mut base = sweep.base.clone();
     if let Some(target) = base.calibrate_rigid_cor.take() {
@@ -45,33 +43,20 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
     }
     let rigid = collide(&CollisionScene { model: RodModel::Rigid, ..base.clone() }, &mut |_, _| {})?;
     eprintln!("beta_c = {:.6} gives rigid rods COR {:.5}", base.contact.damping_ratio, rigid.cor);
-
-    let mut cases = Vec::new();
-    for &b in &sweep.bond_damping_ratios {
-        for &e in &sweep.bond_youngs_moduli {
-            cases.push((e, b, flexible(&base, &sweep, e, b)?));
-        }
-    }
-    let progress = ProgressBar::new(cases.len() as u64);
-    progress.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, {per_sec}, ETA {eta}").expect("a valid template"),
-    );
-    let results: Vec<CaseOutcome> = cases
-        .par_iter()
-        .map(|(e, b, scene)| {
-            let t = Instant::now();
-            let result = collide(scene, &mut |_, _| {})
-                .map(|r| (r, t.elapsed().as_secs_f64()))
-                .with_context(|| format!("case E_b = {e:e} Pa, beta_b = {b}"));
-            progress.inc(1);
-            (*e, *b, result)
-        })
+    let cases: Vec<(String, CollisionScene)> = collision_cases(sweep)?
+        .into_iter()
+        .map(|(label, scene)| (label, CollisionScene { contact: base.contact, ..scene }))
         .collect();
-    progress.finish_and_clear();
+    let outcomes = run_cases(out, &cases, |scene| Ok(collide(scene, &mut |_, _| {})?));
+    let grid = sweep.bond_youngs_moduli.len() * sweep.bond_damping_ratios.len();
     let mut rows = Vec::new();
-    for (e, b, result) in results {
-        let (r, wall) = result?;
-        rows.push(vec![e, b, r.cor, r.cor_first_episode, r.episodes as f64, r.time_step, r.steps as f64, wall]);
+    for ((_, scene), (_, outcome)) in cases.iter().zip(&outcomes.cases).take(grid) {
+        let (Ok((r, wall)), RodModel::Flexible(bond)) = (outcome, scene.model) else { continue };
+        let (e, b) = (bond.youngs_modulus, bond.damping_ratio);
+        rows.push(vec![e, b, r.cor, r.cor_first_episode, r.episodes as f64, r.time_step, r.steps as f64, *wall]);
+    }
+    if rows.is_empty() {
+        return outcomes.failures();
     }
     let header = [
         "bond_youngs_modulus_pa",
@@ -122,9 +107,9 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
         },
     )?;
 
-    for &b in &sweep.energy_history_damping_ratios {
-        let scene = flexible(&base, &sweep, sweep.energy_history_youngs_modulus, b)?;
-        let result = collide(&scene, &mut |_, _| {})?;
+    let histories = cases.iter().zip(&outcomes.cases).skip(grid);
+    for (((_, scene), (_, outcome)), &b) in histories.zip(&sweep.energy_history_damping_ratios) {
+        let (Ok((result, _)), RodModel::Flexible(_)) = (outcome, scene.model) else { continue };
         let name = format!("energy_beta_b_{b}");
         write_csv(&out.join(format!("{name}.csv")), &ENERGY_HEADER, &energy_rows(&result.series))?;
         let title = format!(
@@ -144,5 +129,5 @@ pub fn sweep(path: &Path, out: &Path) -> Result<()> {
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
     print!("{text}");
     println!("results in {}", out.display());
-    Ok(())
+    outcomes.failures()
 }

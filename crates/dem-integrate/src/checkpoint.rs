@@ -136,6 +136,48 @@ impl<S: Space, H, B> Checkpoint<S, H, B> {
         if !(self.time_step.is_finite() && self.time_step > 0.0) {
             return fail(format!("time step {} is not a finite number > 0", self.time_step));
         }
+        self.check_values()
+    }
+
+    /// Checks every value as strictly as a scene: radii, masses and inertias finite and `> 0`, the state
+    /// finite, the skin finite and `> 0`, and the clock consistent (`time = step dt` to rounding).
+    fn check_values(&self) -> Result<(), CheckpointError> {
+        let fail = |what: String| Err(CheckpointError::Inconsistent(what));
+        let s = &self.world.spheres;
+        let positive = |v: &f64| v.is_finite() && *v > 0.0;
+        let finite = |v: &dem_core::Vec3| v.iter().all(|c| c.is_finite());
+        for (name, values) in [("radius", &s.radius), ("mass", &s.mass), ("inertia", &s.inertia)] {
+            if let Some(k) = values.iter().position(|v| !positive(v)) {
+                return fail(format!("spheres.{name}[{k}] is {}, but it must be a finite number > 0", values[k]));
+            }
+        }
+        let vectors = [
+            ("position", &s.position),
+            ("velocity", &s.velocity),
+            ("angular_velocity", &s.angular_velocity),
+            ("force", &s.force),
+            ("torque", &s.torque),
+        ];
+        for (name, values) in vectors {
+            if let Some(k) = values.iter().position(|v| !finite(v)) {
+                return fail(format!("spheres.{name}[{k}] is not finite"));
+            }
+        }
+        if let Some(k) = s.orientation.iter().position(|q| !(q.coords.iter().all(|c| c.is_finite()))) {
+            return fail(format!("spheres.orientation[{k}] is not finite"));
+        }
+        if !positive(&self.contacts.skin) {
+            return fail(format!("contacts.skin is {}, but it must be a finite number > 0", self.contacts.skin));
+        }
+        let (time, step) = (self.world.time, self.world.step as f64);
+        // The clock is a sum of `step` equal increments: its rounding error is below `step` ulps of `time`.
+        let tolerance = (step + 1.0) * f64::EPSILON * time.abs() + 1e-12 * self.time_step;
+        if !(time.is_finite() && (time - step * self.time_step).abs() <= tolerance) {
+            return fail(format!(
+                "time {time:e} s is not step {} x time step {:e} s: the clock was edited",
+                self.world.step, self.time_step
+            ));
+        }
         Ok(())
     }
 }

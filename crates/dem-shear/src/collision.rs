@@ -5,6 +5,7 @@
 //! With even `n` the rods meet where four spheres touch, symmetrically about the x axis, so the centres of
 //! mass gain no sideways motion and the rods no spin (a test checks it).
 
+use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
 use crate::restitution::RestitutionMeter;
 use crate::rods::{RodGeometry, push_rod};
 use crate::scene_error::SceneError;
@@ -12,7 +13,7 @@ use dem_bond::BondLaw;
 use dem_contact::{Calibration, CalibrationError, ContactLaw, calibrate_damping};
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::OpenSpace;
-use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepError, World};
+use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -82,9 +83,12 @@ pub struct CollisionScene {
     /// Simulated time after which the run stops even if the rods still touch, s.
     #[serde(default = "default_max_time")]
     pub max_time: f64,
-    /// Interval between energy samples, s.
+    /// Interval between energy samples, s (at least one time step).
     #[serde(default = "default_sample_interval")]
     pub sample_interval: f64,
+    /// A run estimated to take longer than this on 2 cores is refused, h.
+    #[serde(default = "default_max_hours")]
+    pub max_estimated_hours: f64,
 }
 
 /// Why a collision could not be run.
@@ -112,6 +116,24 @@ pub enum CollisionError {
     /// The contact damping calibration failed.
     #[error("calibrating beta_c: {0}")]
     Calibration(String),
+    /// The run cannot fit or would not finish.
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+}
+
+impl CollisionError {
+    /// The scene field the error is about, where there is one (`contact.poisson_ratio`).
+    pub fn field(&self) -> Option<String> {
+        match self {
+            CollisionError::Scene(scene) => Some(scene.field()),
+            CollisionError::TimeStep(_) => Some("time_step".into()),
+            CollisionError::Unfinished { .. } => Some("max_time".into()),
+            CollisionError::Calibration(_) => Some("calibrate_rigid_cor".into()),
+            CollisionError::Budget(BudgetError::Memory { .. }) => Some("rod.spheres".into()),
+            CollisionError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
+            CollisionError::Step(_) => None,
+        }
+    }
 }
 
 /// One point of the energy history, each energy divided by the initial total energy.
@@ -158,11 +180,7 @@ impl CollisionScene {
     /// Checks every value of the scene.
     pub fn validate(&self) -> Result<(), CollisionError> {
         let positive = SceneError::positive;
-        positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
-        positive("rod.density", self.rod.density)?;
-        if self.rod.spheres == 0 {
-            return Err(SceneError::Invalid { field: "rod.spheres", value: 0.0, allowed: "at least 1".into() }.into());
-        }
+        self.rod.validate()?;
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
@@ -177,13 +195,76 @@ impl CollisionScene {
         positive("gap", self.gap)?;
         positive("separation_distance", self.separation_distance)?;
         positive("max_time", self.max_time)?;
+        positive("max_estimated_hours", self.max_estimated_hours)?;
         Ok(positive("sample_interval", self.sample_interval)?)
+    }
+
+    /// What the run will cost, checked against `memory_limit_bytes` before anything is allocated and
+    /// against `max_estimated_hours` once the time step is known; a calibration counts
+    /// [`CALIBRATION_RUNS`] rigid collisions of at most 1 s each. Every check of [`run_collision`] before its
+    /// first step runs here (so `dem check` refuses what `dem run` would).
+    pub fn plan<C: ContactLaw, B: BondLaw + Clone>(
+        &self,
+        make_contact: &impl Fn(&ContactMaterial) -> C,
+        bond_law: &B,
+        memory_limit_bytes: f64,
+    ) -> Result<RunPlan, CollisionError> {
+        self.validate()?;
+        let spheres = 2.0 * self.rod.spheres as f64;
+        Cost::of(spheres, 0.0).check_memory(memory_limit_bytes)?;
+        let (simulation, advice) = collision_simulation(self, make_contact, bond_law)?;
+        let dt = simulation.time_step();
+        let mut cost = Cost::of(spheres, self.expected_steps(dt, &advice));
+        if self.calibrate_rigid_cor.is_some() {
+            let rigid = calibration_scene(self);
+            let (simulation, advice) = collision_simulation(&rigid, make_contact, bond_law)?;
+            let one = Cost::of(spheres, rigid.expected_steps(simulation.time_step(), &advice));
+            cost = (0..CALIBRATION_RUNS).fold(cost, |total, _| total.then(one));
+        }
+        cost.check_time(self.max_estimated_hours)?;
+        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()))
+    }
+
+    /// The steps a collision is expected to take at the step `dt`: closing the gap and travelling the
+    /// separation distance at the impact speed, plus 20 contact durations (flexible rods meet several
+    /// times), at most `max_time`.
+    pub fn expected_steps(&self, dt: f64, advice: &TimeStepAdvice) -> f64 {
+        let contact_time = advice.contact_time.unwrap_or(0.0);
+        let expected = (self.gap + self.separation_distance) / self.impact_speed + 20.0 * contact_time;
+        (expected.min(self.max_time) / dt).ceil()
     }
 
     /// The same scene with rigid rods.
     pub fn rigid(&self) -> Self {
         Self { model: RodModel::Rigid, ..self.clone() }
     }
+}
+
+/// Rigid collisions a calibration of `beta_c` runs, as budgeted (Brent's method to 1e-6 takes 10–20).
+pub const CALIBRATION_RUNS: usize = 25;
+
+/// The simulation of a collision at time zero, ready to step, and the advisor's answer: the world built, its
+/// bonds, the time step resolved and checked against the sample interval and the time budget.
+pub fn collision_simulation<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &CollisionScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<(Simulation<OpenSpace, C, B>, TimeStepAdvice), CollisionError> {
+    scene.validate()?;
+    let world = build_collision(scene);
+    let bonds = match &scene.model {
+        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
+        RodModel::Rigid => Bonds::new(),
+    };
+    let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed);
+    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    if scene.sample_interval < dt {
+        let allowed = format!("at least the time step, {dt:e} s");
+        return Err(SceneError::Invalid { field: "sample_interval", value: scene.sample_interval, allowed }.into());
+    }
+    let cost = Cost::of(world.spheres.len() as f64, scene.expected_steps(dt, &advice));
+    cost.check_time(scene.max_estimated_hours)?;
+    Ok((Simulation::new(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt), advice))
 }
 
 /// The world of the scene: two rods a gap apart, A moving toward B.
@@ -221,20 +302,16 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
     bond_law: &B,
     observe: &mut Observer<'_, OpenSpace>,
 ) -> Result<CollisionResult, CollisionError> {
-    scene.validate()?;
+    // Every check of the scene as given runs before the calibration, so that an unusable time step is
+    // reported as the scene's, not as the calibration's.
+    collision_simulation(scene, make_contact, bond_law)?;
     let mut contact = scene.contact;
     if let Some(target) = scene.calibrate_rigid_cor {
         contact.damping_ratio = calibrate_contact_damping(scene, target, make_contact, bond_law)?.damping_ratio;
     }
     let scene = CollisionScene { contact, calibrate_rigid_cor: None, ..scene.clone() };
-    let world = build_collision(&scene);
-    let bonds = match &scene.model {
-        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
-        RodModel::Rigid => Bonds::new(),
-    };
-    let advice = bonds.time_step_advice(&world, Some(&contact), scene.impact_speed);
-    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
-    let mut simulation = Simulation::new(world, make_contact(&contact), bond_law.clone(), bonds, dt);
+    let (mut simulation, advice) = collision_simulation(&scene, make_contact, bond_law)?;
+    let dt = simulation.time_step();
     simulation.prepare()?;
     let initial = simulation.energy().total();
     let mut meter = RestitutionMeter::new(-scene.impact_speed, scene.separation_distance);
@@ -284,6 +361,18 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
     })
 }
 
+/// The rigid collision a calibration runs: rigid rods cannot touch again once they part, so a short
+/// separation ends each collision, and a low restitution near the top of the bracket gets 1 s to part.
+fn calibration_scene(scene: &CollisionScene) -> CollisionScene {
+    CollisionScene {
+        calibrate_rigid_cor: None,
+        sample_interval: 1.0,
+        separation_distance: 0.1 * scene.rod.sphere_diameter,
+        max_time: 1.0,
+        ..scene.rigid()
+    }
+}
+
 /// `beta_c` such that two rigid rods of this scene collide with COR `target` (Brent's method over whole
 /// collisions, to 1e-6 in `beta_c`).
 pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
@@ -292,19 +381,18 @@ pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
 ) -> Result<Calibration, CollisionError> {
-    // Rigid rods cannot touch again once they part: a short separation ends each collision, and a low
-    // restitution near the top of the bracket needs time to part.
-    let rigid = CollisionScene {
-        calibrate_rigid_cor: None,
-        sample_interval: 1.0,
-        separation_distance: 0.1 * scene.rod.sphere_diameter,
-        max_time: 1.0,
-        ..scene.rigid()
-    };
+    let rigid = calibration_scene(scene);
     let restitution = |beta: f64| -> Result<f64, CollisionError> {
         let scene =
             CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
-        Ok(run_collision(&scene, make_contact, bond_law, &mut |_, _| {})?.cor)
+        match run_collision(&scene, make_contact, bond_law, &mut |_, _| {}) {
+            Ok(result) => Ok(result.cor),
+            // The scene's own `max_time` is not the calibration's: say what was tried.
+            Err(CollisionError::Unfinished { max_time, .. }) => Err(CollisionError::Calibration(format!(
+                "two rigid rods with beta_c = {beta} had not parted after {max_time} s of simulated time"
+            ))),
+            Err(other) => Err(other),
+        }
     };
     calibrate_damping(target, (0.0, 0.5), 1e-6, restitution).map_err(|e: CalibrationError<CollisionError>| {
         let mut message = e.to_string();

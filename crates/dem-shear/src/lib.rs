@@ -4,6 +4,7 @@
 //! Scene descriptions are plain serde structs (the CLI reads them from RON files); building and running a
 //! scene is generic over the contact and bond laws, so a researcher's own law runs through the same path.
 
+pub mod budget;
 pub mod collision;
 pub mod lees_edwards;
 pub mod placement;
@@ -18,9 +19,10 @@ pub mod statistics;
 pub mod stress;
 pub mod vtk;
 
+pub use budget::{BudgetError, Cost, RunPlan};
 pub use collision::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel, build_collision,
-    calibrate_contact_damping, run_collision,
+    BondLawChoice, CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel,
+    build_collision, calibrate_contact_damping, collision_simulation, run_collision,
 };
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;

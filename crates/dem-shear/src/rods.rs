@@ -1,5 +1,6 @@
 //! Rods: `n` equal spheres in a straight line, touching, as one body.
 
+use crate::scene_error::SceneError;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -16,6 +17,25 @@ pub struct RodGeometry {
 }
 
 impl RodGeometry {
+    /// Checks the shape: at least one sphere, a diameter and density `> 0` whose rod volume and mass are
+    /// finite (a diameter of `1e300` is refused here, not later as a solid fraction that cannot be met).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        SceneError::positive("rod.sphere_diameter", self.sphere_diameter)?;
+        SceneError::positive("rod.density", self.density)?;
+        if self.spheres == 0 {
+            return Err(SceneError::Invalid { field: "rod.spheres", value: 0.0, allowed: "at least 1".into() });
+        }
+        if !(self.volume().is_finite() && self.volume() > 0.0) {
+            let allowed = "small enough for a finite rod volume n pi d_s^3 / 6 (and > 0)".into();
+            return Err(SceneError::Invalid { field: "rod.sphere_diameter", value: self.sphere_diameter, allowed });
+        }
+        if !self.mass().is_finite() {
+            let allowed = "small enough for a finite rod mass".into();
+            return Err(SceneError::Invalid { field: "rod.density", value: self.density, allowed });
+        }
+        Ok(())
+    }
+
     /// Rod length `n d_s`, m.
     pub fn length(&self) -> f64 {
         self.spheres as f64 * self.sphere_diameter

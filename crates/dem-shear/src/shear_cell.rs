@@ -4,6 +4,7 @@
 //! averages with block-averaged error bars, normalised as `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`, and
 //! the work balance of physics.md §6.
 
+use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
 use crate::collision::{BondLawChoice, Observer, RodModel};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
@@ -16,7 +17,9 @@ use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{GeometryError, ShearedBox, Space};
-use dem_integrate::{Bonds, CheckpointError, Guard, Simulation, StepError, TimeStep, TimeStepError, World, rod_energy};
+use dem_integrate::{
+    Bonds, CheckpointError, Guard, Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World, rod_energy,
+};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -70,6 +73,9 @@ pub struct ShearCellScene {
     /// Blocks of the block average (error bars).
     #[serde(default = "default_blocks")]
     pub averaging_blocks: usize,
+    /// A run estimated to take longer than this on 2 cores is refused, h.
+    #[serde(default = "default_max_hours")]
+    pub max_estimated_hours: f64,
 }
 
 /// Why a shear cell could not be built or run.
@@ -104,6 +110,31 @@ pub enum ShearCellError {
     /// The caller could not save a checkpoint.
     #[error("cannot save a checkpoint: {0}")]
     Save(SaveError),
+    /// The run cannot fit or would not finish.
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+    /// A result came out as NaN or infinite (never reported as a number).
+    #[error("the run gave a non-finite {0}; nothing is reported as a result")]
+    NonFinite(&'static str),
+}
+
+impl ShearCellError {
+    /// The scene field the error is about, where there is one (`contact.poisson_ratio`).
+    pub fn field(&self) -> Option<String> {
+        match self {
+            ShearCellError::Scene(scene) => Some(scene.field()),
+            ShearCellError::Placement { .. } => Some("solid_fraction".into()),
+            ShearCellError::Geometry(_) | ShearCellError::Budget(BudgetError::Memory { .. }) => {
+                Some("box_edges".into())
+            }
+            ShearCellError::TimeStep(_) => Some("time_step".into()),
+            ShearCellError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
+            ShearCellError::Step(_)
+            | ShearCellError::Checkpoint(_)
+            | ShearCellError::Save(_)
+            | ShearCellError::NonFinite(_) => None,
+        }
+    }
 }
 
 /// What a shear cell gave.
@@ -140,8 +171,36 @@ impl ShearCellScene {
 
     /// Rods that give the solid fraction, `round(phi V / V_p)`.
     pub fn rod_count(&self) -> usize {
+        self.rods_wanted() as usize
+    }
+
+    /// `round(phi V / V_p)` as a float, so that a box too large to build is seen before it overflows.
+    pub fn rods_wanted(&self) -> f64 {
         let lengths = self.box_lengths();
-        (self.solid_fraction * lengths.x * lengths.y * lengths.z / self.rod.volume()).round() as usize
+        (self.solid_fraction * lengths.x * lengths.y * lengths.z / self.rod.volume()).round()
+    }
+
+    /// What the run will cost, checked against `memory_limit_bytes` before anything is allocated and
+    /// against `max_estimated_hours` once the time step is known. Every check of [`run_shear_cell`] before
+    /// its first step runs here (placement included), so `dem check` refuses what `dem run` would.
+    pub fn plan<C: ContactLaw, B: BondLaw + Clone>(
+        &self,
+        make_contact: &impl Fn(&ContactMaterial) -> C,
+        bond_law: &B,
+        memory_limit_bytes: f64,
+    ) -> Result<RunPlan, ShearCellError> {
+        self.validate()?;
+        let spheres = self.rods_wanted() * self.rod.spheres as f64;
+        Cost::of(spheres, 0.0).check_memory(memory_limit_bytes)?;
+        let (simulation, advice) = shear_cell_simulation_advice(self, make_contact, bond_law)?;
+        let dt = simulation.time_step();
+        let cost = Cost::of(spheres, self.steps(dt));
+        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()))
+    }
+
+    /// Steps to the total strain at the time step `dt`.
+    pub fn steps(&self, dt: f64) -> f64 {
+        (self.total_strain / (self.shear_rate * dt)).ceil()
     }
 
     /// The expected largest impact speed for the time-step advisor, `2 gamma_dot n d_s`, m/s: rods meet
@@ -154,11 +213,7 @@ impl ShearCellScene {
     pub fn validate(&self) -> Result<(), ShearCellError> {
         let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
         let positive = SceneError::positive;
-        positive("rod.sphere_diameter", self.rod.sphere_diameter)?;
-        positive("rod.density", self.rod.density)?;
-        if self.rod.spheres == 0 {
-            return Err(invalid("rod.spheres", 0.0, "at least 1").into());
-        }
+        self.rod.validate()?;
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
@@ -176,9 +231,16 @@ impl ShearCellScene {
                 return Err(invalid(field, *edge, &allowed).into());
             }
         }
-        if self.rod_count() == 0 {
+        if self.rods_wanted() < 1.0 {
             return Err(invalid("solid_fraction", phi, "large enough for at least one rod in the box").into());
         }
+        // Spheres are indexed by 32-bit integers (bond and contact pairs).
+        let spheres = self.rods_wanted() * self.rod.spheres as f64;
+        if spheres > f64::from(u32::MAX) {
+            let allowed = format!("small enough for at most {} spheres ({spheres:.3e} asked for)", u32::MAX);
+            return Err(invalid("box_edges.x", self.box_lengths().x, &allowed).into());
+        }
+        positive("max_estimated_hours", self.max_estimated_hours)?;
         positive("shear_rate", self.shear_rate)?;
         positive("total_strain", self.total_strain)?;
         let start = self.averaging_start_strain;
@@ -269,6 +331,17 @@ pub fn shear_cell_simulation<C: ContactLaw, B: BondLaw + Clone>(
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
 ) -> Result<(ShearSimulation<C, B>, f64), ShearCellError> {
+    shear_cell_simulation_advice(scene, make_contact, bond_law)
+        .map(|(simulation, advice)| (simulation, advice.stable.limit))
+}
+
+/// [`shear_cell_simulation`] with the advisor's whole answer. The time step is checked against the sample
+/// interval (a sample interval below one step gave `tau* = NaN`) and the run against its time budget.
+fn shear_cell_simulation_advice<C: ContactLaw, B: BondLaw + Clone>(
+    scene: &ShearCellScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<(ShearSimulation<C, B>, TimeStepAdvice), ShearCellError> {
     let world = build_shear_cell(scene)?;
     let bonds = match &scene.model {
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
@@ -276,10 +349,18 @@ pub fn shear_cell_simulation<C: ContactLaw, B: BondLaw + Clone>(
     };
     let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed());
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    let strain_per_step = scene.shear_rate * dt;
+    if scene.sample_interval_strain < strain_per_step {
+        let allowed = format!("at least the strain of one time step, gamma_dot dt = {strain_per_step:e}");
+        let value = scene.sample_interval_strain;
+        return Err(SceneError::Invalid { field: "sample_interval_strain", value, allowed }.into());
+    }
+    let cost = Cost::of(world.spheres.len() as f64, scene.steps(dt));
+    cost.check_time(scene.max_estimated_hours)?;
     let driver = LeesEdwards { shear_rate: scene.shear_rate };
     let simulation = Simulation::with_hook(world, make_contact(&scene.contact), bond_law.clone(), bonds, dt, driver)
         .with_guard(Guard::driven());
-    Ok((simulation, advice.stable.limit))
+    Ok((simulation, advice))
 }
 
 /// A shear cell under way: the scene, the simulation, the samples so far and the advisor's limit.
@@ -327,6 +408,17 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<'_, C, B> {
         let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
         let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
         let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
+        let estimates = [
+            ("tau*", averages.shear_stress),
+            ("kinetic tau*", averages.shear_stress_kinetic),
+            ("collisional tau*", averages.shear_stress_collisional),
+            ("P_xx*", averages.normal_stress[0]),
+            ("P_yy*", averages.normal_stress[1]),
+            ("P_zz*", averages.normal_stress[2]),
+        ];
+        if let Some((name, _)) = estimates.iter().find(|(_, e)| !(e.mean.is_finite() && e.error.is_finite())) {
+            return Err(ShearCellError::NonFinite(name));
+        }
         Ok(ShearCellResult {
             rods: simulation.world.bodies.len(),
             box_lengths: scene.box_lengths(),

@@ -55,5 +55,16 @@ pub fn resume_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     }
     let driver = LeesEdwards { shear_rate: scene.shear_rate };
     let simulation = Simulation::from_checkpoint(simulation, make_contact(&scene.contact), bond_law.clone(), driver)?;
+    // The time step must be the one the scene gives for this world: an edited step, friction or material
+    // would otherwise go on silently with other physics.
+    let advice = simulation.bonds.time_step_advice(&simulation.world, Some(&scene.contact), scene.impact_speed());
+    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    if dt != simulation.time_step() || advice.stable.limit != stable_time_step {
+        return Err(inconsistent(format!(
+            "time step {:e} s (stable limit {stable_time_step:e} s), but the scene gives {dt:e} s (limit {:e} s)",
+            simulation.time_step(),
+            advice.stable.limit
+        )));
+    }
     ShearRun { scene: &scene, simulation, samples, stable_time_step }.finish(observe, checkpoint_every, save)
 }

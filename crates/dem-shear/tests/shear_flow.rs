@@ -36,6 +36,7 @@ fn scene(model: RodModel, total_strain: f64, averaging_start_strain: f64) -> She
         averaging_start_strain,
         sample_interval_strain: 0.01,
         averaging_blocks: 10,
+        max_estimated_hours: dem_shear::budget::DEFAULT_MAX_HOURS,
     }
 }
 

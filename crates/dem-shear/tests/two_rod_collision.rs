@@ -19,6 +19,7 @@ fn scene(model: RodModel, contact_damping: f64) -> CollisionScene {
         separation_distance: 0.5e-3,
         max_time: 0.05,
         sample_interval: 1e-5,
+        max_estimated_hours: 24.0,
     }
 }
 

@@ -1,0 +1,103 @@
+//! The cases of a sweep, run in parallel and each kept on disk the moment it finishes
+//! (`OUT/cases/NNN.ron`, atomically): an interrupted sweep (SIGINT, kill, a crash elsewhere) loses no
+//! finished case, a sweep run again into its folder skips them, and one failing case is reported with its
+//! label and error while the others go on.
+
+use crate::output::write_atomically;
+use anyhow::{Context, Result};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use std::time::Instant;
+
+/// A finished case, as kept in `OUT/cases/NNN.ron`.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CaseRecord<T> {
+    /// What the case is (its axis values).
+    pub label: String,
+    /// Wall time it took, s.
+    pub wall_seconds: f64,
+    /// Its result.
+    pub result: T,
+}
+
+/// The outcome of every case, in case order: its result and wall time, or its error.
+pub struct Outcomes<T> {
+    /// Per case.
+    pub cases: Vec<(String, Result<(T, f64)>)>,
+}
+
+impl<T> Outcomes<T> {
+    /// The finished cases, with their labels.
+    pub fn finished(&self) -> impl Iterator<Item = (&str, &T, f64)> {
+        self.cases.iter().filter_map(|(label, r)| r.as_ref().ok().map(|(t, wall)| (label.as_str(), t, *wall)))
+    }
+
+    /// `Err` naming every failed case (after the results of the others have been written).
+    pub fn failures(&self) -> Result<()> {
+        let failed: Vec<String> = self
+            .cases
+            .iter()
+            .filter_map(|(label, r)| r.as_ref().err().map(|e| format!("  {label}: {}", crate::message(e))))
+            .collect();
+        if failed.is_empty() {
+            return Ok(());
+        }
+        anyhow::bail!(
+            "{} of {} cases failed (the others' results are written):\n{}",
+            failed.len(),
+            self.cases.len(),
+            failed.join("\n")
+        )
+    }
+}
+
+/// Runs `cases` (label, input) in parallel with `run`, keeping each finished case in `out/cases/`; a case
+/// already kept there under the same label is read back instead of run again.
+pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
+    out: &Path,
+    cases: &[(String, I)],
+    run: impl Fn(&I) -> Result<T> + Sync,
+) -> Outcomes<T> {
+    let folder = out.join("cases");
+    let kept = |k: usize, label: &str| -> Option<(T, f64)> {
+        let text = std::fs::read_to_string(folder.join(format!("{k:03}.ron"))).ok()?;
+        let record: CaseRecord<T> = ron::from_str(&text).ok()?;
+        (record.label == label).then_some((record.result, record.wall_seconds))
+    };
+    let progress = ProgressBar::new(cases.len() as u64);
+    progress
+        .set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, ETA {eta}").expect("a valid template"));
+    let plain_log = progress.is_hidden();
+    let outcomes = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (label, input))| {
+            if let Some(done) = kept(k, label) {
+                progress.inc(1);
+                return (label.clone(), Ok(done));
+            }
+            let start = Instant::now();
+            let outcome = run(input).and_then(|result| {
+                let wall_seconds = start.elapsed().as_secs_f64();
+                let record = CaseRecord { label: label.clone(), wall_seconds, result };
+                let text = ron::ser::to_string(&record).context("cannot encode the case")?;
+                write_atomically(&folder.join(format!("{k:03}.ron")), |o| o.write_all(text.as_bytes()))?;
+                Ok((record.result, wall_seconds))
+            });
+            progress.inc(1);
+            if plain_log {
+                match &outcome {
+                    Ok((_, wall)) => eprintln!("case {}/{} done in {wall:.1} s: {label}", k + 1, cases.len()),
+                    Err(e) => eprintln!("case {}/{} FAILED: {label}: {}", k + 1, cases.len(), crate::message(e)),
+                }
+            }
+            (label.clone(), outcome)
+        })
+        .collect();
+    progress.finish_and_clear();
+    Outcomes { cases: outcomes }
+}

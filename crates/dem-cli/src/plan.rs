@@ -1,0 +1,141 @@
+//! What a scene file will compute, before any work: every check `dem run` and `dem sweep` make before their
+//! first step (placement and time step included), and the estimated cost. `dem check` prints it; `dem run`
+//! and `dem sweep` refuse a file whose plan fails.
+
+use crate::laws::{WithLaws, with_laws};
+use crate::scene::{CollisionSweep, SceneFile, ShearSweep, locate};
+use anyhow::Result;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::ContactMaterial;
+use dem_shear::{CollisionScene, Cost, RodModel, RunPlan, ShearCellScene};
+
+/// The plan of a whole file: one line per case and the total.
+pub struct FilePlan {
+    /// `(case, plan)` per case.
+    pub cases: Vec<(String, RunPlan)>,
+}
+
+impl FilePlan {
+    /// The cost of all cases, one after the other.
+    pub fn total(&self) -> Cost {
+        self.cases.iter().map(|(_, p)| p.cost).reduce(Cost::then).unwrap_or(Cost::of(0.0, 0.0))
+    }
+}
+
+impl std::fmt::Display for FilePlan {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if let [(_, plan)] = self.cases.as_slice() {
+            return write!(f, "{plan}");
+        }
+        for (case, plan) in &self.cases {
+            writeln!(f, "  {case}: dt {:.3e} s, {}", plan.time_step, plan.cost)?;
+        }
+        write!(f, "{} cases, in all: {}", self.cases.len(), self.total())
+    }
+}
+
+/// Memory this process may use, bytes: `MemAvailable` of `/proc/meminfo` (Linux), else unlimited.
+pub fn memory_limit() -> f64 {
+    std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|info| {
+            let line = info.lines().find(|l| l.starts_with("MemAvailable:"))?;
+            let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+            Some(kib * 1024.0)
+        })
+        .unwrap_or(f64::INFINITY)
+}
+
+/// Plans every case of `file` (read from `origin`, whose `text` locates errors).
+pub fn plan(file: &SceneFile, text: &str, origin: &str) -> Result<FilePlan> {
+    let memory = memory_limit();
+    let collision = |scene: &CollisionScene| -> Result<RunPlan> {
+        let job = PlanCollision { scene, memory };
+        with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
+    };
+    let shear = |scene: &ShearCellScene| -> Result<RunPlan> {
+        let job = PlanShear { scene, memory };
+        with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
+    };
+    let cases = match file {
+        SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],
+        SceneFile::ShearFlow(scene) => vec![("shear flow".into(), shear(scene)?)],
+        SceneFile::CollisionSweep(sweep) => {
+            let mut cases = vec![("rigid rods (and calibration)".to_string(), collision(&sweep.base)?)];
+            for (label, scene) in collision_cases(sweep)? {
+                cases.push((label, collision(&scene)?));
+            }
+            cases
+        }
+        SceneFile::ShearSweep(sweep) => {
+            shear_cases(sweep)?.into_iter().map(|(label, scene)| Ok((label, shear(&scene)?))).collect::<Result<_>>()?
+        }
+    };
+    Ok(FilePlan { cases })
+}
+
+/// The flexible cases of a collision sweep (the base's calibration not yet applied): the grid, then the
+/// energy histories.
+pub fn collision_cases(sweep: &CollisionSweep) -> Result<Vec<(String, CollisionScene)>> {
+    let flexible = |e: f64, b: f64| -> Result<CollisionScene> {
+        let bond = dem_core::BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
+        Ok(CollisionScene { model: RodModel::Flexible(bond), calibrate_rigid_cor: None, ..sweep.base.clone() })
+    };
+    let mut cases = Vec::new();
+    for &b in &sweep.bond_damping_ratios {
+        for &e in &sweep.bond_youngs_moduli {
+            cases.push((format!("E_b = {e:e} Pa, beta_b = {b}"), flexible(e, b)?));
+        }
+    }
+    let e = sweep.energy_history_youngs_modulus;
+    for &b in &sweep.energy_history_damping_ratios {
+        cases.push((format!("energy history E_b = {e:e} Pa, beta_b = {b}"), flexible(e, b)?));
+    }
+    Ok(cases)
+}
+
+/// The cases of a shear sweep: rigid rods first, then the grid.
+pub fn shear_cases(sweep: &ShearSweep) -> Result<Vec<(String, ShearCellScene)>> {
+    let mut cases = vec![("rigid rods".to_string(), ShearCellScene { model: RodModel::Rigid, ..sweep.base.clone() })];
+    for &b in &sweep.bond_damping_ratios {
+        for &e in &sweep.bond_youngs_moduli {
+            let bond = dem_core::BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
+            let scene = ShearCellScene { model: RodModel::Flexible(bond), ..sweep.base.clone() };
+            cases.push((format!("E_b = {e:e} Pa, beta_b = {b}"), scene));
+        }
+    }
+    Ok(cases)
+}
+
+struct PlanCollision<'a> {
+    scene: &'a CollisionScene,
+    memory: f64,
+}
+
+impl WithLaws for PlanCollision<'_> {
+    type Output = Result<RunPlan, dem_shear::CollisionError>;
+    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        self,
+        contact: &F,
+        bond: &B,
+    ) -> Self::Output {
+        self.scene.plan(contact, bond, self.memory)
+    }
+}
+
+struct PlanShear<'a> {
+    scene: &'a ShearCellScene,
+    memory: f64,
+}
+
+impl WithLaws for PlanShear<'_> {
+    type Output = Result<RunPlan, dem_shear::ShearCellError>;
+    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        self,
+        contact: &F,
+        bond: &B,
+    ) -> Self::Output {
+        self.scene.plan(contact, bond, self.memory)
+    }
+}
