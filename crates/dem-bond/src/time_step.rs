@@ -48,10 +48,16 @@ pub enum BondMode {
 
 /// Largest stable `dt` of one oscillator of stiffness per inertia `omega^2` whose damper has the lagged
 /// velocity: `2 (sqrt(1 + zeta^2) - zeta) / omega`, `zeta = damping_rate / (2 omega)` (`damping_rate = c/m`).
+/// Above `zeta = 1` it is evaluated as `2 / (omega (sqrt(1 + zeta^2) + zeta))`, the same number without
+/// the cancellation that made it 0 at `zeta ~ 1e8` (a bond damping of 1e9 then gave a step of 0 s).
 fn oscillator_limit(omega_squared: f64, damping_rate: f64) -> f64 {
     let omega = omega_squared.sqrt();
     let zeta = 0.5 * damping_rate / omega;
-    2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
+    if zeta <= 1.0 {
+        2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega
+    } else {
+        2.0 / (omega * ((1.0 + zeta * zeta).sqrt() + zeta))
+    }
 }
 
 /// Highest squared frequency of the undamped shear–bending branch, `max_x omega^2(x)` over
@@ -165,6 +171,21 @@ pub fn critical_time_step(properties: &BondProperties, mass_i: f64, inertia_i: f
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_heavily_damped_oscillator_keeps_a_positive_limit() {
+        // 2 (sqrt(1 + z^2) - z) = 2 / (sqrt(1 + z^2) + z) -> 1/z for large z: with omega = 1, c/m = 2 z.
+        for zeta in [2.0, 1e4, 1e8, 1e12] {
+            let limit = oscillator_limit(1.0, 2.0 * zeta);
+            let exact = 2.0 / ((1.0 + zeta * zeta).sqrt() + zeta);
+            // Both forms agree to rounding where the subtraction is still exact enough.
+            assert!(limit > 0.0 && (limit / exact - 1.0).abs() < 1e-15, "zeta {zeta}: {limit} vs {exact}");
+        }
+        // The two forms meet at zeta = 1 to rounding (no jump in the limit).
+        let below = oscillator_limit(1.0, 2.0);
+        let above = 2.0 / ((2f64).sqrt() + 1.0);
+        assert!((below / above - 1.0).abs() < 1e-15);
+    }
     use dem_core::{BondMaterial, sphere_inertia, sphere_mass};
 
     fn bond(damping_ratio: f64) -> (BondProperties, f64, f64) {

@@ -58,6 +58,12 @@ fn fnv1a64(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |hash, &b| (hash ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3))
 }
 
+/// Whether `text` is (or was meant to be) a checkpoint file rather than a scene: it names the checkpoint's
+/// parts, or ends with a digest line.
+pub fn is_checkpoint(text: &str) -> bool {
+    text.contains(DIGEST) || (text.contains("options:") && text.contains("checkpoint:") && text.contains("simulation:"))
+}
+
 /// `text` with its digest line appended.
 pub fn seal(text: &str) -> String {
     format!("{text}\n{DIGEST}{:016x}\n", fnv1a64(text.as_bytes()))
@@ -91,12 +97,8 @@ pub fn parse<C: DeserializeOwned>(text: &str, origin: &str) -> Result<Checkpoint
         if crate::scene::parse(text, origin).is_ok() {
             anyhow::anyhow!("{origin} is a scene file, not a checkpoint: run it with `dem run {origin}`")
         } else {
-            anyhow::anyhow!(
-                "{origin}:{}:{}: {}: not a complete checkpoint of `dem run --checkpoint-every`",
-                e.span.start.line,
-                e.span.start.col,
-                e.code
-            )
+            crate::scene::syntax_error(text, origin, &e)
+                .context("not a complete checkpoint of `dem run --checkpoint-every`")
         }
     })?;
     verify(text, origin)?;

@@ -129,6 +129,31 @@ fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
     }
 }
 
+/// Every check a resume of the checkpoint `text` (from `origin`) makes before its first step.
+pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
+    let CheckpointFile::ShearFlow(Resumable { checkpoint: CheckpointProgress { scene, .. }, .. }) =
+        crate::checkpoint::parse(text, origin)?;
+    struct Check<'a> {
+        text: &'a str,
+        origin: &'a str,
+    }
+    impl WithLaws for Check<'_> {
+        type Output = Result<()>;
+        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) =
+                crate::checkpoint::parse(self.text, self.origin)?;
+            dem_shear::check_shear_checkpoint(checkpoint, contact, bond)
+                .map_err(anyhow::Error::new)
+                .with_context(|| format!("cannot resume {}", self.origin))
+        }
+    }
+    with_laws(scene.contact.friction, scene.bond_law, Check { text, origin })
+}
+
 /// Calibrates `beta_c` on rigid rods with the scene's contact law.
 pub fn calibrate(scene: &CollisionScene, target: f64) -> Result<f64, CollisionError> {
     struct Calibrate<'a> {

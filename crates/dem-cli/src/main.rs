@@ -155,8 +155,15 @@ fn builtin(out: &Path, command: &str, force: bool, study: fn(&Path) -> anyhow::R
 fn check(files: &[PathBuf]) -> anyhow::Result<()> {
     let mut failed = 0;
     for file in files {
-        match scene::load_planned(file) {
-            Ok((_, plan)) => println!("ok: {}\n{plan}", file.display()),
+        let checked = scene::read(file).and_then(|(text, origin)| {
+            if checkpoint::is_checkpoint(&text) {
+                laws::check_checkpoint(&text, &origin).map(|()| "a checkpoint that can be resumed".to_string())
+            } else {
+                scene::load_planned(file).map(|(_, plan)| plan.to_string())
+            }
+        });
+        match checked {
+            Ok(plan) => println!("ok: {}\n{plan}", file.display()),
             Err(error) => {
                 eprintln!("error: {}", message(&error));
                 failed += 1;

@@ -63,7 +63,7 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
                 "{origin} is a checkpoint, not a scene file: continue it with `dem run --resume {origin} --out DIR`"
             )
         } else {
-            anyhow::anyhow!("{origin}:{}:{}: {}", e.span.start.line, e.span.start.col, e.code)
+            syntax_error(text, origin, &e)
         }
     })?;
     let check =
@@ -111,6 +111,31 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
     Ok(scene)
 }
 
+/// A RON error with the file, line and column, and the field it is in where the line names one
+/// (`seed: -1` gives `Integer is out of bounds` without saying where; this adds `(in field `seed`)`).
+pub fn syntax_error(text: &str, origin: &str, e: &ron::error::SpannedError) -> anyhow::Error {
+    let (line, col) = (e.span.start.line, e.span.start.col);
+    let field = text.lines().nth(line.saturating_sub(1)).and_then(|l| {
+        let before: String = l.chars().take(col.saturating_sub(1)).collect();
+        let name_end = before.rfind(':')?;
+        let name: String = before[..name_end]
+            .chars()
+            .rev()
+            .take_while(|c| c.is_alphanumeric() || *c == '_')
+            .collect::<Vec<_>>()
+            .into_iter()
+            .rev()
+            .collect();
+        (!name.is_empty()).then_some(name)
+    });
+    match field {
+        Some(name) if !e.code.to_string().contains(&format!("`{name}`")) => {
+            anyhow::anyhow!("{origin}:{line}:{col}: {} (in field `{name}`)", e.code)
+        }
+        _ => anyhow::anyhow!("{origin}:{line}:{col}: {}", e.code),
+    }
+}
+
 /// Reads a file as text, with its name for messages.
 pub fn read(path: &Path) -> Result<(String, String)> {
     let text = std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
@@ -131,9 +156,13 @@ pub fn load_planned(path: &Path) -> Result<(SceneFile, crate::plan::FilePlan)> {
     Ok((file, plan))
 }
 
-/// Adds the file, line and column of the offending `field` to a validation error.
+/// Adds the file, line and column of the offending `field` (or, where the file does not spell it out, of
+/// its nearest enclosing field: `box_edges` for `box_edges.x`) to a validation error.
 pub fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
-    let position = field.as_deref().and_then(|field| find_field(text, field));
+    let position = field.as_deref().and_then(|field| {
+        let parts: Vec<&str> = field.split('.').collect();
+        (1..=parts.len()).rev().find_map(|n| find_field(text, &parts[..n].join(".")))
+    });
     match position {
         Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),
         None => anyhow::anyhow!("{origin}: {error}"),
@@ -184,7 +213,7 @@ mod tests {
         let error = parse(&text, "scene.ron").unwrap_err().to_string();
         let line = text.lines().position(|l| l.contains("poisson_ratio: 0.7")).unwrap() + 1;
         assert!(error.starts_with(&format!("scene.ron:{line}:")), "{error}");
-        assert!(error.contains("`poisson_ratio` is 0.7, but it must be in (-1, 0.5)"), "{error}");
+        assert!(error.contains("`contact.poisson_ratio` is 0.7, but it must be in (-1, 0.5)"), "{error}");
     }
 
     #[test]

@@ -116,6 +116,14 @@ pub enum TimeStepError {
         /// What sets the limit.
         set_by: LimitSource,
     },
+    /// The stable limit itself is not a positive number (stiffness or damping beyond what can be integrated).
+    #[error("the stable limit is {limit:e} s (set by {set_by}): no time step can integrate this scene")]
+    NoStableStep {
+        /// The limit, s.
+        limit: f64,
+        /// What sets it.
+        set_by: LimitSource,
+    },
     /// Not a positive finite number, or a fraction outside (0, 1).
     #[error("time step {what} is {value}, but it must be {allowed}")]
     Invalid {
@@ -132,6 +140,9 @@ impl TimeStep {
     /// The step to use. `allow_unstable` lets a stability study run above the limit on purpose.
     pub fn resolve(&self, advice: &TimeStepAdvice, allow_unstable: bool) -> Result<f64, TimeStepError> {
         let limit = advice.stable.limit;
+        if !(limit.is_finite() && limit > 0.0) {
+            return Err(TimeStepError::NoStableStep { limit, set_by: advice.stable.source });
+        }
         let dt = match *self {
             TimeStep::Auto => advice.recommended,
             TimeStep::Fraction(f) => {
@@ -155,9 +166,15 @@ impl TimeStep {
     }
 }
 
-/// Largest stable step of an oscillator with `omega^2` and damping ratio `zeta`, damping lagged.
+/// Largest stable step of an oscillator with `omega^2` and damping ratio `zeta`, damping lagged:
+/// `2 (sqrt(1 + zeta^2) - zeta) / omega`, evaluated above `zeta = 1` as `2 / (omega (sqrt(1 + zeta^2) +
+/// zeta))` (no cancellation to 0 for a huge damping).
 pub fn oscillator_limit(omega_squared: f64, zeta: f64) -> f64 {
-    2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega_squared.sqrt()
+    if zeta <= 1.0 {
+        2.0 * ((1.0 + zeta * zeta).sqrt() - zeta) / omega_squared.sqrt()
+    } else {
+        2.0 / (omega_squared.sqrt() * ((1.0 + zeta * zeta).sqrt() + zeta))
+    }
 }
 
 /// The stability limits of one bond's modes, for end masses `m` and inertias `J` (the smaller ones): the

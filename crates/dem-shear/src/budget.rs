@@ -176,8 +176,8 @@ pub fn duration(seconds: f64) -> String {
 pub enum BudgetError {
     /// More memory than the machine has.
     #[error(
-        "{spheres:.3e} spheres would need ~{} of memory, above the {} available; make the box or the solid \
-         fraction smaller",
+        "{spheres:.3e} spheres would need ~{} of memory, above the {} available; make the scene smaller \
+         (fewer spheres: a smaller box or solid fraction, shorter rods)",
         bytes(*needed_bytes), bytes(*limit_bytes)
     )]
     Memory {

@@ -34,6 +34,6 @@ pub use shear_cell::{
     BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,
     run_shear_cell_with_checkpoints, shear_cell_simulation,
 };
-pub use shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint, resume_shear_cell};
+pub use shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint, check_shear_checkpoint, resume_shear_cell};
 pub use statistics::Estimate;
 pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};

@@ -8,7 +8,7 @@ use thiserror::Error;
 #[derive(Clone, Debug, PartialEq, Error)]
 pub enum SceneError {
     /// A material value is out of range.
-    #[error("{section}: {source}")]
+    #[error("`{section}.{}` is {}, but it must be {}", source.field, number(source.value), source.allowed)]
     Material {
         /// `contact` or `model`.
         section: &'static str,
@@ -16,7 +16,7 @@ pub enum SceneError {
         source: MaterialError,
     },
     /// A scene value is out of range.
-    #[error("`{field}` is {value}, but it must be {allowed}")]
+    #[error("`{field}` is {}, but it must be {allowed}", number(*value))]
     Invalid {
         /// The field, as a path in the scene file (`rod.spheres`).
         field: &'static str,
@@ -25,6 +25,16 @@ pub enum SceneError {
         /// What is allowed.
         allowed: String,
     },
+}
+
+/// A value as a person reads it: plain for ordinary magnitudes, `1e100` rather than 101 digits.
+pub fn number(value: f64) -> String {
+    let magnitude = value.abs();
+    if value.is_finite() && magnitude != 0.0 && !(1e-4..1e6).contains(&magnitude) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
 }
 
 impl SceneError {

@@ -109,7 +109,7 @@ pub enum ShearCellError {
     Checkpoint(#[from] CheckpointError),
     /// The caller could not save a checkpoint.
     #[error("cannot save a checkpoint: {0}")]
-    Save(SaveError),
+    Save(#[source] SaveError),
     /// The run cannot fit or would not finish.
     #[error(transparent)]
     Budget(#[from] BudgetError),
@@ -317,7 +317,7 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
     simulation.prepare()?;
     let samples = vec![sample(&simulation, &frame)];
     observe(&simulation.world, &simulation.bonds.pairs);
-    let run = ShearRun { scene, simulation, samples, stable_time_step };
+    let run = ShearRun { scene: scene.clone(), simulation, samples, stable_time_step };
     run.finish(observe, checkpoint_every, save)
 }
 
@@ -364,14 +364,14 @@ fn shear_cell_simulation_advice<C: ContactLaw, B: BondLaw + Clone>(
 }
 
 /// A shear cell under way: the scene, the simulation, the samples so far and the advisor's limit.
-pub(crate) struct ShearRun<'a, C: ContactLaw, B: BondLaw> {
-    pub scene: &'a ShearCellScene,
+pub(crate) struct ShearRun<C: ContactLaw, B: BondLaw> {
+    pub scene: ShearCellScene,
     pub simulation: ShearSimulation<C, B>,
     pub samples: Vec<ShearSample>,
     pub stable_time_step: f64,
 }
 
-impl<C: ContactLaw, B: BondLaw> ShearRun<'_, C, B> {
+impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
     /// Steps to the scene's total strain, sampling (and checkpointing every `checkpoint_every` samples),
     /// then averages.
     pub(crate) fn finish(
@@ -380,7 +380,7 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<'_, C, B> {
         checkpoint_every: usize,
         save: &mut SaveCheckpoint<'_, C::History, B::State>,
     ) -> Result<ShearCellResult, ShearCellError> {
-        let (scene, dt) = (self.scene, self.simulation.time_step());
+        let (scene, dt) = (&self.scene, self.simulation.time_step());
         let simulation = &mut self.simulation;
         let samples = &mut self.samples;
         let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);

@@ -44,6 +44,24 @@ pub fn resume_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
     checkpoint_every: usize,
     save: &mut SaveCheckpoint<'_, C::History, B::State>,
 ) -> Result<ShearCellResult, ShearCellError> {
+    restore(checkpoint, make_contact, bond_law)?.finish(observe, checkpoint_every, save)
+}
+
+/// Every check [`resume_shear_cell`] makes before its first step, without stepping.
+pub fn check_shear_checkpoint<C: ContactLaw, B: BondLaw + Clone>(
+    checkpoint: ShearCheckpoint<C::History, B::State>,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<(), ShearCellError> {
+    restore(checkpoint, make_contact, bond_law).map(|_| ())
+}
+
+/// The run of a checkpoint, every part checked.
+fn restore<C: ContactLaw, B: BondLaw + Clone>(
+    checkpoint: ShearCheckpoint<C::History, B::State>,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+) -> Result<ShearRun<C, B>, ShearCellError> {
     let ShearCheckpoint { scene, stable_time_step, simulation, samples } = checkpoint;
     scene.validate()?;
     let inconsistent = |what: String| ShearCellError::Checkpoint(CheckpointError::Inconsistent(what));
@@ -66,5 +84,5 @@ pub fn resume_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
             advice.stable.limit
         )));
     }
-    ShearRun { scene: &scene, simulation, samples, stable_time_step }.finish(observe, checkpoint_every, save)
+    Ok(ShearRun { scene, simulation, samples, stable_time_step })
 }

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+# Writes the bad-input corpus of tests/bad_inputs/ (run from the repository root, after
+#   cargo run -p dem-cli -- run crates/dem-cli/tests/data/tiny_shear.ron --out target/corpus-base \
+#       --checkpoint-every 3 --snapshot-every 0
+# which makes the valid checkpoint the bad ones are edited from). Each scene file starts with
+# `// expect: TEXT` (what the error must name) and `// located` when it must give line and column;
+# the checkpoints' expectations are in checkpoint_expectations.txt. Run by crates/dem-cli/tests/bad_inputs.rs.
+import os, re, shutil
+out = 'tests/bad_inputs'
+for old in os.listdir(out) if os.path.isdir(out) else []:
+    if old.endswith('.ron') or old.endswith('.txt'):
+        os.remove(os.path.join(out, old))
+os.makedirs(out, exist_ok=True)
+COLL = open('configs/two_rod_collision.ron').read()
+COLL = '\n'.join(l for l in COLL.splitlines() if not l.startswith('//')) + '\n'
+SHEAR = open('crates/dem-cli/tests/data/tiny_shear.ron').read()
+FIG3 = '\n'.join(l for l in open('configs/fig3_cor_sweep.ron').read().splitlines() if not l.startswith('//')) + '\n'
+FIG5 = '\n'.join(l for l in open('configs/fig5_shear_sweep.ron').read().splitlines() if not l.startswith('//')) + '\n'
+CK = open('target/corpus-base/checkpoint.ron').read()
+n = 0
+checkpoint_expect = []
+def emit(name, text, expect, located=True, header=True, bom=False):
+    global n
+    n += 1
+    if not header:
+        checkpoint_expect.append(f'{name}.ron: {expect}')
+    lines = [f'// bad input: {name.replace("_", " ")}', f'// expect: {expect}']
+    if located: lines.append('// located')
+    body = '\n'.join(lines) + '\n' + text if header else text
+    if bom: body = '\ufeff' + body
+    open(os.path.join(out, name + '.ron'), 'w').write(body)
+def sub(base, old, new, count=1):
+    assert old in base, old
+    return base.replace(old, new, count)
+# --- two-rod collision: every field
+c = COLL
+emit('collision_spheres_zero', sub(c, 'spheres: 6', 'spheres: 0'), 'rod.spheres')
+emit('collision_sphere_diameter_negative', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: -1.0e-3'), 'rod.sphere_diameter')
+emit('collision_sphere_diameter_huge', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: 1.0e300'), 'rod.sphere_diameter')
+emit('collision_sphere_diameter_nan', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: NaN'), 'rod.sphere_diameter')
+emit('collision_density_zero', sub(c, 'density: 2500.0', 'density: 0.0'), 'rod.density')
+emit('collision_density_infinite', sub(c, 'density: 2500.0', 'density: inf'), 'rod.density')
+emit('collision_bond_modulus_negative', sub(c, 'Flexible((youngs_modulus: 1.0e8', 'Flexible((youngs_modulus: -1.0e8'), 'model.youngs_modulus')
+emit('collision_bond_modulus_1e300', sub(c, 'Flexible((youngs_modulus: 1.0e8', 'Flexible((youngs_modulus: 1.0e300'), 'max_estimated_hours', located=False)
+emit('collision_bond_poisson_out_of_range', sub(c, 'poisson_ratio: 0.3, damping_ratio: 0.676', 'poisson_ratio: 0.6, damping_ratio: 0.676'), 'model.poisson_ratio')
+emit('collision_bond_damping_negative', sub(c, 'damping_ratio: 0.676', 'damping_ratio: -0.1'), 'model.damping_ratio')
+emit('collision_bond_damping_1e9', sub(c, 'damping_ratio: 0.676', 'damping_ratio: 1.0e9'), 'max_estimated_hours', located=False)
+emit('collision_bond_law_unknown', sub(c, 'bond_law: PotyondyCundall', 'bond_law: Cundall'), 'Cundall')
+emit('collision_contact_modulus_zero', sub(c, 'contact: (youngs_modulus: 1.0e8', 'contact: (youngs_modulus: 0.0'), 'contact.youngs_modulus')
+emit('collision_contact_poisson_half', sub(c, 'poisson_ratio: 0.3, friction', 'poisson_ratio: 0.5, friction'), 'contact.poisson_ratio')
+emit('collision_friction_negative', sub(c, 'friction: 0.0', 'friction: -0.3'), 'contact.friction')
+emit('collision_contact_damping_negative', sub(c, 'friction: 0.0, damping_ratio: 0.0', 'friction: 0.0, damping_ratio: -1.0'), 'contact.damping_ratio')
+emit('collision_calibration_target_above_one', sub(c, 'Some(0.95)', 'Some(1.5)'), 'calibrate_rigid_cor')
+emit('collision_impact_speed_zero', sub(c, 'impact_speed: 1.0', 'impact_speed: 0.0'), 'impact_speed')
+emit('collision_gap_negative', sub(c, 'gap: 0.05e-3', 'gap: -0.05e-3'), 'gap')
+emit('collision_time_step_fixed_nan', sub(c, 'time_step: Auto', 'time_step: Fixed(NaN)'), 'time_step')
+emit('collision_time_step_fixed_too_large', sub(c, 'time_step: Auto', 'time_step: Fixed(1.0)'), 'stable limit')
+emit('collision_time_step_fraction_two', sub(c, 'time_step: Auto', 'time_step: Fraction(2.0)'), 'Fraction')
+emit('collision_time_step_tiny', sub(c, 'time_step: Auto', 'time_step: Fixed(1.0e-300)'), 'max_estimated_hours', located=False)
+emit('collision_time_step_unknown_kind', sub(c, 'time_step: Auto', 'time_step: Adaptive'), 'Adaptive')
+emit('collision_separation_zero', sub(c, 'separation_distance: 3.0e-3', 'separation_distance: 0.0'), 'separation_distance')
+emit('collision_max_time_negative', sub(c, 'max_time: 0.05', 'max_time: -0.05'), 'max_time')
+emit('collision_sample_interval_zero', sub(c, 'sample_interval: 1.0e-5', 'sample_interval: 0.0'), 'sample_interval')
+emit('collision_sample_interval_below_time_step', sub(c, 'sample_interval: 1.0e-5', 'sample_interval: 1.0e-12'), 'sample_interval')
+emit('collision_max_hours_zero', sub(c, 'sample_interval: 1.0e-5,', 'sample_interval: 1.0e-5,\n    max_estimated_hours: 0.0,'), 'max_estimated_hours')
+emit('collision_unknown_field', sub(c, 'impact_speed: 1.0,', 'impact_sped: 1.0,'), 'impact_sped')
+emit('collision_missing_field', sub(c, '    impact_speed: 1.0,\n', ''), 'impact_speed')
+emit('collision_wrong_type', sub(c, 'spheres: 6', 'spheres: "six"'), 'spheres' )
+emit('collision_negative_count', sub(c, 'spheres: 6', 'spheres: -6'), '1:')
+emit('collision_truncated', c[:len(c)//2], ':')
+emit('collision_unknown_kind', sub(c, 'TwoRodCollision', 'ThreeRodCollision'), 'ThreeRodCollision')
+emit('collision_byte_order_mark_and_typo', sub(c, 'gap: 0.05e-3', 'gap: 0.05e-3e'), 'gap', located=True, header=True, bom=True)
+emit('collision_billions_of_spheres', sub(c, 'spheres: 6', 'spheres: 1000000000'), 'memory', located=True)
+emit('shear_ten_million_spheres_per_rod', sub(SHEAR, 'spheres: 2', 'spheres: 10000000'), 'box_edges', located=True)
+emit('empty_file', '', '1:', located=True)
+emit('not_ron', 'this is not a scene\n', ':', located=True)
+# --- shear flow: every field
+s = SHEAR
+emit('shear_solid_fraction_half', sub(s, 'solid_fraction: 0.1', 'solid_fraction: 0.5'), 'solid_fraction')
+emit('shear_solid_fraction_zero', sub(s, 'solid_fraction: 0.1', 'solid_fraction: 0.0'), 'solid_fraction')
+emit('shear_solid_fraction_unreachable', sub(sub(s, 'solid_fraction: 0.1', 'solid_fraction: 0.3'), 'spheres: 2', 'spheres: 12'), 'solid_fraction')
+emit('shear_box_1e100', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'RodLengths(1.0e100, 1.0e100, 1.0e100)'), 'box_edges')
+emit('shear_box_too_small', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'RodLengths(1.0, 2.0, 2.0)'), 'box_edges.x')
+emit('shear_box_metres_nan', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'Metres(NaN, 0.01, 0.01)'), 'box_edges.x')
+emit('shear_box_memory', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'Metres(1.0, 1.0, 1.0)'), 'memory', located=True)
+emit('shear_rate_1e6', sub(s, 'shear_rate: 100.0', 'shear_rate: 1.0e6'), 'sample_interval_strain')
+emit('shear_rate_negative', sub(s, 'shear_rate: 100.0', 'shear_rate: -100.0'), 'shear_rate')
+emit('shear_seed_negative', sub(s, 'seed: 1', 'seed: -1'), 'seed')
+emit('shear_total_strain_1e300', sub(s, 'total_strain: 1.0', 'total_strain: 1.0e300'), 'max_estimated_hours', located=False)
+emit('shear_total_strain_zero', sub(s, 'total_strain: 1.0', 'total_strain: 0.0'), 'total_strain')
+emit('shear_averaging_start_after_end', sub(s, 'averaging_start_strain: 0.2', 'averaging_start_strain: 2.0'), 'averaging_start_strain')
+emit('shear_sample_interval_zero', sub(s, 'sample_interval_strain: 0.05', 'sample_interval_strain: 0.0'), 'sample_interval_strain')
+emit('shear_sample_interval_too_long', sub(s, 'sample_interval_strain: 0.05', 'sample_interval_strain: 0.9'), 'sample_interval_strain')
+emit('shear_averaging_blocks_one', sub(s, 'averaging_blocks: 2', 'averaging_blocks: 1'), 'averaging_blocks')
+emit('shear_time_step_fixed_too_large', sub(s, 'seed: 1,', 'seed: 1,\n    time_step: Fixed(1.0),'), 'stable limit')
+emit('shear_time_step_fraction_negative', sub(s, 'seed: 1,', 'seed: 1,\n    time_step: Fraction(-0.5),'), 'Fraction')
+emit('shear_bond_damping_1e9', sub(s, 'damping_ratio: 0.5', 'damping_ratio: 1.0e9'), 'max_estimated_hours', located=False)
+emit('shear_bond_modulus_zero', sub(s, 'Flexible((youngs_modulus: 1.0e7', 'Flexible((youngs_modulus: 0.0'), 'model.youngs_modulus')
+emit('shear_contact_friction_nan', sub(s, 'friction: 0.3', 'friction: NaN'), 'contact.friction')
+emit('shear_rod_spheres_zero', sub(s, 'spheres: 2', 'spheres: 0'), 'rod.spheres')
+emit('shear_unknown_field', sub(s, 'seed: 1,', 'seed: 1,\n    temperature: 300.0,'), 'temperature')
+emit('shear_unknown_model', sub(s, 'model: Flexible(', 'model: Elastic('), 'Elastic')
+emit('shear_max_hours_negative', sub(s, 'seed: 1,', 'seed: 1,\n    max_estimated_hours: -1.0,'), 'max_estimated_hours')
+# --- sweeps
+f3 = FIG3
+emit('collision_sweep_empty_damping_ratios', sub(f3, 'bond_damping_ratios: [0.0, 0.1, 0.3, 0.676, 1.0]', 'bond_damping_ratios: []'), 'bond_damping_ratios')
+emit('collision_sweep_empty_moduli', re.sub(r'bond_youngs_moduli: \[[^\]]*\]', 'bond_youngs_moduli: []', f3), 'bond_youngs_moduli')
+emit('collision_sweep_negative_modulus', sub(f3, '[1.0e6, 2.154e6', '[-1.0e6, 2.154e6'), 'bond_youngs_moduli')
+emit('collision_sweep_nan_damping', sub(f3, '[0.0, 0.1, 0.3, 0.676, 1.0]', '[0.0, NaN]'), 'bond_damping_ratios')
+emit('collision_sweep_poisson', sub(f3, 'bond_poisson_ratio: 0.3', 'bond_poisson_ratio: 0.7'), 'bond_poisson_ratio')
+emit('collision_sweep_energy_modulus_zero', sub(f3, 'energy_history_youngs_modulus: 1.0e8', 'energy_history_youngs_modulus: 0.0'), 'energy_history_youngs_modulus')
+emit('collision_sweep_energy_damping_negative', sub(f3, 'energy_history_damping_ratios: [0.0, 0.676]', 'energy_history_damping_ratios: [-1.0]'), 'energy_history_damping_ratios')
+emit('collision_sweep_base_gap', sub(f3, 'gap: 0.05e-3', 'gap: 0.0'), 'gap')
+emit('collision_sweep_fixed_step_too_large', sub(f3, 'time_step: Auto', 'time_step: Fixed(1.0e-5)'), 'stable limit')
+emit('collision_sweep_unknown_field', sub(f3, 'bond_poisson_ratio: 0.3', 'bond_poissons_ratio: 0.3'), 'bond_poissons_ratio')
+f5 = FIG5
+emit('shear_sweep_empty_damping_ratios', sub(f5, 'bond_damping_ratios: [0.0, 0.676]', 'bond_damping_ratios: []'), 'bond_damping_ratios')
+emit('shear_sweep_infinite_modulus', sub(f5, '1.0e9, 1.0e10]', '1.0e9, inf]'), 'bond_youngs_moduli')
+emit('shear_sweep_base_solid_fraction', sub(f5, 'solid_fraction: 0.1', 'solid_fraction: 0.9'), 'solid_fraction')
+emit('shear_sweep_stiff_case_step', sub(f5, 'time_step: Auto', 'time_step: Fixed(1.0e-6)'), 'stable limit')
+emit('shear_sweep_poisson', sub(f5, 'bond_poisson_ratio: 0.3', 'bond_poisson_ratio: -1.5'), 'bond_poisson_ratio')
+# --- checkpoints (named checkpoint_*.ron: resumed by the test in a folder of a real run)
+def fnv(b):
+    h = 0xcbf29ce484222325
+    for x in b:
+        h = ((h ^ x) * 0x100000001b3) & 0xffffffffffffffff
+    return '%016x' % h
+body = CK.rsplit('\n// digest:', 1)[0]
+def sealed(t):
+    return t + '\n// digest: fnv1a64 ' + fnv(t.encode()) + '\n'
+def ck_sub(old, new, reseal):
+    assert old in body, old
+    t = body.replace(old, new, 1)
+    return sealed(t) if reseal else t + CK[len(body):]
+import re as _re
+emit('checkpoint_skin_nan', ck_sub('skin: 5e-5', 'skin: NaN', True), 'contacts.skin', located=False, header=False)
+emit('checkpoint_skin_negative', ck_sub('skin: 5e-5', 'skin: -1.0', True), 'contacts.skin', located=False, header=False)
+emit('checkpoint_step_zero', ck_sub(_re.search(r'\n +step: \d+', body).group(0), '\n                step: 0', True), 'clock', located=False, header=False)
+emit('checkpoint_time_step_one', ck_sub(_re.search(r'\n            time_step: [0-9.e-]+', body).group(0), '\n            time_step: 1.0', True), 'time step', located=False, header=False)
+emit('checkpoint_friction_changed', ck_sub('friction: 0.3', 'friction: 0.5', False), 'digest', located=False, header=False)
+emit('checkpoint_negative_radius', ck_sub('radius: [0.0005', 'radius: [-0.0005', True), 'spheres.radius', located=False, header=False)
+emit('checkpoint_edited_without_digest', ck_sub('shear_rate: 100.0', 'shear_rate: 101.0', False), 'digest', located=False, header=False)
+emit('checkpoint_truncated', CK[:len(CK)*2//3], 'checkpoint', located=True, header=False)
+emit('checkpoint_no_digest', body + '\n', 'digest', located=False, header=False)
+emit('checkpoint_options_edited', ck_sub('checkpoint_every: 3', 'checkpoint_every: 4', False), 'digest', located=False, header=False)
+emit('checkpoint_scene_invalid', ck_sub('solid_fraction: 0.1', 'solid_fraction: 0.7', True), 'solid_fraction', located=False, header=False)
+open(os.path.join(out, 'checkpoint_expectations.txt'), 'w').write(
+    '# What the error for each bad checkpoint must name (a checkpoint ends with its digest line, so it\n'
+    '# carries no header comment). Files: checkpoint_*.ron, resumed in the folder of a real run.\n'
+    + '\n'.join(checkpoint_expect) + '\n')
+print(n, 'files')
