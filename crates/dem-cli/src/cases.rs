@@ -78,6 +78,9 @@ pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
         .map(|(k, (label, input))| {
             if let Some(done) = kept(k, label) {
                 progress.inc(1);
+                if plain_log {
+                    eprintln!("case {}/{} kept from an earlier run: {label}", k + 1, cases.len());
+                }
                 return (label.clone(), Ok(done));
             }
             let start = Instant::now();

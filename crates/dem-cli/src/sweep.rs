@@ -120,10 +120,11 @@ fn collision_sweep(sweep: &CollisionSweep, out: &Path) -> Result<()> {
     }
     let wall = start.elapsed().as_secs_f64();
     let text = format!(
-        "beta_c = {:.6} (rigid rods COR {:.5})\ncases: {} on {} threads\nwall time: {wall:.2} s\n",
+        "beta_c = {:.6} (rigid rods COR {:.5})\ncases: {} of {} finished, on {} threads\nwall time: {wall:.2} s\n",
         base.contact.damping_ratio,
         rigid.cor,
-        rows.len(),
+        outcomes.finished().count(),
+        cases.len(),
         rayon::current_num_threads()
     );
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
