@@ -147,7 +147,9 @@ impl CellGrid {
         let (first, last) = (self.axis_index(axis, lo), self.axis_index(axis, hi));
         // Along y of a sheared box one cell can be reached twice with different crossings (different x
         // shifts), so repeats are not dropped here; the caller dedups whole cells.
-        for unwrapped in first..=last.min(first + 3) {
+        // Saturating: a blown-up sphere far outside (index near i64::MAX) must not overflow here; the guard
+        // reports it after the step.
+        for unwrapped in first..=last.min(first.saturating_add(3)) {
             if self.periodic[axis] {
                 cells.cells[cells.len] = (unwrapped.rem_euclid(n) as usize, unwrapped.div_euclid(n));
                 cells.len += 1;

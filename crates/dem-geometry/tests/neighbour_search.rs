@@ -281,3 +281,18 @@ proptest! {
         prop_assert!(builds <= 11, "{builds} builds in 400 steps");
     }
 }
+
+#[test]
+fn a_sphere_blown_far_away_is_searched_without_overflow() {
+    // A blown-up sphere at 1e300 m next to two touching ones: the cell index of its range box saturates at
+    // i64::MAX, and `first + 3` overflowed (a panic in debug builds, a wrap in release) before the guard
+    // could report the blow-up. The pairs must be the brute-force ones.
+    let positions = vec![Vec3::zeros(), Vec3::new(1.5e-3, 0.0, 0.0), Vec3::new(1e300, 1e300, 1e300)];
+    let radii = vec![1e-3; 3];
+    // In a periodic box (the shear cell's case) the far sphere's range box lies ~1e302 cells away.
+    let space = PeriodicBox::new(Vec3::new(0.02, 0.02, 0.02)).unwrap();
+    assert_eq!(
+        sorted(list_pairs(&space, &positions, &radii, 1e-4)),
+        sorted(brute_force_pairs(&space, &positions, &radii, 1e-4, |i, j| (i + j) % 7 != 3))
+    );
+}

@@ -27,6 +27,25 @@ pub struct ShearSample {
     pub contacts: usize,
 }
 
+impl ShearSample {
+    /// The first part of the sample that is not finite, if any.
+    pub fn non_finite(&self) -> Option<&'static str> {
+        let finite = |m: &dem_core::Mat3| m.iter().all(|v| v.is_finite());
+        let parts = [
+            ("kinetic stress", finite(&self.stress.kinetic)),
+            ("collisional stress", finite(&self.stress.collisional)),
+            (
+                "per-sphere virial",
+                finite(&self.virial.kinetic) && finite(&self.virial.contact) && finite(&self.virial.bond),
+            ),
+            ("fluctuation energy", self.fluctuation_energy.is_finite()),
+            ("stored energy", self.stored_energy.is_finite()),
+            ("dissipated work", self.dissipated.is_finite()),
+        ];
+        parts.iter().find(|(_, ok)| !ok).map(|(name, _)| *name)
+    }
+}
+
 /// Steady-state stresses, each divided by `rho_p d_v^2 gamma_dot^2`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ShearAverages {

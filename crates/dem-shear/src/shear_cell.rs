@@ -114,8 +114,25 @@ pub enum ShearCellError {
     #[error(transparent)]
     Budget(#[from] BudgetError),
     /// A result came out as NaN or infinite (never reported as a number).
-    #[error("the run gave a non-finite {0}; nothing is reported as a result")]
+    #[error(
+        "the run gave a non-finite {0}: it has blown up (its stresses overflowed); lower the time step (`Auto` \
+         is stable). Nothing is reported as a result"
+    )]
     NonFinite(&'static str),
+    /// A sample came out non-finite: the run blew up without a non-finite sphere state (a driven cell has
+    /// no energy bound to trip).
+    #[error(
+        "the run has blown up by step {step} (strain {strain:.4}): the sampled {what} is not finite; lower the \
+         time step (`Auto` is stable)"
+    )]
+    BlownUp {
+        /// The step of the sample.
+        step: u64,
+        /// Its strain.
+        strain: f64,
+        /// What was not finite.
+        what: &'static str,
+    },
 }
 
 impl ShearCellError {
@@ -132,7 +149,8 @@ impl ShearCellError {
             ShearCellError::Step(_)
             | ShearCellError::Checkpoint(_)
             | ShearCellError::Save(_)
-            | ShearCellError::NonFinite(_) => None,
+            | ShearCellError::NonFinite(_)
+            | ShearCellError::BlownUp { .. } => None,
         }
     }
 }
@@ -391,6 +409,9 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
             simulation.step()?;
             if simulation.world.step.is_multiple_of(sample_every) {
                 let s = sample(simulation, &frame);
+                if let Some(what) = s.non_finite() {
+                    return Err(ShearCellError::BlownUp { step: simulation.world.step, strain: s.strain, what });
+                }
                 observe(&simulation.world, &simulation.bonds.pairs);
                 samples.push(s);
                 if checkpoint_every > 0 && samples.len().is_multiple_of(checkpoint_every) {
