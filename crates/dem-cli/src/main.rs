@@ -14,6 +14,8 @@ mod chart;
 mod checkpoint;
 mod laws;
 mod output;
+#[cfg(test)]
+mod parser_fuzz;
 mod plan;
 mod run;
 mod scene;

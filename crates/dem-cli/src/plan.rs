@@ -47,9 +47,14 @@ pub fn memory_limit() -> f64 {
         .unwrap_or(f64::INFINITY)
 }
 
-/// Plans every case of `file` (read from `origin`, whose `text` locates errors).
+/// Plans every case of `file` (read from `origin`, whose `text` locates errors) within the memory this
+/// machine has.
 pub fn plan(file: &SceneFile, text: &str, origin: &str) -> Result<FilePlan> {
-    let memory = memory_limit();
+    plan_within(file, text, origin, memory_limit())
+}
+
+/// [`plan`] within `memory` bytes.
+pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> Result<FilePlan> {
     let collision = |scene: &CollisionScene| -> Result<RunPlan> {
         let job = PlanCollision { scene, memory };
         with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))

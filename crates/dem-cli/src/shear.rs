@@ -76,10 +76,23 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
     let mut snapshots = Snapshots::new(out.join("snapshots"), "shear", options.snapshot_every).after(samples_done);
     let checkpoints = CheckpointWriter { path: out.join("checkpoint.ron"), options };
     let start_time = Instant::now();
+    // Not on a terminal (a batch job's log): a plain line every tenth of the run, with the time to go.
+    let plain_log = progress.is_hidden();
+    let mut next_tenth = 1;
     let observe = &mut |world: &World<ShearedBox>, bonds: &[(u32, u32)]| {
         let strain = world.time * shear_rate;
         progress.set_position((strain * 100.0) as u64);
         progress.set_message(format!("{strain:.2}"));
+        if plain_log && strain >= 0.1 * next_tenth as f64 * total_strain && next_tenth < 10 {
+            let elapsed = start_time.elapsed().as_secs_f64();
+            let done = strain / total_strain;
+            let left = elapsed * (1.0 - done) / done.max(1e-9);
+            eprintln!(
+                "strain {strain:.3} of {total_strain} ({:.0} %), {elapsed:.1} s so far, ~{left:.1} s to go",
+                100.0 * done
+            );
+            next_tenth = (10.0 * done).floor() as usize + 1;
+        }
         snapshots.observe(world, bonds);
     };
     let result = shear(start, observe, &checkpoints)?;
