@@ -47,7 +47,8 @@ fn figures() -> Result<()> {
     for (out, command) in studies {
         let mut args = vec!["run", "--release", "--quiet", "-p", "dem-cli", "--"];
         args.extend_from_slice(command);
-        args.extend_from_slice(&["--out", out]);
+        // Always measured afresh: `--force` replaces the results (and a sweep's kept cases) of the last time.
+        args.extend_from_slice(&["--out", out, "--force"]);
         run("cargo", &args)?;
         for entry in std::fs::read_dir(root().join(out))? {
             let path = entry?.path();

@@ -68,7 +68,7 @@ enum Command {
         /// Output folder (a sweep run again into its folder goes on from the cases already finished).
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
-        /// Replace the results of another run in the output folder.
+        /// Replace the results of another run in the output folder (of this sweep too: start it afresh).
         #[arg(long)]
         force: bool,
     },

@@ -164,7 +164,7 @@ impl OutputFolder {
             complete: false,
         };
         match old {
-            Some(old) if reuse == Reuse::Continue && same => manifest.files = old.files,
+            Some(old) if reuse == Reuse::Continue && same && !force => manifest.files = old.files,
             Some(old) if reuse == Reuse::Resume && old.command == command => {
                 manifest = Manifest { complete: false, ..old }
             }
