@@ -6,22 +6,29 @@
 //!   [`Space::minimum_image`].
 //! - [`CellGrid`] and [`VerletList`]: a uniform cell grid and a Verlet neighbour list with a skin, rebuilt
 //!   only when accumulated displacements (and the change of the image shift) could let a contact be missed.
-//! - [`walls`]: plane and box walls, whose contact with a sphere is parry's query.
+//! - [`walls`]: walls of the shapes of [`wall_shape`] (half-space, box, cylinder, drum, triangle mesh from
+//!   [`mesh_file`]), placed and moved by [`wall_motion`], and a sphere's contact with them.
 //! - [`shapes`]: parry `Ball`/`Aabb` for spheres, cells and the domain; the glam ↔ nalgebra edge.
 
 pub mod grid;
+pub mod mesh_file;
 pub mod open;
 pub mod periodic;
 pub mod shapes;
 pub mod sheared;
 pub mod space;
 pub mod verlet;
+pub mod wall_motion;
+pub mod wall_shape;
 pub mod walls;
 
 pub use grid::{CellGrid, brute_force_pairs};
+pub use mesh_file::{MeshError, TriangleMesh};
 pub use open::OpenSpace;
 pub use periodic::PeriodicBox;
 pub use sheared::ShearedBox;
 pub use space::{GeometryError, PairImage, Space};
 pub use verlet::VerletList;
-pub use walls::{Wall, WallContact};
+pub use wall_motion::{WallMotion, WallPose};
+pub use wall_shape::{LocalContact, WallShape};
+pub use walls::{Wall, WallContact, WallError};
