@@ -62,6 +62,17 @@ pub struct LocalContact {
 }
 
 impl WallShape {
+    /// The largest equivalent radius a sphere of `radius` can have against this shape: `r` for flat faces
+    /// (a solid cylinder's caps beat its convex side), `r sqrt(R / (R - r))` inside a drum.
+    pub fn largest_effective_radius(&self, radius: f64) -> f64 {
+        match self {
+            WallShape::CylinderShell { radius: inner, .. } if *inner > radius => {
+                radius * (inner / (inner - radius)).sqrt()
+            }
+            _ => radius,
+        }
+    }
+
     /// The contact of a sphere of `radius` centred at `centre` (local frame), `None` when they do not overlap.
     pub fn contact(&self, centre: &Vec3, radius: f64) -> Option<LocalContact> {
         match self {

@@ -1,8 +1,10 @@
 //! Contacts between spheres: the Verlet list of candidates, the law's history per candidate (carried over
-//! rebuilds), and the per-step evaluation (parallel per pair, summed per sphere in pair order).
+//! rebuilds), and the per-step evaluation (parallel per pair, summed per sphere in pair order). The
+//! contacts with walls ([`crate::walls`]) are held here too, so that they go wherever the contacts go.
 
 use crate::bonds::Bonds;
 use crate::error::StepError;
+use crate::walls::WallSets;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::{ContactGeometry, ContactLaw};
@@ -76,6 +78,9 @@ pub struct Contacts<C: ContactLaw> {
     sphere_pairs: Vec<u32>,
     /// Per-chunk energy sums of the last evaluation (scratch, kept to allocate nothing per step).
     partials: Vec<(f64, f64)>,
+    /// The walls the spheres touch (none unless attached with [`crate::Simulation::with_walls`]); not part
+    /// of a checkpoint: a resumed simulation gets them again from its scene.
+    pub(crate) walls: WallSets,
 }
 
 /// Spheres per chunk of the per-sphere sum of contact loads (a fixed size, so that the energy sums are
@@ -96,6 +101,7 @@ impl<C: ContactLaw> Contacts<C> {
             sphere_rows: Vec::new(),
             sphere_pairs: Vec::new(),
             partials: Vec::new(),
+            walls: WallSets::default(),
         }
     }
 

@@ -41,9 +41,9 @@ pub struct EnergyLedger {
     pub local_kinetic: f64,
     /// Bond potential energy (Eq. 16).
     pub bond_potential: f64,
-    /// Elastic energy stored in contacts.
+    /// Elastic energy stored in contacts (with walls too).
     pub contact_elastic: f64,
-    /// Work dissipated by contact dampers and sliding so far.
+    /// Work dissipated by contact dampers and sliding so far (in wall contacts too).
     pub dissipated_contact: f64,
     /// Work dissipated by bond dampers so far.
     pub dissipated_bond: f64,

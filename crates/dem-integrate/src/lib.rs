@@ -2,8 +2,10 @@
 //!
 //! One step of [`Simulation::step`], top to bottom: the hook moves the space to the new time (a shear cell's
 //! images) → half kick and drift (and wrap) → hook → neighbour update → contact forces → bond forces → body
-//! forces → half kick → energy ledger and blow-up guard. Contact forces are computed per pair in parallel and
-//! summed per sphere in pair order, bonds per rod in parallel and in bond order, so the result is
+//! forces → half kick → energy ledger and blow-up guard. Walls ([`WallSet`], attached with
+//! [`Simulation::with_walls`]) are placed at the new time before the forces and touched after the
+//! contacts. Contact forces are computed per pair in parallel and summed per sphere in pair order, wall
+//! loads per sphere in wall order, bonds per rod in parallel and in bond order, so the result is
 //! bit-for-bit the same for any number of threads.
 //!
 //! The state is the caller's ([`World`]); the laws are type parameters (no dynamic dispatch per pair).
@@ -21,6 +23,8 @@ pub mod rotation;
 pub mod stepper;
 mod tasks;
 pub mod timestep;
+pub mod wall_timestep;
+pub mod walls;
 pub mod world;
 
 pub use bonds::{Bonds, BondsCheckpoint};
@@ -37,4 +41,6 @@ pub use timestep::{
     ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
     contact_mobility,
 };
+pub use wall_timestep::{LawProbe, WallLimits, peak_overlap, probe_law};
+pub use walls::{WallGroup, WallLoad, WallSet};
 pub use world::World;

@@ -5,8 +5,8 @@
 //! hook.advance_space(t + dt)             (a shear cell moves its images to the new time)
 //! v += F/m dt/2,  w += T/J dt/2          clumps: V += F/M dt/2, L += T dt/2
 //! x += v dt,  q <- exp(w dt) q, wrap     clumps: X += V dt, free rotor, spheres placed
-//! t += dt;  hook.before_forces
-//! F, T <- contacts + bonds + m g         (damping sees the half-step velocities)
+//! t += dt;  walls placed at t;  hook.before_forces
+//! F, T <- contacts + walls + bonds + m g (damping sees the half-step velocities)
 //! v += F/m dt/2,  w += T/J dt/2          clumps likewise
 //! ```
 //!
@@ -18,7 +18,10 @@
 //! W_dissipated` is kept to the same second order as an undamped run's `E_kin + E_pot`. (Booking `P dt`,
 //! the dampers' power at the half-step velocity, missed the kicks' work by a relative `zeta omega dt`.)
 //! Contact dissipation is booked as `P dt` (the contact law does not return its damping force apart), and
-//! so are bonds to a sphere of a rigid clump.
+//! so are bonds to a sphere of a rigid clump. Wall contacts are booked with the contacts (their elastic
+//! energy in `contact_elastic`, their dissipation in `dissipated_contact`); the work moving walls do on the
+//! spheres, `P dt` likewise, is kept apart ([`Simulation::wall_work`]), since the ledger's total then grows
+//! by exactly that much.
 
 use crate::bonds::Bonds;
 use crate::clump::{Clumps, is_clump};
@@ -29,11 +32,12 @@ use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
 use crate::rotation::turn;
+use crate::walls::{WallLoad, WallSet};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::Vec3;
-use dem_geometry::Space;
+use dem_geometry::{Space, Wall};
 use rayon::prelude::*;
 
 /// Spheres per parallel task in the kicks and drifts: below this, splitting costs more than it saves.
@@ -139,9 +143,33 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     /// Sets the Verlet skin (m) and whether spheres of one flexible body may touch.
     pub fn with_contacts(mut self, skin: f64, self_contact: SelfContact) -> Self {
+        let walls = std::mem::take(&mut self.contacts.walls);
         self.contacts = Contacts::new(skin, self_contact);
+        self.contacts.walls = walls;
         self.forces_ready = false;
         self
+    }
+
+    /// Adds a set of walls, each touched through its own law (one type `L` per set; attach several sets for
+    /// laws of several types). The walls are placed at the world's time at once and at every step's new
+    /// time after the drift. Walls are not part of a checkpoint: attach them again to a resumed simulation
+    /// (the loads it resumes with already include them; the tangential history of wall contacts starts
+    /// afresh, so a resumed run with frictional walls is not bit-identical to the uninterrupted one).
+    pub fn with_walls<L: ContactLaw + Clone + 'static>(mut self, mut walls: WallSet<L>) -> Self {
+        walls.place(self.world.time);
+        self.contacts.walls.groups.push(Box::new(walls));
+        self
+    }
+
+    /// Every wall, in the order attached, with what it received in the last force evaluation (the force on
+    /// it, the torque about its reference point, its contacts' energies and the power it delivers).
+    pub fn walls(&self) -> impl Iterator<Item = (&Wall, &WallLoad)> {
+        self.contacts.walls.groups.iter().flat_map(|group| group.walls().iter().zip(group.loads()))
+    }
+
+    /// Work done on the spheres by moving walls since the start, J (booked as `P dt` per step).
+    pub fn wall_work(&self) -> f64 {
+        self.contacts.walls.work
     }
 
     /// Sets the blow-up guard.
@@ -203,6 +231,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     pub fn prepare(&mut self) -> Result<(), StepError> {
         if !self.forces_ready {
             let mut times = PhaseTimes::default();
+            self.contacts.walls.place(self.world.time);
             self.compute_forces(&mut PhaseClock::start(&mut times))?;
             self.clumps.gather(&self.world);
             self.forces_ready = true;
@@ -231,6 +260,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
+        self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
         let (contact_power, clump_bond_power) = self.compute_forces(clock)?;
@@ -239,6 +269,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
         self.dissipated_contact += contact_power * dt;
+        self.contacts.walls.work += self.contacts.walls.power * dt;
         self.dissipated_bond += clump_bond_power * dt;
         let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
         clock.charge(Phase::Integration);
@@ -325,7 +356,12 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.update(&self.world, &self.bonds)?;
         clock.charge(Phase::Neighbours);
         // The contact sum sets every sphere's load; bonds and body forces add to it.
-        let (elastic, contact_power) = self.contacts.apply(&self.contact_law, &mut self.world, self.time_step);
+        let (mut elastic, mut contact_power) = self.contacts.apply(&self.contact_law, &mut self.world, self.time_step);
+        if !self.contacts.walls.groups.is_empty() {
+            let walls = self.contacts.walls.apply(&mut self.world.spheres, &self.world.bodies, self.time_step);
+            elastic += walls.elastic_energy;
+            contact_power += walls.dissipation_power;
+        }
         clock.charge(Phase::Contacts);
         let bond_totals = if self.bonds.is_empty() {
             Default::default()

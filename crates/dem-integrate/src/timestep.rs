@@ -50,6 +50,10 @@ pub enum LimitSource {
     Contact { impact_speed: f64 },
     /// Mindlin tangential (sticking friction) stiffness at the peak overlap of an impact at `impact_speed`.
     ContactTangential { impact_speed: f64 },
+    /// Normal stiffness of wall `wall`'s law at the peak overlap of an impact at `impact_speed`.
+    Wall { wall: usize, impact_speed: f64 },
+    /// Tangential (sticking friction) stiffness of wall `wall`'s law at that overlap.
+    WallTangential { wall: usize, impact_speed: f64 },
 }
 
 impl std::fmt::Display for LimitSource {
@@ -63,6 +67,12 @@ impl std::fmt::Display for LimitSource {
             }
             LimitSource::ContactTangential { impact_speed } => {
                 write!(f, "the sticking-friction contact stiffness at an impact speed of {impact_speed} m/s")
+            }
+            LimitSource::Wall { wall, impact_speed } => {
+                write!(f, "the contact stiffness of wall {wall} at an impact speed of {impact_speed} m/s")
+            }
+            LimitSource::WallTangential { wall, impact_speed } => {
+                write!(f, "the sticking-friction stiffness of wall {wall} at an impact speed of {impact_speed} m/s")
             }
         }
     }
@@ -310,6 +320,43 @@ fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inerti
     best
 }
 
+/// The largest contact mobilities over the bodies of a scene, and the lightest body's mass.
+///
+/// Clumps of one shape (the same spheres at the same distances from one another, in any orientation) have
+/// the same mobilities, which cost a search over directions: computed once per shape, and a shared value
+/// raised by 1e-8 relative, far more than the 1e-9 to which the shapes agree can move it.
+pub(crate) fn most_mobile(
+    s: &Spheres,
+    bodies: &Bodies,
+    displacement: &dyn Fn(&Vec3, &Vec3) -> Vec3,
+) -> (ContactMobility, f64) {
+    let mut mobility = ContactMobility { normal: 0.0, tangential: 0.0 };
+    let mut body_mass = f64::INFINITY;
+    let mut shapes: HashMap<Vec<i64>, ContactMobility> = HashMap::new();
+    for body in &bodies.list {
+        body_mass = body_mass.min(body.mass(s));
+        let this = if is_clump(body) {
+            let key = shape_key(body, s, displacement);
+            match shapes.get(&key) {
+                Some(shared) => ContactMobility {
+                    normal: shared.normal * (1.0 + 1e-8),
+                    tangential: shared.tangential * (1.0 + 1e-8),
+                },
+                None => {
+                    let own = contact_mobility(body, s, displacement);
+                    shapes.insert(key, own);
+                    own
+                }
+            }
+        } else {
+            contact_mobility(body, s, displacement)
+        };
+        mobility.normal = mobility.normal.max(this.normal);
+        mobility.tangential = mobility.tangential.max(this.tangential);
+    }
+    (mobility, body_mass)
+}
+
 /// The stable limit, the recommended step and what sets them.
 pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
     let s = inputs.spheres;
@@ -360,33 +407,7 @@ pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
         let effective_radius = 0.5 * radius;
         let effective_modulus = material.effective_modulus(material);
         // The most mobile point that can be hit, on either side of the contact (both sides alike).
-        let mut mobility = ContactMobility { normal: 0.0, tangential: 0.0 };
-        let mut body_mass = f64::INFINITY;
-        // Clumps of one shape (the same spheres at the same distances from one another, in any orientation)
-        // have the same mobilities, which cost a search over directions: computed once per shape, and a
-        // shared value raised by 1e-8 relative, far more than the 1e-9 to which the shapes agree can move it.
-        let mut shapes: HashMap<Vec<i64>, ContactMobility> = HashMap::new();
-        for body in &inputs.bodies.list {
-            body_mass = body_mass.min(body.mass(s));
-            let this = if is_clump(body) {
-                let key = shape_key(body, s, inputs.displacement);
-                match shapes.get(&key) {
-                    Some(shared) => ContactMobility {
-                        normal: shared.normal * (1.0 + 1e-8),
-                        tangential: shared.tangential * (1.0 + 1e-8),
-                    },
-                    None => {
-                        let own = contact_mobility(body, s, inputs.displacement);
-                        shapes.insert(key, own);
-                        own
-                    }
-                }
-            } else {
-                contact_mobility(body, s, inputs.displacement)
-            };
-            mobility.normal = mobility.normal.max(this.normal);
-            mobility.tangential = mobility.tangential.max(this.tangential);
-        }
+        let (mobility, body_mass) = most_mobile(s, inputs.bodies, inputs.displacement);
         let pair_body_mass = 0.5 * body_mass;
         let peak_overlap = dem_contact::hertz_peak_overlap(pair_body_mass, effective_radius, effective_modulus, speed);
         let contact_radius = (effective_radius * peak_overlap).sqrt();

@@ -126,3 +126,12 @@ pub fn shake<S: Space>(world: &mut World<S>, speed: f64, random: &mut Random) {
 pub fn single_threaded<T: Send>(f: impl FnOnce() -> T + Send) -> T {
     rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap().install(f)
 }
+
+/// One free sphere of the shared radius and density at `position`, moving at `velocity`, in `space`.
+pub fn one_sphere<S: Space>(position: Vec3, velocity: Vec3, space: S) -> World<S> {
+    let (mut spheres, mut bodies) = (Spheres::with_capacity(1), Bodies::default());
+    let body = bodies.push(1, BodyKind::Flexible);
+    let s = spheres.push(position, RADIUS, DENSITY, body);
+    spheres.velocity[s] = velocity;
+    World::new(spheres, bodies, space)
+}
