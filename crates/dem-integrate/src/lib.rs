@@ -41,6 +41,6 @@ pub use timestep::{
     ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
     contact_mobility,
 };
-pub use wall_timestep::{LawProbe, WallLimits, peak_overlap, probe_law};
+pub use wall_timestep::{LawProbe, WallLimits, contact_time, peak_overlap, probe_law};
 pub use walls::{WallGroup, WallLoad, WallSet};
 pub use world::World;

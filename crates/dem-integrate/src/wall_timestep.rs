@@ -17,9 +17,10 @@
 //! 4. the most mobile point a wall can hit ([`crate::timestep::contact_mobility`], `w_n = 1/m` normally and
 //!    `w_t = 3.5/m` tangentially for a free sphere) on the wall's side alone: `omega^2 = K w`,
 //!    `zeta = eta w / (2 omega)`, and the lagged-damping limit of [`oscillator_limit`];
-//! 5. the contact duration, estimated as `pi / omega_n` at the peak stiffness: exact for Hooke, a lower
-//!    bound for Hertz (`2.29 delta_max/v` against `2.94 delta_max/v`), so it never lets the recommended
-//!    step resolve the contact more coarsely than intended.
+//! 5. the duration of the undamped impact, `t_c = 2 int_0^delta_max d delta / sqrt(v^2 - 2 U(delta)/m)`,
+//!    from the law's energy: with `delta = delta_max (1 - u^2)` the integrand is smooth on `[0, 1]` and a
+//!    midpoint rule of 1000 points gives it to 1e-6 (Hooke's `pi sqrt(m/k)`, Hertz's
+//!    `2.943 delta_max / v`).
 //!
 //! The lightest body and the smallest sphere stand for the scene, as in the sphere–sphere limit.
 
@@ -136,6 +137,24 @@ pub fn probe_law<L: ContactLaw>(
     LawProbe { normal_stiffness, normal_damping, tangential_stiffness, tangential_damping }
 }
 
+/// The duration of an undamped impact at `speed` through `law` (see the module header), s.
+pub fn contact_time<L: ContactLaw>(law: &L, effective_radius: f64, effective_mass: f64, speed: f64) -> f64 {
+    let deepest = peak_overlap(law, effective_radius, effective_mass, speed);
+    let energy = |overlap: f64| {
+        fresh(law, &probe_geometry(overlap, effective_radius, effective_mass, Vec3::zeros(), 1.0)).elastic_energy
+    };
+    let points = 1000;
+    let h = 1.0 / points as f64;
+    let sum: f64 = (0..points)
+        .map(|k| {
+            let u = (k as f64 + 0.5) * h;
+            let squared = speed * speed - 2.0 * energy(deepest * (1.0 - u * u)) / effective_mass;
+            2.0 * deepest * u / squared.max(f64::MIN_POSITIVE).sqrt()
+        })
+        .sum();
+    2.0 * sum * h
+}
+
 impl<L: ContactLaw> WallSet<L> {
     /// The limits each wall sets for the spheres of `world` hitting it at up to `impact_speed`, in the
     /// order of [`WallSet::walls`] (the index in [`LimitSource::Wall`] is the wall's index in this set).
@@ -160,7 +179,7 @@ impl<L: ContactLaw> WallSet<L> {
                     let omega_squared = k * w;
                     (omega_squared, oscillator_limit(omega_squared, eta * w / (2.0 * omega_squared.sqrt())))
                 };
-                let (omega_squared, normal) = oscillator(probe.normal_stiffness, probe.normal_damping, mobility.normal);
+                let (_, normal) = oscillator(probe.normal_stiffness, probe.normal_damping, mobility.normal);
                 let tangential = (probe.tangential_stiffness > 0.0).then(|| StabilityLimit {
                     limit: oscillator(probe.tangential_stiffness, probe.tangential_damping, mobility.tangential).1,
                     source: LimitSource::WallTangential { wall, impact_speed },
@@ -168,7 +187,7 @@ impl<L: ContactLaw> WallSet<L> {
                 WallLimits {
                     normal: StabilityLimit { limit: normal, source: LimitSource::Wall { wall, impact_speed } },
                     tangential,
-                    contact_time: std::f64::consts::PI / omega_squared.sqrt(),
+                    contact_time: contact_time(law, effective_radius, mass, speed),
                 }
             })
             .collect()
