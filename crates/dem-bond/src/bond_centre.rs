@@ -15,14 +15,23 @@
 //! Every expression is odd or even under `(i, j) -> (j, i)` operation by operation (`d -> -d` negates
 //! `n`, `v_rel`, `w_rel` exactly and leaves `v_n`, `w_n` unchanged), so the swapped evaluation gives the
 //! same loads bit for bit.
+//!
+//! # A toolkit for bond laws
+//!
+//! The built-in laws and a law written outside this crate use the same three pieces:
+//! [`BondCentre::new`] (the kinematics above), [`ElasticLoads`] (the loads the law's springs carry, with
+//! [`ElasticLoads::failure`] for breakage against [`crate::BondStrength`] and [`ElasticLoads::response`]
+//! to add the dampers of Eqs. 9–12 and apply everything at the centre), and [`DamperLoads`] (the dampers'
+//! part, which the engine books apart; [`DamperLoads::applied`] builds it for a law's own dashpots and
+//! [`ElasticLoads::response_with_dampers`] applies those instead). See `examples/custom_bond_law.rs`.
 
 use crate::breakage::BondFailure;
 use crate::{BondKinematics, BondProperties, BondResponse};
 use dem_core::Vec3;
 
 /// Geometry and relative motion of the two spheres, seen from the bond centre.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct BondCentre {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BondCentre {
     /// `d/2`, from `x_i` to the centre `c`.
     pub half_displacement: Vec3,
     /// `|d|`, m.
@@ -40,6 +49,7 @@ pub(crate) struct BondCentre {
 }
 
 impl BondCentre {
+    /// The bond centre's geometry and relative motion for bond `(i, j)` (`|d| > 0`).
     pub fn new(kinematics: &BondKinematics) -> Self {
         let d = kinematics.displacement;
         let length = d.norm();
@@ -62,9 +72,9 @@ impl BondCentre {
     }
 }
 
-/// The elastic loads a bond carries, as felt by sphere `i`.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct ElasticLoads {
+/// The elastic loads a bond carries, as felt by sphere `i`: what a law's springs compute.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ElasticLoads {
     /// `F_n`, positive in tension (pulls `i` towards `j`), N.
     pub normal_force: f64,
     /// `F_t` on `i`, perpendicular to `n`, N.
@@ -89,10 +99,21 @@ impl ElasticLoads {
         })
     }
 
-    /// Adds the dampers of Eqs. 9–12 and applies everything at the bond centre.
+    /// Adds the dampers of Eqs. 9–12 (from `properties`) and applies everything at the bond centre; the
+    /// stored energy is Eq. 16 with the stiffnesses of `properties`.
     pub fn response(&self, properties: &BondProperties, centre: &BondCentre) -> BondResponse {
+        self.response_with_dampers(properties, centre, DamperLoads::new(properties, centre))
+    }
+
+    /// Applies these loads and the given `dampers` (a law's own, from [`DamperLoads::applied`]) at the
+    /// bond centre; the stored energy is Eq. 16 with the stiffnesses of `properties`.
+    pub fn response_with_dampers(
+        &self,
+        properties: &BondProperties,
+        centre: &BondCentre,
+        dampers: DamperLoads,
+    ) -> BondResponse {
         let n = centre.axis;
-        let dampers = DamperLoads::new(properties, centre);
         let elastic_force = n * self.normal_force + self.shear_force;
         let elastic_couple = n * self.twist_moment + self.bending_moment;
         let elastic_moment_of_force = centre.half_displacement.cross(&elastic_force);
@@ -130,21 +151,29 @@ pub struct DamperLoads {
 }
 
 impl DamperLoads {
-    fn new(properties: &BondProperties, centre: &BondCentre) -> Self {
-        let n = centre.axis;
-        let force_on_i =
-            n * (properties.normal_damping * centre.normal_velocity) + centre.shear_velocity * properties.shear_damping;
-        let couple_on_i =
-            n * (properties.twist_damping * centre.twist_rate) + centre.bending_rate * properties.bending_damping;
+    /// A damping force `force_on_i` and couple `couple_on_i` on `i`, applied at the bond centre like the
+    /// elastic loads, removing `dissipation_power` (W, >= 0): for a law with dashpots of its own.
+    pub fn applied(centre: &BondCentre, force_on_i: Vec3, couple_on_i: Vec3, dissipation_power: f64) -> Self {
         let moment_of_force = centre.half_displacement.cross(&force_on_i);
         Self {
             force_on_i,
             moment_on_i: moment_of_force + couple_on_i,
             moment_on_j: moment_of_force - couple_on_i,
-            dissipation_power: properties.normal_damping * centre.normal_velocity * centre.normal_velocity
-                + properties.shear_damping * centre.shear_velocity.norm_squared()
-                + properties.twist_damping * centre.twist_rate * centre.twist_rate
-                + properties.bending_damping * centre.bending_rate.norm_squared(),
+            dissipation_power,
         }
+    }
+
+    /// The dampers of Eqs. 9–12 with the coefficients of `properties`.
+    pub fn new(properties: &BondProperties, centre: &BondCentre) -> Self {
+        let n = centre.axis;
+        let force_on_i =
+            n * (properties.normal_damping * centre.normal_velocity) + centre.shear_velocity * properties.shear_damping;
+        let couple_on_i =
+            n * (properties.twist_damping * centre.twist_rate) + centre.bending_rate * properties.bending_damping;
+        let dissipation_power = properties.normal_damping * centre.normal_velocity * centre.normal_velocity
+            + properties.shear_damping * centre.shear_velocity.norm_squared()
+            + properties.twist_damping * centre.twist_rate * centre.twist_rate
+            + properties.bending_damping * centre.bending_rate.norm_squared();
+        Self::applied(centre, force_on_i, couple_on_i, dissipation_power)
     }
 }

@@ -90,6 +90,13 @@ pub trait BondLaw: Send + Sync {
     /// skip integrating orientations that no law reads; a law that needs them keeps the default.
     const USES_ORIENTATION: bool = true;
 
+    /// Whether this law damps a bond of `properties` (its [`BondResponse::dampers`] can be non-zero): the
+    /// engine books the dampers' work only for damped bonds. The built-in laws damp with the coefficients
+    /// of Eqs. 9–12 in `properties`; a law with dashpots of its own says so here.
+    fn is_damped(&self, properties: &BondProperties) -> bool {
+        properties.is_damped()
+    }
+
     /// State of a fresh, unstressed bond made from the current kinematics.
     fn new_state(&self, properties: &BondProperties, kinematics: &BondKinematics) -> Self::State;
 

@@ -10,8 +10,12 @@
 //! Both are exactly symmetric under `(i, j) -> (j, i)` and build no stress under rigid motion. Breakage
 //! ([`BondStrength`]) is off by default; [`critical_time_step`] gives the explicit stability limit.
 //! [`verlet_chain`] is a small integrator over one chain of spheres, used by the tests and benches.
+//!
+//! A law of one's own implements [`BondLaw`] with the public toolkit of [`bond_centre`]: [`BondCentre`]
+//! (kinematics at the bond centre), [`ElasticLoads`] (breakage and the application of the loads) and
+//! [`DamperLoads`] (see `examples/custom_bond_law.rs`, which runs one in a `dem_integrate::Simulation`).
 
-mod bond_centre;
+pub mod bond_centre;
 pub mod bond_law;
 pub mod breakage;
 pub mod potyondy_cundall;
@@ -20,7 +24,7 @@ pub mod time_step;
 pub mod total_rotation;
 pub mod verlet_chain;
 
-pub use bond_centre::DamperLoads;
+pub use bond_centre::{BondCentre, DamperLoads, ElasticLoads};
 pub use bond_law::{BondKinematics, BondLaw, BondResponse};
 pub use breakage::{BondFailure, BondStrength};
 pub use potyondy_cundall::{PotyondyCundall, PotyondyCundallState};

@@ -72,6 +72,9 @@ pub struct Bonds<B: BondLaw> {
     tasks: Tasks,
     task_totals: Vec<BondTotals>,
     damped: bool,
+    /// Whether `damped` has asked the law ([`BondLaw::is_damped`]) about every bond: done at the first
+    /// evaluation with the simulation's law, after bonds were added or resumed.
+    law_asked: bool,
     /// `(min, max)` sphere pair and bond index, sorted: the bonded-pair lookup.
     sorted_pairs: Vec<((u32, u32), usize)>,
 }
@@ -87,6 +90,7 @@ impl<B: BondLaw> Default for Bonds<B> {
             tasks: Tasks::default(),
             task_totals: Vec::new(),
             damped: false,
+            law_asked: false,
             sorted_pairs: Vec::new(),
         }
     }
@@ -169,7 +173,8 @@ impl<B: BondLaw> Bonds<B> {
         self.properties.push(properties);
         self.pairs.push((i as u32, j as u32));
         self.broken.push(false);
-        self.damped |= properties.is_damped();
+        self.damped |= law.is_damped(&properties);
+        self.law_asked = false;
         let pair = (i.min(j) as u32, i.max(j) as u32);
         let at = self.sorted_pairs.partition_point(|p| p.0 < pair);
         self.sorted_pairs.insert(at, (pair, self.pairs.len() - 1));
@@ -225,6 +230,7 @@ impl<B: BondLaw> Bonds<B> {
         sorted_pairs.sort_unstable();
         Self {
             damped: checkpoint.properties.iter().any(BondProperties::is_damped),
+            law_asked: false,
             pairs: checkpoint.pairs,
             properties: checkpoint.properties,
             states: checkpoint.states,
@@ -273,6 +279,10 @@ impl<B: BondLaw> Bonds<B> {
                 self.pairs.iter().map(|&(i, j)| (i.min(j) as usize, i.max(j) as usize)).collect();
             self.tasks = Tasks::new(&spans, BOND_GRAIN);
             self.task_totals = vec![BondTotals::default(); self.tasks.len()];
+        }
+        if !self.law_asked {
+            self.damped |= self.properties.iter().any(|p| law.is_damped(p));
+            self.law_asked = true;
         }
         let damped = self.damped;
         let spheres = &mut world.spheres;
