@@ -5,6 +5,7 @@ use crate::tasks::{Task, Tasks};
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
 use dem_bond::{BondKinematics, BondLaw, BondProperties};
+use dem_contact::ContactLaw;
 use dem_core::{BodyKind, BondMaterial, ContactMaterial, Quat, Vec3};
 use dem_geometry::Space;
 use serde::{Deserialize, Serialize};
@@ -208,6 +209,26 @@ impl<B: BondLaw> Bonds<B> {
             impact_speed,
             displacement: &|a, b| world.space.displacement(a, b),
         })
+    }
+
+    /// The advisor's answer for `world` with these bonds and the contact limits asked of `contact_law`
+    /// ([`crate::advise_time_step_for_law`]; `None`: spheres never touch), impacts up to `impact_speed`.
+    pub fn time_step_advice_for_law<S: Space, C: ContactLaw>(
+        &self,
+        world: &World<S>,
+        contact_law: Option<&C>,
+        impact_speed: f64,
+    ) -> TimeStepAdvice {
+        let inputs = TimeStepInputs {
+            spheres: &world.spheres,
+            bodies: &world.bodies,
+            bond_pairs: &self.pairs,
+            bond_properties: &self.properties,
+            contact: None,
+            impact_speed,
+            displacement: &|a, b| world.space.displacement(a, b),
+        };
+        crate::law_limits::advise_time_step_for_law(&inputs, contact_law)
     }
 
     /// What a checkpoint keeps of the bonds.

@@ -18,6 +18,7 @@ pub mod energy;
 pub mod error;
 pub mod guard;
 pub mod hooks;
+pub mod law_limits;
 pub mod phases;
 pub mod rotation;
 pub mod stepper;
@@ -35,12 +36,14 @@ pub use energy::{EnergyLedger, RodEnergy, rod_energy};
 pub use error::StepError;
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
+pub use law_limits::{
+    ContactLimits, LawProbe, advise_time_step_for_law, contact_limits, contact_time, peak_overlap, probe_law,
+};
 pub use phases::{Phase, PhaseTimes};
 pub use stepper::Simulation;
 pub use timestep::{
     ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
     contact_mobility,
 };
-pub use wall_timestep::{LawProbe, WallLimits, contact_time, peak_overlap, probe_law};
 pub use walls::{WallGroup, WallLoad, WallSet};
 pub use world::World;

@@ -194,6 +194,7 @@ fn renumbered(source: LimitSource, bond: usize) -> LimitSource {
 }
 
 /// Everything the advisor needs to know about a scene.
+#[derive(Clone, Copy)]
 pub struct TimeStepInputs<'a> {
     /// The spheres (masses, inertias, radii).
     pub spheres: &'a Spheres,
@@ -203,7 +204,8 @@ pub struct TimeStepInputs<'a> {
     pub bond_pairs: &'a [(u32, u32)],
     /// Each bond's constants, in the order of `bond_pairs`.
     pub bond_properties: &'a [BondProperties],
-    /// The contact material, if spheres can touch.
+    /// The contact material, if spheres can touch: [`advise_time_step`] takes Hertz with the paper's
+    /// damping from it; [`crate::advise_time_step_for_law`] ignores it and asks the chosen law instead.
     pub contact: Option<&'a ContactMaterial>,
     /// The highest impact speed expected, m/s.
     pub impact_speed: f64,
