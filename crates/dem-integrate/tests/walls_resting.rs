@@ -82,3 +82,29 @@ fn the_wall_contact_geometry_is_that_of_a_sphere_of_infinite_radius_and_mass() {
     let sphere_force = dem_contact::ContactLaw::evaluate(&law, &geometry, &mut ());
     assert_relative_eq!(wall_force, sphere_force.force, max_relative = 5e-7);
 }
+
+#[test]
+fn a_rigid_rod_lying_on_a_floor_rests_on_it_with_its_whole_weight() {
+    // A rigid rod of 6 spheres along x, released just touching the floor: a clump receives its spheres'
+    // wall loads like any other.
+    let mut world = support::rod_world(6, dem_core::BodyKind::Rigid, OpenSpace);
+    for x in &mut world.spheres.position {
+        x.z = RADIUS;
+    }
+    world.gravity = Some(Vec3::new(0.0, 0.0, -G));
+    let weight = world.spheres.mass.iter().sum::<f64>() * G;
+    let law = frictionless_hertz(&contact_material(0.3));
+    let floor = Wall::plane(Vec3::zeros(), Vec3::z()).unwrap();
+    let mut sim = simulation(world, law, Bonds::new(), 1e-6)
+        .with_walls(WallSet::new().with(floor, law))
+        .with_guard(Guard::driven());
+    single_threaded(|| sim.run(20_000)).unwrap();
+    let (_, load) = sim.walls().next().unwrap();
+    assert_eq!(load.touching, 6);
+    // Damped to rest (zeta = 0.3 over ~60 contact periods): the floor carries the weight to rounding,
+    // each sphere a sixth of it (a rod lying level has no reason to tip).
+    assert_relative_eq!(load.force.z, -weight, max_relative = 1e-9);
+    let heights: Vec<f64> = sim.world.spheres.position.iter().map(|x| x.z).collect();
+    let spread = heights.iter().fold(0.0_f64, |most, z| most.max((z - heights[0]).abs()));
+    assert!(spread < 1e-15, "the rod tilts: {heights:?}");
+}
