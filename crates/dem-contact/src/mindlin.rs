@@ -4,8 +4,11 @@
 //! `xi += v_t dt`, after being turned with the contact frame (tumbling and spin about `n`). Each step:
 //! 1. unloading (`a < a_prev`): `xi *= a / a_prev`, so that unloading releases no spurious energy; the
 //!    stored energy lost, `(K_t,prev |xi_prev|^2 - K_t |xi|^2)/2`, is reported as dissipated;
-//! 2. sliding (`K_t |xi| > mu F_ne`): `xi` is shortened to the cap, and the spring energy it loses is
-//!    the sliding dissipation; the dashpot is idle while sliding;
+//! 2. sliding (`K_t |xi| > mu F_ne`): `xi` is shortened to the cap, and the sliding dissipation is the
+//!    friction force times the slip, `mu F_ne (|xi| - mu F_ne / K_t)` (booking the trial spring's energy
+//!    above the cap instead overcounts by `K_t (|xi| - mu F_ne/K_t)^2 / 2`, which in steady sliding is
+//!    `K_t |v_t|^2 dt^2 / 2` per step: several times the friction's work at the usual steps); the dashpot
+//!    is idle while sliding;
 //! 3. sticking: the dashpot `-eta_t v_t` (`eta_t` from the damping law with `K_t`) adds to the spring, as
 //!    much of it as the cap allows.
 //!
@@ -76,10 +79,10 @@ impl TangentialLaw for Mindlin {
         let spring = -stiffness * displacement;
         let spring_magnitude = spring.norm();
         let force = if spring_magnitude > cap {
-            let trial_energy = 0.5 * stiffness * displacement.norm_squared();
+            // The spring slides back to the cap by (1 - scale) |xi|, against the friction force `cap`.
             let scale = cap / spring_magnitude;
+            dissipated_energy += cap * (1.0 - scale) * displacement.norm();
             displacement *= scale;
-            dissipated_energy += trial_energy - 0.5 * stiffness * displacement.norm_squared();
             spring * scale
         } else {
             let eta = damping.coefficient(geometry.effective_mass, stiffness);

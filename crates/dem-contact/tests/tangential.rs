@@ -52,6 +52,24 @@ fn mindlin_spring_is_linear_until_the_coulomb_cap_then_slides_at_it() {
 }
 
 #[test]
+fn mindlin_sliding_dissipates_the_work_of_the_friction_force() {
+    let law = model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    // A fast slip: each step the trial spring overshoots the cap by K_t v dt = 82 % of it.
+    let (speed, dt) = (1.0, 1e-6);
+    let cap = MU * normal_force(OVERLAP);
+    assert!(no_slip_stiffness() * speed * dt > 0.5 * cap);
+    let mut history = Default::default();
+    for step in 1..=20 {
+        let response = law.evaluate(&sliding(OVERLAP, speed, dt), &mut history);
+        if step > 2 {
+            // Step 2 reaches the cap (sticks, then slides by 0.64 of the cap's displacement); from step 3
+            // on it slides at the cap all along: the power is mu F_ne v, exact to rounding.
+            assert!((response.dissipation_power / (cap * speed) - 1.0).abs() < 1e-12, "step {step}: {response:?}");
+        }
+    }
+}
+
+#[test]
 fn mindlin_unloading_scales_the_spring_with_the_contact_radius() {
     let law = model(Mindlin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
     let mut history = Default::default();

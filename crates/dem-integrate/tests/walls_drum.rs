@@ -38,9 +38,12 @@ fn a_turning_drum_sets_a_resting_sphere_rolling_and_its_work_is_booked() {
         walls.push(wall, law);
     }
     let mut sim = simulation(world, law, Bonds::new(), 5e-6).with_walls(walls).with_guard(Guard::driven());
+    sim.prepare().unwrap();
+    let initial = sim.energy().total();
     // The wall slides under the sphere until friction has it rolling, after 3.5 mu g t = Omega R (3 ms).
     support::single_threaded(|| sim.run(2_000)).unwrap();
     let (rolling, work_before, height) = (sim.energy().total(), sim.wall_work(), sim.world.spheres.position[0].y);
+    let slip_imbalance = rolling - initial - work_before + sim.world.spheres.mass[0] * G * (height - start.y);
     support::single_threaded(|| sim.run(58_000)).unwrap();
     let s = &sim.world.spheres;
     let (x, v, w, m) = (s.position[0], s.velocity[0], s.angular_velocity[0], s.mass[0]);
@@ -53,11 +56,14 @@ fn a_turning_drum_sets_a_resting_sphere_rolling_and_its_work_is_booked() {
     let contact = wall.contact(&x, RADIUS).unwrap();
     let slip = v + w.cross(&(contact.contact_point - x)) - wall.surface_velocity(&contact.contact_point);
     assert!(slip.norm() < 1e-3 * rate * drum_radius, "slip {slip:?}");
-    // Energy, once rolling: what the ledger holds changes by the walls' work plus the work of gravity,
-    // -m g (y - y_1). Contact dissipation and the walls' work are both booked as P dt, first order in dt:
-    // over 0.29 s of rolling they agree to 1e-3 of the work done. (While the wall slides under the sphere,
-    // Mindlin books as sliding dissipation the trial spring's energy above the cap, which exceeds the
-    // friction's work by K_t |v_t|^2 dt / 2 per step: there the ledger is off by several times the work.)
+    // Energy: what the ledger holds changes by the walls' work plus the work of gravity, -m g (y - y_0).
+    // Contact dissipation and the walls' work are both booked as P dt, first order in dt: while the wall
+    // slides under the sphere (for t_s = Omega R / (3.5 mu g), half its work dissipated) the books are
+    // off by about dt / t_s of the work (measured 0.5 of that), and over the 0.29 s of rolling that follow
+    // by 1e-3 of the work done then (measured 4e-5).
+    let sliding_time = rate * drum_radius / (3.5 * rough().friction * G);
+    let bound = sim.time_step() / sliding_time * work_before;
+    assert!(slip_imbalance.abs() < bound, "sliding: imbalance {slip_imbalance:e} J of {work_before:e} J");
     let work = sim.wall_work() - work_before;
     let gravity_work = -m * G * (x.y - height);
     let imbalance = sim.energy().total() - rolling - work - gravity_work;
