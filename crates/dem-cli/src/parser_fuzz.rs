@@ -2,13 +2,15 @@
 //! real checkpoint, mutated (hostile numbers in place of literals, bytes inserted, deleted or replaced,
 //! files cut short; checkpoints resealed so the mutations reach the value checks behind the digest), are
 //! read, validated and planned — every check before a first step. Each must give `Ok` or an error, never a
-//! panic or an abort; and a refusal names the file. Run briefly in CI (a few hundred cases); raise
-//! `PROPTEST_CASES` to fuzz longer.
+//! panic or an abort; and a refusal names the file. Run briefly in CI (a few hundred cases, a fixed seed);
+//! `PROPTEST_CASES=100000 PROPTEST_RNG_SEED=$RANDOM cargo test -p dem-cli parser_fuzz` fuzzes longer (it found
+//! the panic of a rod of 1e19 m spheres, now in the corpus).
 
 use crate::checkpoint::{CheckpointWriter, RunOptions, seal};
 use crate::laws::{ShearStart, check_checkpoint, shear};
 use crate::scene::{DEFAULT_SCENE, parse};
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use std::path::Path;
 use std::sync::OnceLock;
 
@@ -153,7 +155,13 @@ fn number_spans(text: &str) -> Vec<(usize, usize)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 400, failure_persistence: None, ..ProptestConfig::default() })]
+    // A fixed seed in CI (a red run is reproducible); `PROPTEST_RNG_SEED` and `PROPTEST_CASES` explore more.
+    #![proptest_config(ProptestConfig {
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(400),
+        failure_persistence: None,
+        rng_seed: RngSeed::Fixed(std::env::var("PROPTEST_RNG_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(2026)),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn a_mutated_scene_is_read_validated_and_planned_without_a_panic(

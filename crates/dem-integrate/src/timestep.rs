@@ -263,10 +263,12 @@ pub fn contact_mobility(
     }
     let mass = body.mass(s);
     let centre = body.centre_of_mass(s, displacement);
-    let inverse_inertia = body
-        .inertia_tensor(s, displacement)
-        .try_inverse()
-        .expect("a body of spheres has a positive-definite inertia tensor");
+    // A body of spheres has a positive-definite inertia tensor; one whose inverse cannot be formed (values
+    // at the edge of f64: a sphere of 1e19 m) is taken as infinitely mobile, so its limit is 0 s and the
+    // time step is refused with a message rather than a panic.
+    let Some(inverse_inertia) = body.inertia_tensor(s, displacement).try_inverse() else {
+        return ContactMobility { normal: f64::INFINITY, tangential: f64::INFINITY };
+    };
     let mut most = ContactMobility { normal: 0.0, tangential: 0.0 };
     for k in body.spheres() {
         let branch_vector = displacement(&s.position[k], &centre);

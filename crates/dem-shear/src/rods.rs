@@ -29,9 +29,15 @@ impl RodGeometry {
             let allowed = "small enough for a finite rod volume n pi d_s^3 / 6 (and > 0)".into();
             return Err(SceneError::Invalid { field: "rod.sphere_diameter", value: self.sphere_diameter, allowed });
         }
-        if !self.mass().is_finite() {
-            let allowed = "small enough for a finite rod mass".into();
-            return Err(SceneError::Invalid { field: "rod.density", value: self.density, allowed });
+        // The mass and moment of inertia of one sphere, `m_s d_s^2 / 10`, must be normal numbers: a density of
+        // 5e-324 gave a zero inertia and a singular clump inertia tensor, 1e300 an infinite mass.
+        let sphere_mass = self.mass() / self.spheres as f64;
+        let sphere_inertia = 0.1 * sphere_mass * self.sphere_diameter * self.sphere_diameter;
+        for value in [self.mass(), sphere_mass, sphere_inertia] {
+            if !(value.is_normal() && value > 0.0) {
+                let allowed = "such that a sphere's mass and moment of inertia are normal positive numbers".into();
+                return Err(SceneError::Invalid { field: "rod.density", value: self.density, allowed });
+            }
         }
         Ok(())
     }
