@@ -86,7 +86,7 @@ pub fn bench(options: &BenchOptions) -> Result<()> {
             let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
             let job = Timed { scene, warmup: options.warmup, steps: options.steps };
             let result = pool
-                .install(|| with_laws(scene.contact.friction, scene.bond_law, job))
+                .install(|| with_laws(&scene.contact_law(), scene.bond_law, job))
                 .with_context(|| format!("{name} on {threads} threads"))?;
             report(name, threads, &result);
             digests.push(result.state_digest);

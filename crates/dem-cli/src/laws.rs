@@ -1,16 +1,19 @@
-//! The one place where the concrete laws are chosen, from the scene: frictionless Hertz when `mu = 0`
-//! (no tangential history is kept), Hertz–Mindlin otherwise; the bond law the scene names. Each choice
-//! monomorphises the whole run.
+//! The one place where the concrete laws are chosen, from the scene's `contact_law` (or its short form:
+//! Hertz, viscous damping, Mindlin when `mu > 0` and no tangential history when `mu = 0`) and its
+//! `bond_law`. Each combination monomorphises the whole run: the normal law (Hertz, Hooke) and the
+//! tangential law (none, Mindlin, Thornton–Yin) are types; the damping (viscous, from a restitution, none)
+//! is a viscous ratio in the material. Adding a law is one arm here.
 
 use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
 use anyhow::{Context, Result};
 use dem_bond::{BondLaw, PotyondyCundall, TotalRotation};
-use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
+use dem_contact::{ContactLaw, ContactModel, Hertz, Hooke, Mindlin, NoTangential, ThorntonYin, ViscousDamping};
 use dem_core::ContactMaterial;
 use dem_geometry::{OpenSpace, ShearedBox};
 use dem_shear::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, Observer, ShearCellError, ShearCellResult,
-    ShearCellScene, resume_shear_cell, run_collision, run_shear_cell_with_checkpoints,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, ContactLawChoice, NormalChoice, Observer,
+    ShearCellError, ShearCellResult, ShearCellScene, TangentialChoice, resume_shear_cell, run_collision,
+    run_shear_cell_with_checkpoints,
 };
 
 /// A computation generic over the laws: [`with_laws`] runs it with the laws a scene chooses.
@@ -25,14 +28,53 @@ pub trait WithLaws {
     ) -> Self::Output;
 }
 
-/// Runs `job` with frictionless Hertz when `friction == 0` (no tangential history), Hertz–Mindlin otherwise,
-/// and the bond law `bond_law`: one monomorphised run per combination.
-pub fn with_laws<W: WithLaws>(friction: f64, bond_law: BondLawChoice, job: W) -> W::Output {
-    match (friction == 0.0, bond_law) {
-        (true, BondLawChoice::PotyondyCundall) => job.run(&frictionless_hertz, &PotyondyCundall),
-        (true, BondLawChoice::TotalRotation) => job.run(&frictionless_hertz, &TotalRotation),
-        (false, BondLawChoice::PotyondyCundall) => job.run(&hertz_mindlin, &PotyondyCundall),
-        (false, BondLawChoice::TotalRotation) => job.run(&hertz_mindlin, &TotalRotation),
+/// Runs `job` with the contact law `contact` and the bond law `bond_law`: one monomorphised run per
+/// combination. The material handed to the law's maker carries the elastic constants, the damping ratio
+/// and the friction (see [`ContactLawChoice::apply_to`]).
+pub fn with_laws<W: WithLaws>(contact: &ContactLawChoice, bond_law: BondLawChoice, job: W) -> W::Output {
+    match bond_law {
+        BondLawChoice::PotyondyCundall => with_contact(contact, &PotyondyCundall, job),
+        BondLawChoice::TotalRotation => with_contact(contact, &TotalRotation, job),
+    }
+}
+
+fn with_contact<W: WithLaws, B: BondLaw + Clone>(contact: &ContactLawChoice, bond: &B, job: W) -> W::Output {
+    match contact.normal {
+        NormalChoice::Hertz => with_tangential(contact, |m: &ContactMaterial| Hertz::between(m, m), bond, job),
+        NormalChoice::Hooke(stiffness) => {
+            with_tangential(contact, move |_: &ContactMaterial| Hooke { stiffness }, bond, job)
+        }
+    }
+}
+
+fn with_tangential<W: WithLaws, B: BondLaw + Clone, N: dem_contact::NormalLaw>(
+    contact: &ContactLawChoice,
+    normal: impl Fn(&ContactMaterial) -> N,
+    bond: &B,
+    job: W,
+) -> W::Output {
+    let damping = |m: &ContactMaterial| ViscousDamping { damping_ratio: m.damping_ratio };
+    match contact.tangential {
+        TangentialChoice::None => job.run(
+            &|m: &ContactMaterial| ContactModel { normal: normal(m), damping: damping(m), tangential: NoTangential },
+            bond,
+        ),
+        TangentialChoice::Mindlin(_) => job.run(
+            &|m: &ContactMaterial| ContactModel {
+                normal: normal(m),
+                damping: damping(m),
+                tangential: Mindlin::between(m, m, m.friction),
+            },
+            bond,
+        ),
+        TangentialChoice::ThorntonYin(_) => job.run(
+            &|m: &ContactMaterial| ContactModel {
+                normal: normal(m),
+                damping: damping(m),
+                tangential: ThorntonYin { effective_shear_modulus: m.effective_shear_modulus(m), friction: m.friction },
+            },
+            bond,
+        ),
     }
 }
 
@@ -55,7 +97,7 @@ pub fn collide(
             run_collision(self.scene, contact, bond, self.observe)
         }
     }
-    with_laws(scene.contact.friction, scene.bond_law, Collide { scene, observe })
+    with_laws(&scene.contact_law(), scene.bond_law, Collide { scene, observe })
 }
 
 /// Where a shear flow starts: its scene, or the text of a checkpoint file (and the file's name).
@@ -97,7 +139,7 @@ pub fn shear(
             shear_with(self.start, contact, bond, self.observe, self.checkpoints)
         }
     }
-    with_laws(scene.contact.friction, scene.bond_law, Shear { start, observe, checkpoints })
+    with_laws(&scene.contact_law(), scene.bond_law, Shear { start, observe, checkpoints })
 }
 
 /// Runs a shear flow without checkpoints (the sweeps).
@@ -151,7 +193,7 @@ pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
                 .with_context(|| format!("cannot resume {}", self.origin))
         }
     }
-    with_laws(scene.contact.friction, scene.bond_law, Check { text, origin })
+    with_laws(&scene.contact_law(), scene.bond_law, Check { text, origin })
 }
 
 /// Calibrates `beta_c` on rigid rods with the scene's contact law.
@@ -170,5 +212,5 @@ pub fn calibrate(scene: &CollisionScene, target: f64) -> Result<f64, CollisionEr
             Ok(dem_shear::calibrate_contact_damping(self.scene, self.target, contact, bond)?.damping_ratio)
         }
     }
-    with_laws(scene.contact.friction, scene.bond_law, Calibrate { scene, target })
+    with_laws(&scene.contact_law(), scene.bond_law, Calibrate { scene, target })
 }

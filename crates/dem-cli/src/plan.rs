@@ -57,11 +57,11 @@ pub fn plan(file: &SceneFile, text: &str, origin: &str) -> Result<FilePlan> {
 pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> Result<FilePlan> {
     let collision = |scene: &CollisionScene| -> Result<RunPlan> {
         let job = PlanCollision { scene, memory };
-        with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
+        with_laws(&scene.contact_law(), scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
     };
     let shear = |scene: &ShearCellScene| -> Result<RunPlan> {
         let job = PlanShear { scene, memory };
-        with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
+        with_laws(&scene.contact_law(), scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
     };
     let cases = match file {
         SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],

@@ -57,7 +57,9 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision
 /// Parses and validates `text` read from `origin` (a UTF-8 byte-order mark is skipped).
 pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let scene: SceneFile = ron::from_str(text).map_err(|e| {
+    // Optional sections may be written without `Some(…)`: `contact_law: (normal: Hertz, …)`.
+    let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
+    let scene: SceneFile = options.from_str(text).map_err(|e| {
         if text.trim_start().starts_with("ShearFlow") && text.contains("stable_time_step:") {
             anyhow::anyhow!(
                 "{origin} is a checkpoint, not a scene file: continue it with `dem run --resume {origin} --out DIR`"
@@ -66,6 +68,13 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
             syntax_error(text, origin, &e)
         }
     })?;
+    // A `contact_law` sets the material's damping ratio and friction (its parameters replace them).
+    let scene = match scene {
+        SceneFile::TwoRodCollision(s) => SceneFile::TwoRodCollision(s.normalized()),
+        SceneFile::ShearFlow(s) => SceneFile::ShearFlow(s.normalized()),
+        SceneFile::CollisionSweep(s) => SceneFile::CollisionSweep(CollisionSweep { base: s.base.normalized(), ..s }),
+        SceneFile::ShearSweep(s) => SceneFile::ShearSweep(ShearSweep { base: s.base.normalized(), ..s }),
+    };
     let check =
         |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
     let check_shear =

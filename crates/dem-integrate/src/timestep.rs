@@ -46,7 +46,7 @@ pub enum LimitSource {
     BondBending { bond: usize },
     /// Twisting of bond `bond`.
     BondTwisting { bond: usize },
-    /// Hertz contact stiffness at the peak overlap of an impact at `impact_speed`.
+    /// Normal contact stiffness (Hertz, or the scene's law) at the peak overlap of an impact at `impact_speed`.
     Contact { impact_speed: f64 },
     /// Mindlin tangential (sticking friction) stiffness at the peak overlap of an impact at `impact_speed`.
     ContactTangential { impact_speed: f64 },
@@ -63,7 +63,7 @@ impl std::fmt::Display for LimitSource {
             LimitSource::BondBending { bond } => write!(f, "the bending of bond {bond}"),
             LimitSource::BondTwisting { bond } => write!(f, "the twisting of bond {bond}"),
             LimitSource::Contact { impact_speed } => {
-                write!(f, "the Hertz contact stiffness at an impact speed of {impact_speed} m/s")
+                write!(f, "the normal contact stiffness at an impact speed of {impact_speed} m/s")
             }
             LimitSource::ContactTangential { impact_speed } => {
                 write!(f, "the sticking-friction contact stiffness at an impact speed of {impact_speed} m/s")

@@ -100,6 +100,8 @@ impl std::fmt::Display for Cost {
 /// the cost.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunPlan {
+    /// The laws, in words (contact law; bond law or rigid clumps).
+    pub laws: String,
     /// The estimated cost.
     pub cost: Cost,
     /// Bodies (rods).
@@ -117,9 +119,27 @@ pub struct RunPlan {
 }
 
 impl RunPlan {
+    /// The plan with its laws described.
+    pub fn with_laws(
+        self,
+        contact: &crate::ContactLawChoice,
+        model: &crate::RodModel,
+        bond_law: crate::BondLawChoice,
+    ) -> Self {
+        let rods = match model {
+            crate::RodModel::Rigid => "rigid rods (clumps, no bonds)".to_string(),
+            crate::RodModel::Flexible(bond) => format!(
+                "{bond_law:?} bonds (E_b = {:e} Pa, xi = {}, beta_b = {})",
+                bond.youngs_modulus, bond.poisson_ratio, bond.damping_ratio
+            ),
+        };
+        Self { laws: format!("contact: {contact}; {rods}"), ..self }
+    }
+
     /// The plan of a run of `bodies` bodies and `bonds` bonds stepped at `time_step`.
     pub fn new(cost: Cost, time_step: f64, advice: &TimeStepAdvice, bodies: usize, bonds: usize) -> Self {
         Self {
+            laws: String::new(),
             cost,
             bodies,
             bonds,
@@ -133,6 +153,9 @@ impl RunPlan {
 
 impl std::fmt::Display for RunPlan {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        if !self.laws.is_empty() {
+            writeln!(f, "laws: {}", self.laws)?;
+        }
         writeln!(f, "bodies: {}, bonds: {}", self.bodies, self.bonds)?;
         writeln!(
             f,

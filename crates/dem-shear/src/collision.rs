@@ -6,6 +6,7 @@
 //! mass gain no sideways motion and the rods no spin (a test checks it).
 
 use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
+use crate::law_choice::{ContactLawChoice, DampingChoice, check_contact_law, contact_advice};
 use crate::restitution::RestitutionMeter;
 use crate::rods::{RodGeometry, push_rod};
 use crate::scene_error::SceneError;
@@ -64,6 +65,9 @@ pub struct CollisionScene {
     pub bond_law: BondLawChoice,
     /// Contact material; its `damping_ratio` is `beta_c` unless calibrated.
     pub contact: ContactMaterial,
+    /// The contact law composed of its sub-models (default: Hertz, viscous, Mindlin when `friction > 0`).
+    #[serde(default)]
+    pub contact_law: Option<ContactLawChoice>,
     /// If set, `beta_c` is calibrated so that two rigid rods of this scene collide with this COR.
     #[serde(default)]
     pub calibrate_rigid_cor: Option<f64>,
@@ -182,8 +186,18 @@ impl CollisionScene {
         let positive = SceneError::positive;
         self.rod.validate()?;
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
+        check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
+        }
+        if self.calibrate_rigid_cor.is_some()
+            && let Some(law) = &self.contact_law
+            && !matches!(law.damping, DampingChoice::Viscous(_))
+        {
+            let allowed =
+                "absent: the calibration sets a `Viscous` damping ratio, and the law asks for another damping".into();
+            let value = self.calibrate_rigid_cor.unwrap_or_default();
+            return Err(SceneError::Invalid { field: "calibrate_rigid_cor", value, allowed }.into());
         }
         if let Some(target) = self.calibrate_rigid_cor
             && !(target > 0.0 && target < 1.0)
@@ -222,7 +236,11 @@ impl CollisionScene {
             cost = (0..CALIBRATION_RUNS).fold(cost, |total, _| total.then(one));
         }
         cost.check_time(self.max_estimated_hours)?;
-        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()))
+        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()).with_laws(
+            &self.contact_law(),
+            &self.model,
+            self.bond_law,
+        ))
     }
 
     /// The steps a collision is expected to take at the step `dt`: closing the gap and travelling the
@@ -232,6 +250,19 @@ impl CollisionScene {
         let contact_time = advice.contact_time.unwrap_or(0.0);
         let expected = (self.gap + self.separation_distance) / self.impact_speed + 20.0 * contact_time;
         (expected.min(self.max_time) / dt).ceil()
+    }
+
+    /// The scene with its material's friction and damping set from its `contact_law` (if any).
+    pub fn normalized(mut self) -> Self {
+        if let Some(law) = &self.contact_law {
+            self.contact = law.apply_to(&self.contact);
+        }
+        self
+    }
+
+    /// The contact law the scene runs.
+    pub fn contact_law(&self) -> ContactLawChoice {
+        self.contact_law.unwrap_or_else(|| ContactLawChoice::from_material(&self.contact))
     }
 
     /// The same scene with rigid rods.
@@ -256,7 +287,8 @@ pub fn collision_simulation<C: ContactLaw, B: BondLaw + Clone>(
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
         RodModel::Rigid => Bonds::new(),
     };
-    let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed);
+    let advice =
+        contact_advice(scene.contact_law.as_ref(), &bonds, &world, &scene.contact, make_contact, scene.impact_speed);
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
     if scene.sample_interval < dt {
         let allowed = format!("at least the time step, {dt:e} s");
@@ -309,7 +341,9 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
     if let Some(target) = scene.calibrate_rigid_cor {
         contact.damping_ratio = calibrate_contact_damping(scene, target, make_contact, bond_law)?.damping_ratio;
     }
-    let scene = CollisionScene { contact, calibrate_rigid_cor: None, ..scene.clone() };
+    let contact_law =
+        scene.contact_law.map(|l| ContactLawChoice { damping: DampingChoice::Viscous(contact.damping_ratio), ..l });
+    let scene = CollisionScene { contact, contact_law, calibrate_rigid_cor: None, ..scene.clone() };
     let (mut simulation, advice) = collision_simulation(&scene, make_contact, bond_law)?;
     let dt = simulation.time_step();
     simulation.prepare()?;
@@ -383,8 +417,11 @@ pub fn calibrate_contact_damping<C: ContactLaw, B: BondLaw + Clone>(
 ) -> Result<Calibration, CollisionError> {
     let rigid = calibration_scene(scene);
     let restitution = |beta: f64| -> Result<f64, CollisionError> {
-        let scene =
-            CollisionScene { contact: ContactMaterial { damping_ratio: beta, ..rigid.contact }, ..rigid.clone() };
+        let scene = CollisionScene {
+            contact: ContactMaterial { damping_ratio: beta, ..rigid.contact },
+            contact_law: rigid.contact_law.map(|l| ContactLawChoice { damping: DampingChoice::Viscous(beta), ..l }),
+            ..rigid.clone()
+        };
         match run_collision(&scene, make_contact, bond_law, &mut |_, _| {}) {
             Ok(result) => Ok(result.cor),
             // The scene's own `max_time` is not the calibration's: say what was tried.

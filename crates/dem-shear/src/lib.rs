@@ -6,6 +6,7 @@
 
 pub mod budget;
 pub mod collision;
+pub mod law_choice;
 pub mod lees_edwards;
 pub mod placement;
 pub mod restitution;
@@ -24,6 +25,7 @@ pub use collision::{
     BondLawChoice, CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel,
     build_collision, calibrate_contact_damping, collision_simulation, run_collision,
 };
+pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialChoice};
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
 pub use rods::{RodGeometry, push_rod};

@@ -6,6 +6,7 @@
 
 use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
 use crate::collision::{BondLawChoice, Observer, RodModel};
+use crate::law_choice::{ContactLawChoice, check_contact_law, contact_advice};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
@@ -50,6 +51,9 @@ pub struct ShearCellScene {
     pub bond_law: BondLawChoice,
     /// Contact material (`damping_ratio` is `beta_c`).
     pub contact: ContactMaterial,
+    /// The contact law composed of its sub-models (default: Hertz, viscous, Mindlin when `friction > 0`).
+    #[serde(default)]
+    pub contact_law: Option<ContactLawChoice>,
     /// Solid volume fraction `phi` (0.1 in the paper).
     pub solid_fraction: f64,
     /// Edges of the cell.
@@ -213,7 +217,24 @@ impl ShearCellScene {
         let (simulation, advice) = shear_cell_simulation_advice(self, make_contact, bond_law)?;
         let dt = simulation.time_step();
         let cost = Cost::of(spheres, self.steps(dt));
-        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()))
+        Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()).with_laws(
+            &self.contact_law(),
+            &self.model,
+            self.bond_law,
+        ))
+    }
+
+    /// The scene with its material's friction and damping set from its `contact_law` (if any).
+    pub fn normalized(mut self) -> Self {
+        if let Some(law) = &self.contact_law {
+            self.contact = law.apply_to(&self.contact);
+        }
+        self
+    }
+
+    /// The contact law the scene runs.
+    pub fn contact_law(&self) -> ContactLawChoice {
+        self.contact_law.unwrap_or_else(|| ContactLawChoice::from_material(&self.contact))
     }
 
     /// Steps to the total strain at the time step `dt`.
@@ -233,6 +254,7 @@ impl ShearCellScene {
         let positive = SceneError::positive;
         self.rod.validate()?;
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
+        check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
@@ -365,7 +387,8 @@ fn shear_cell_simulation_advice<C: ContactLaw, B: BondLaw + Clone>(
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
         RodModel::Rigid => Bonds::new(),
     };
-    let advice = bonds.time_step_advice(&world, Some(&scene.contact), scene.impact_speed());
+    let advice =
+        contact_advice(scene.contact_law.as_ref(), &bonds, &world, &scene.contact, make_contact, scene.impact_speed());
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
     let strain_per_step = scene.shear_rate * dt;
     if scene.sample_interval_strain < strain_per_step {

@@ -75,7 +75,14 @@ fn restore<C: ContactLaw, B: BondLaw + Clone>(
     let simulation = Simulation::from_checkpoint(simulation, make_contact(&scene.contact), bond_law.clone(), driver)?;
     // The time step must be the one the scene gives for this world: an edited step, friction or material
     // would otherwise go on silently with other physics.
-    let advice = simulation.bonds.time_step_advice(&simulation.world, Some(&scene.contact), scene.impact_speed());
+    let advice = crate::law_choice::contact_advice(
+        scene.contact_law.as_ref(),
+        &simulation.bonds,
+        &simulation.world,
+        &scene.contact,
+        make_contact,
+        scene.impact_speed(),
+    );
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
     if dt != simulation.time_step() || advice.stable.limit != stable_time_step {
         return Err(inconsistent(format!(

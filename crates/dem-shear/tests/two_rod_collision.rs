@@ -11,6 +11,7 @@ fn scene(model: RodModel, contact_damping: f64) -> CollisionScene {
         model,
         bond_law: Default::default(),
         contact: ContactMaterial::new(1e8, 0.3, 0.0, contact_damping).unwrap(),
+        contact_law: None,
         calibrate_rigid_cor: None,
         impact_speed: 1.0,
         gap: 0.05e-3,
