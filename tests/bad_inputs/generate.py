@@ -38,7 +38,7 @@ emit('collision_spheres_zero', sub(c, 'spheres: 6', 'spheres: 0'), 'rod.spheres'
 emit('collision_sphere_diameter_negative', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: -1.0e-3'), 'rod.sphere_diameter')
 emit('collision_sphere_diameter_huge', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: 1.0e300'), 'rod.sphere_diameter')
 emit('collision_sphere_diameter_nan', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: NaN'), 'rod.sphere_diameter')
-emit('collision_sphere_diameter_1e19', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: 18446744073709551615'), 'stable limit', located=True)
+emit('collision_sphere_diameter_1e19', sub(c, 'sphere_diameter: 1.0e-3', 'sphere_diameter: 18446744073709551615'), 'sample_interval', located=True)
 emit('collision_density_denormal', sub(c, 'density: 2500.0', 'density: 5e-324'), 'rod.density')
 emit('collision_density_zero', sub(c, 'density: 2500.0', 'density: 0.0'), 'rod.density')
 emit('collision_density_infinite', sub(c, 'density: 2500.0', 'density: inf'), 'rod.density')
