@@ -42,7 +42,7 @@ struct Timed<'a> {
 
 impl WithLaws for Timed<'_> {
     type Output = Result<ShearBench, ShearCellError>;
-    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+    fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         make_contact: &F,
         bond_law: &B,

@@ -21,7 +21,7 @@ pub trait WithLaws {
     /// What it gives.
     type Output;
     /// Runs with contacts `make_contact(material)` and bonds `bond_law`.
-    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+    fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         make_contact: &F,
         bond_law: &B,
@@ -47,7 +47,7 @@ fn with_contact<W: WithLaws, B: BondLaw + Clone>(contact: &ContactLawChoice, bon
     }
 }
 
-fn with_tangential<W: WithLaws, B: BondLaw + Clone, N: dem_contact::NormalLaw>(
+fn with_tangential<W: WithLaws, B: BondLaw + Clone, N: dem_contact::NormalLaw + Clone + 'static>(
     contact: &ContactLawChoice,
     normal: impl Fn(&ContactMaterial) -> N,
     bond: &B,
@@ -89,7 +89,7 @@ pub fn collide(
     }
     impl WithLaws for Collide<'_, '_> {
         type Output = Result<CollisionResult, CollisionError>;
-        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
             self,
             contact: &F,
             bond: &B,
@@ -131,7 +131,7 @@ pub fn shear(
     }
     impl WithLaws for Shear<'_, '_> {
         type Output = Result<ShearCellResult>;
-        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
             self,
             contact: &F,
             bond: &B,
@@ -181,7 +181,7 @@ pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
     }
     impl WithLaws for Check<'_> {
         type Output = Result<()>;
-        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
             self,
             contact: &F,
             bond: &B,
@@ -204,7 +204,7 @@ pub fn calibrate(scene: &CollisionScene, target: f64) -> Result<f64, CollisionEr
     }
     impl WithLaws for Calibrate<'_> {
         type Output = Result<f64, CollisionError>;
-        fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
             self,
             contact: &F,
             bond: &B,

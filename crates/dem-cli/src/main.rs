@@ -12,6 +12,7 @@ mod bench;
 mod cases;
 mod chart;
 mod checkpoint;
+mod general;
 mod laws;
 mod output;
 #[cfg(test)]

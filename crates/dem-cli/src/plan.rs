@@ -66,6 +66,10 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
     let cases = match file {
         SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],
         SceneFile::ShearFlow(scene) => vec![("shear flow".into(), shear(scene)?)],
+        SceneFile::Scene(scene) => {
+            let plan = crate::general::plan(scene, origin, memory).map_err(|e| locate(text, origin, e.field(), &e))?;
+            vec![("scene".into(), plan)]
+        }
         SceneFile::CollisionSweep(sweep) => {
             let mut cases = vec![("rigid rods (and calibration)".to_string(), collision(&sweep.base)?)];
             for (label, scene) in collision_cases(sweep)? {
@@ -120,7 +124,7 @@ struct PlanCollision<'a> {
 
 impl WithLaws for PlanCollision<'_> {
     type Output = Result<RunPlan, dem_shear::CollisionError>;
-    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+    fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         contact: &F,
         bond: &B,
@@ -136,7 +140,7 @@ struct PlanShear<'a> {
 
 impl WithLaws for PlanShear<'_> {
     type Output = Result<RunPlan, dem_shear::ShearCellError>;
-    fn run<C: ContactLaw, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+    fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         contact: &F,
         bond: &B,

@@ -125,7 +125,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
     if let SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) = file {
         bail!("{origin} holds a sweep: run it with `dem sweep {origin}`");
     }
-    if matches!(file, SceneFile::TwoRodCollision(_)) && options.checkpoint_every > 0 {
+    if matches!(file, SceneFile::TwoRodCollision(_) | SceneFile::Scene(_)) && options.checkpoint_every > 0 {
         bail!("`--checkpoint-every` is for shear flows; a two-rod collision takes seconds and is run again");
     }
     let plan = crate::plan::plan(&file, &text, &origin)?;
@@ -135,6 +135,10 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
         SceneFile::TwoRodCollision(scene) => scene,
         SceneFile::ShearFlow(scene) => {
             crate::shear::run_shear(ShearStart::Scene(&scene), out, options)?;
+            return output.complete();
+        }
+        SceneFile::Scene(scene) => {
+            crate::general::run(&scene, &origin, out, options.snapshot_every)?;
             return output.complete();
         }
         SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => unreachable!("refused above"),

@@ -17,6 +17,8 @@ pub enum SceneFile {
     ShearFlow(ShearCellScene),
     /// A grid of shear flows (paper Fig. 5).
     ShearSweep(ShearSweep),
+    /// A general scene: rods from generators, walls, gravity (`dem-scene`).
+    Scene(dem_scene::GeneralScene),
 }
 
 /// A sweep over bond stiffness and damping of a base shear-flow scene, plus rigid rods.
@@ -74,6 +76,7 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
         SceneFile::ShearFlow(s) => SceneFile::ShearFlow(s.normalized()),
         SceneFile::CollisionSweep(s) => SceneFile::CollisionSweep(CollisionSweep { base: s.base.normalized(), ..s }),
         SceneFile::ShearSweep(s) => SceneFile::ShearSweep(ShearSweep { base: s.base.normalized(), ..s }),
+        SceneFile::Scene(s) => SceneFile::Scene(s.normalized()),
     };
     let check =
         |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
@@ -110,6 +113,7 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
             check_poisson(sweep.bond_poisson_ratio)?;
         }
         SceneFile::ShearFlow(scene) => check_shear(scene)?,
+        SceneFile::Scene(scene) => scene.validate().map_err(|e| locate(text, origin, Some(e.field()), &e))?,
         SceneFile::ShearSweep(sweep) => {
             check_shear(&sweep.base)?;
             check_list("bond_youngs_moduli", &sweep.bond_youngs_moduli, f64::MIN_POSITIVE, moduli)?;

@@ -20,7 +20,7 @@ use std::time::Instant;
 pub fn sweep(path: &Path, out: &Path, force: bool) -> Result<()> {
     let (text, origin) = read(path)?;
     let file = parse(&text, &origin)?;
-    if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) = file {
+    if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) | SceneFile::Scene(_) = file {
         bail!("{origin} holds a single scene: run it with `dem run {origin}`");
     }
     let plan = crate::plan::plan(&file, &text, &origin)?;
@@ -29,7 +29,7 @@ pub fn sweep(path: &Path, out: &Path, force: bool) -> Result<()> {
     match file {
         SceneFile::CollisionSweep(sweep) => collision_sweep(&sweep, out)?,
         SceneFile::ShearSweep(sweep) => crate::shear::sweep_shear(&sweep, out)?,
-        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) => unreachable!("refused above"),
+        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) | SceneFile::Scene(_) => unreachable!("refused above"),
     }
     output.complete()
 }

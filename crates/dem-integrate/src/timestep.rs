@@ -63,16 +63,16 @@ impl std::fmt::Display for LimitSource {
             LimitSource::BondBending { bond } => write!(f, "the bending of bond {bond}"),
             LimitSource::BondTwisting { bond } => write!(f, "the twisting of bond {bond}"),
             LimitSource::Contact { impact_speed } => {
-                write!(f, "the normal contact stiffness at an impact speed of {impact_speed} m/s")
+                write!(f, "the normal contact stiffness at an impact speed of {impact_speed:.4} m/s")
             }
             LimitSource::ContactTangential { impact_speed } => {
-                write!(f, "the sticking-friction contact stiffness at an impact speed of {impact_speed} m/s")
+                write!(f, "the sticking-friction contact stiffness at an impact speed of {impact_speed:.4} m/s")
             }
             LimitSource::Wall { wall, impact_speed } => {
-                write!(f, "the contact stiffness of wall {wall} at an impact speed of {impact_speed} m/s")
+                write!(f, "the contact stiffness of wall {wall} at an impact speed of {impact_speed:.4} m/s")
             }
             LimitSource::WallTangential { wall, impact_speed } => {
-                write!(f, "the sticking-friction stiffness of wall {wall} at an impact speed of {impact_speed} m/s")
+                write!(f, "the sticking-friction stiffness of wall {wall} at an impact speed of {impact_speed:.4} m/s")
             }
         }
     }

@@ -1,0 +1,197 @@
+//! `dem run` on a general scene (`Scene((…))`): the energy history with gravity and wall work
+//! (`energy.csv`, `energy.svg`), the force on every wall (`walls.csv`), the measurements over time
+//! (`measurements.csv`) and summarised (`summary.txt`), and VTK snapshots.
+
+use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
+use crate::laws::{WithLaws, with_laws};
+use crate::output::{write_atomically, write_csv};
+use crate::snapshots::Snapshots;
+use anyhow::Result;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::ContactMaterial;
+use dem_scene::run::{GeneralError, plan_general};
+use dem_scene::{GeneralResult, GeneralScene, run_general};
+use dem_shear::RunPlan;
+use std::path::Path;
+use std::time::Instant;
+
+/// The folder a scene's files are read relative to: the scene file's own.
+pub fn folder_of(origin: &str) -> &Path {
+    Path::new(origin).parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."))
+}
+
+/// The plan of a general scene (every check before the first step).
+pub fn plan(scene: &GeneralScene, origin: &str, memory: f64) -> Result<RunPlan, GeneralError> {
+    struct Plan<'a> {
+        scene: &'a GeneralScene,
+        folder: &'a Path,
+        memory: f64,
+    }
+    impl WithLaws for Plan<'_> {
+        type Output = Result<RunPlan, GeneralError>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            plan_general(self.scene, self.folder, contact, bond, self.memory)
+        }
+    }
+    with_laws(&scene.contact_law(), scene.bond_law, Plan { scene, folder: folder_of(origin), memory })
+}
+
+/// Runs a general scene and writes its results under `out`, a snapshot every `snapshot_every` samples.
+pub fn run(scene: &GeneralScene, origin: &str, out: &Path, snapshot_every: usize) -> Result<()> {
+    struct Run<'a, 'o> {
+        scene: &'a GeneralScene,
+        folder: &'a Path,
+        snapshots: &'a mut Snapshots,
+        progress: &'a mut dyn FnMut(f64),
+        _marker: std::marker::PhantomData<&'o ()>,
+    }
+    impl WithLaws for Run<'_, '_> {
+        type Output = Result<GeneralResult, GeneralError>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            let (snapshots, progress) = (self.snapshots, self.progress);
+            let observe = &mut |spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64| {
+                snapshots.observe_spheres(spheres, bonds, time);
+                progress(time);
+            };
+            run_general(self.scene, self.folder, contact, bond, crate::plan::memory_limit(), observe)
+        }
+    }
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every);
+    let start = Instant::now();
+    let duration = scene.duration;
+    let mut next_tenth = 1;
+    let mut progress = |time: f64| {
+        if time >= 0.1 * next_tenth as f64 * duration && next_tenth < 10 {
+            let elapsed = start.elapsed().as_secs_f64();
+            eprintln!("t = {time:.4} of {duration} s, {elapsed:.1} s so far");
+            next_tenth = (10.0 * time / duration).floor() as usize + 1;
+        }
+    };
+    let job = Run {
+        scene,
+        folder: folder_of(origin),
+        snapshots: &mut snapshots,
+        progress: &mut progress,
+        _marker: std::marker::PhantomData,
+    };
+    let result = with_laws(&scene.contact_law(), scene.bond_law, job)?;
+    let wall = start.elapsed().as_secs_f64();
+    snapshots.finish()?;
+    write_outputs(scene, &result, out)?;
+    let mut text = format!(
+        "spheres: {}, bodies: {}\ntime step: {:e} s (stable limit {:e} s), {} steps{}\n",
+        result.spheres,
+        result.bodies,
+        result.time_step,
+        result.stable_time_step,
+        result.steps,
+        if result.at_rest { " (stopped: at rest)" } else { "" }
+    );
+    if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {
+        let drift = (last.total() - first.total()) / first.total().abs().max(last.kinetic.abs()).max(f64::MIN_POSITIVE);
+        text += &format!(
+            "energy balance (kinetic + bond + contact + dissipated + gravity - wall work): drift {drift:.2e}\n"
+        );
+    }
+    for (name, estimate) in &result.measured {
+        if estimate.error > 0.0 {
+            text += &format!("{name}: {:.4} ± {:.4}\n", estimate.mean, estimate.error);
+        } else {
+            text += &format!("{name}: {:.4}\n", estimate.mean);
+        }
+    }
+    text += &format!("wall time: {wall:.2} s\n");
+    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    print!("{text}");
+    println!("results in {}", out.display());
+    Ok(())
+}
+
+fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> Result<()> {
+    let header = [
+        "time_s",
+        "kinetic_j",
+        "bond_potential_j",
+        "contact_elastic_j",
+        "dissipated_j",
+        "gravity_potential_j",
+        "wall_work_j",
+        "total_j",
+    ];
+    let rows: Vec<Vec<f64>> = result
+        .samples
+        .iter()
+        .map(|s| {
+            vec![
+                s.time,
+                s.kinetic,
+                s.bond_potential,
+                s.contact_elastic,
+                s.dissipated,
+                s.gravity_potential,
+                s.wall_work,
+                s.total(),
+            ]
+        })
+        .collect();
+    write_csv(&out.join("energy.csv"), &header, &rows)?;
+    let curve = |label: &str, column: usize| Curve {
+        label: label.into(),
+        points: rows.iter().map(|r| (r[0], r[column])).collect(),
+    };
+    draw(
+        &out.join("energy.svg"),
+        &Chart {
+            title: "Energy history (gravity and wall work included: the total is conserved)",
+            x_label: "time (s)",
+            y_label: "energy (J)",
+            log_x: false,
+            log_y: false,
+            curves: vec![
+                curve("kinetic", 1),
+                curve("bond potential", 2),
+                curve("contact elastic", 3),
+                curve("dissipated", 4),
+                curve("total", 7),
+            ],
+            legend: SeriesLabelPosition::MiddleRight,
+            reference: None,
+        },
+    )?;
+    if !scene.walls.is_empty() {
+        let mut header: Vec<String> = vec!["time_s".into()];
+        for w in 0..scene.walls.len() {
+            header.extend(["x", "y", "z"].map(|a| format!("wall{w}_force_{a}_n")));
+        }
+        let rows: Vec<Vec<f64>> = result
+            .samples
+            .iter()
+            .map(|s| std::iter::once(s.time).chain(s.wall_forces.iter().flat_map(|f| [f.x, f.y, f.z])).collect())
+            .collect();
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        write_csv(&out.join("walls.csv"), &header, &rows)?;
+    }
+    if !scene.measurements.is_empty() {
+        let mut header: Vec<String> = vec!["time_s".into()];
+        header.extend(result.measured.iter().map(|(name, _)| name.replace(' ', "_").replace(['(', ')'], "")));
+        // A measurement that cannot be made yet (an empty box, too few spheres) is left out of the rows.
+        let rows: Vec<Vec<f64>> = result
+            .samples
+            .iter()
+            .filter(|s| s.measurements.iter().all(|m| m.is_finite()))
+            .map(|s| std::iter::once(s.time).chain(s.measurements.iter().copied()).collect())
+            .collect();
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        write_csv(&out.join("measurements.csv"), &header, &rows)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,92 @@
+//! Measurements of a general scene: the packing fraction in a box, and the angle of repose of a bed in a
+//! drum.
+//!
+//! - Packing fraction: `phi = sum V_s / V_box` over the spheres whose centres lie in the box (the box should
+//!   lie a few diameters inside the bed, where cutting spheres at its faces averages out).
+//! - Angle of repose: the sphere centres are projected on the plane normal to the drum axis `a`; the long
+//!   principal axis `e` of their second-moment tensor there lies along the bed's free surface (a bed
+//!   filling up to half the drum is a circular segment, elongated along its chord); the angle is
+//!   `asin(|e . g^|)`, `g^` the unit gravity, in degrees.
+
+use dem_core::{Mat3, Spheres, Vec3};
+
+/// Solid fraction of the spheres whose centres lie in `[min, max]`.
+pub fn packing_fraction(spheres: &Spheres, min: &Vec3, max: &Vec3) -> f64 {
+    let inside = |x: &Vec3| (0..3).all(|a| x[a] >= min[a] && x[a] <= max[a]);
+    let volume: f64 = spheres
+        .position
+        .iter()
+        .zip(&spheres.radius)
+        .filter(|(x, _)| inside(x))
+        .map(|(_, r)| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+        .sum();
+    volume / (max - min).product()
+}
+
+/// The angle between the free surface of the bed in a drum of axis `axis` and the plane normal to
+/// `gravity`, degrees (`NaN` with fewer than 3 spheres).
+pub fn angle_of_repose(spheres: &Spheres, axis: &Vec3, gravity: &Vec3) -> f64 {
+    let n = spheres.len();
+    if n < 3 {
+        return f64::NAN;
+    }
+    let a = axis.normalize();
+    let project = |x: &Vec3| x - a * a.dot(x);
+    let centre = spheres.position.iter().map(project).sum::<Vec3>() / n as f64;
+    let mut moment = Mat3::zeros();
+    for x in &spheres.position {
+        let d = project(x) - centre;
+        moment += d * d.transpose();
+    }
+    let eigen = moment.symmetric_eigen();
+    let longest = (0..3).max_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j])).unwrap_or(0);
+    let surface = eigen.eigenvectors.column(longest).into_owned();
+    let down = gravity.normalize();
+    surface.dot(&down).abs().clamp(0.0, 1.0).asin().to_degrees()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spheres_at(points: &[Vec3], radius: f64) -> Spheres {
+        let mut s = Spheres::with_capacity(points.len());
+        for p in points {
+            s.push(*p, radius, 1000.0, 0);
+        }
+        s
+    }
+
+    #[test]
+    fn a_simple_cubic_lattice_fills_pi_over_six() {
+        // Spheres of diameter d on a cubic lattice of spacing d: phi = pi / 6, counting the centres in a
+        // box of 10 x 10 x 10 cells (centres at the cell centres).
+        let d = 1e-3;
+        let points: Vec<Vec3> = (0..10)
+            .flat_map(|i| (0..10).flat_map(move |j| (0..10).map(move |k| Vec3::new(i as f64, j as f64, k as f64))))
+            .map(|p| (p + Vec3::repeat(0.5)) * d)
+            .collect();
+        let phi = packing_fraction(&spheres_at(&points, 0.5 * d), &Vec3::zeros(), &Vec3::repeat(10.0 * d));
+        assert!((phi - std::f64::consts::PI / 6.0).abs() < 1e-12, "{phi}");
+    }
+
+    #[test]
+    fn a_tilted_half_disc_bed_gives_its_tilt() {
+        // A bed filling the lower half of a drum of axis z, its chord tilted by 30 degrees: sample the half
+        // disc on a fine grid and rotate it.
+        let tilt = 30f64.to_radians();
+        let mut points = Vec::new();
+        for i in -100..=100 {
+            for j in -100..=0 {
+                let (x, y) = (i as f64 / 100.0, j as f64 / 100.0);
+                if x * x + y * y <= 1.0 {
+                    let (c, s) = (tilt.cos(), tilt.sin());
+                    points.push(Vec3::new(c * x - s * y, s * x + c * y, 0.3 * (i % 3) as f64));
+                }
+            }
+        }
+        let angle = angle_of_repose(&spheres_at(&points, 0.01), &Vec3::z(), &Vec3::new(0.0, -9.81, 0.0));
+        // The grid is symmetric about the tilted chord's normal: the principal axis is the chord to rounding.
+        assert!((angle - 30.0).abs() < 1e-9, "{angle}");
+    }
+}

@@ -1,0 +1,290 @@
+//! Where the rods of a kind go: at random without overlap in a box (random sequential addition on a cell
+//! grid, linear in the number of rods), on a lattice, or as listed in a CSV file of centres and axes
+//! (`x,y,z,axis_x,axis_y,axis_z` per line, metres; a header line is skipped).
+
+use dem_core::Vec3;
+use dem_shear::{RodGeometry, SceneError};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Random sequential addition gives up after this many attempts for one rod.
+pub const ATTEMPTS_PER_ROD: usize = 10_000;
+
+/// How the copies of a kind are placed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Placement {
+    /// `count` rods at random positions and orientations, wholly inside the box `[min, max]`, overlapping
+    /// no rod placed before (of any kind).
+    Random {
+        /// Rods.
+        count: usize,
+        /// Lower corner of the box the rods lie in, m.
+        min: Vec3,
+        /// Upper corner, m.
+        max: Vec3,
+    },
+    /// A lattice of `counts` rods along `axis`, the first centred at `origin`, `spacing` apart.
+    Lattice {
+        /// Centre of the first rod, m.
+        origin: Vec3,
+        /// Centre-to-centre spacing along x, y, z, m.
+        spacing: Vec3,
+        /// Rods along x, y, z.
+        counts: (usize, usize, usize),
+        /// Direction of every rod.
+        axis: Vec3,
+    },
+    /// Centres and axes from a CSV file (relative to the scene file).
+    File(String),
+}
+
+impl Placement {
+    /// Checks the values (the file is read when the scene is built).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        match self {
+            Placement::Random { count, min, max } => {
+                if *count == 0 {
+                    return Err(invalid("placement.count", 0.0, "at least 1"));
+                }
+                if !(finite(min) && finite(max) && (max - min).iter().all(|d| *d > 0.0)) {
+                    return Err(invalid("placement.max", max.x, "finite, and above `min` on every axis"));
+                }
+            }
+            Placement::Lattice { origin, spacing, counts, axis } => {
+                if !(finite(origin) && finite(spacing) && spacing.iter().all(|s| *s > 0.0)) {
+                    return Err(invalid("placement.spacing", spacing.x, "finite and > 0 on every axis"));
+                }
+                if counts.0 * counts.1 * counts.2 == 0 {
+                    return Err(invalid("placement.counts", 0.0, "at least 1 along every axis"));
+                }
+                if !(finite(axis) && axis.norm() > 0.0) {
+                    return Err(invalid("placement.axis", axis.norm(), "a non-zero finite vector"));
+                }
+            }
+            Placement::File(name) => {
+                if name.is_empty() {
+                    return Err(invalid("placement", 0.0, "a file name"));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// How many rods the placement asks for, if known without reading a file.
+    pub fn count(&self) -> Option<usize> {
+        match self {
+            Placement::Random { count, .. } => Some(*count),
+            Placement::Lattice { counts, .. } => Some(counts.0 * counts.1 * counts.2),
+            Placement::File(_) => None,
+        }
+    }
+}
+
+/// Why rods could not be placed.
+#[derive(Debug, thiserror::Error)]
+pub enum PlacementError {
+    /// Random sequential addition found no free place.
+    #[error(
+        "placed only {placed} of {wanted} rods without overlap after {ATTEMPTS_PER_ROD} attempts for the next; \
+         enlarge the box or place fewer"
+    )]
+    Full {
+        /// Rods placed.
+        placed: usize,
+        /// Rods wanted.
+        wanted: usize,
+    },
+    /// A rod does not fit in its box.
+    #[error("a rod of length {length:e} m does not fit in the placement box")]
+    TooLong {
+        /// Its length, m.
+        length: f64,
+    },
+    /// The CSV file cannot be read.
+    #[error("{file}:{line}: {message}")]
+    File {
+        /// The file.
+        file: String,
+        /// The line (1-based; 0: the file as a whole).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// Rods placed so far: centre, unit axis, sphere offsets along the axis and radius, binned by centre.
+#[derive(Default)]
+pub struct Placed {
+    rods: Vec<(Vec3, Vec3, RodGeometry)>,
+    cells: HashMap<[i64; 3], Vec<usize>>,
+    width: f64,
+}
+
+impl Placed {
+    /// An empty set binned in cells of `width` (at least the longest rod's length plus a diameter).
+    pub fn new(width: f64) -> Self {
+        Self { rods: Vec::new(), cells: HashMap::new(), width }
+    }
+
+    /// The rods, in order.
+    pub fn rods(&self) -> &[(Vec3, Vec3, RodGeometry)] {
+        &self.rods
+    }
+
+    fn cell(&self, x: &Vec3) -> [i64; 3] {
+        std::array::from_fn(|a| (x[a] / self.width).floor() as i64)
+    }
+
+    fn push(&mut self, centre: Vec3, axis: Vec3, rod: RodGeometry) {
+        let cell = self.cell(&centre);
+        self.cells.entry(cell).or_default().push(self.rods.len());
+        self.rods.push((centre, axis, rod));
+    }
+
+    /// Whether a rod at `centre` along unit `axis` overlaps a placed one (sphere against sphere).
+    fn overlaps(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> bool {
+        let c = self.cell(centre);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    let Some(list) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else { continue };
+                    for &k in list {
+                        let (other_centre, other_axis, other) = &self.rods[k];
+                        if rods_overlap(centre, axis, rod, other_centre, other_axis, other) {
+                            return true;
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Offsets of a rod's spheres along its axis from its centre, m.
+fn offsets(rod: &RodGeometry) -> impl Iterator<Item = f64> + '_ {
+    (0..rod.spheres).map(move |k| (k as f64 - 0.5 * (rod.spheres as f64 - 1.0)) * rod.sphere_diameter)
+}
+
+fn rods_overlap(a: &Vec3, axis_a: &Vec3, rod_a: &RodGeometry, b: &Vec3, axis_b: &Vec3, rod_b: &RodGeometry) -> bool {
+    let reach = 0.5 * (rod_a.length() + rod_b.length()) + rod_a.sphere_diameter.max(rod_b.sphere_diameter);
+    let d = a - b;
+    if d.norm() >= reach {
+        return false;
+    }
+    let touching = 0.5 * (rod_a.sphere_diameter + rod_b.sphere_diameter);
+    offsets(rod_a).any(|s| offsets(rod_b).any(|t| (d + axis_a * s - axis_b * t).norm() < touching))
+}
+
+/// Places the rods of `placement` (of shape `rod`) beside those in `placed`, drawing from `rng`; a file is
+/// read relative to `folder`.
+pub fn place_kind(
+    rod: &RodGeometry,
+    placement: &Placement,
+    placed: &mut Placed,
+    rng: &mut impl Rng,
+    folder: &Path,
+) -> Result<(), PlacementError> {
+    match placement {
+        Placement::Random { count, min, max } => {
+            let half = 0.5 * rod.length();
+            let margin = Vec3::repeat(half + 0.5 * rod.sphere_diameter);
+            let (lo, hi) = (min + margin, max - margin);
+            if (hi - lo).iter().any(|d| *d < 0.0) {
+                return Err(PlacementError::TooLong { length: rod.length() });
+            }
+            let start = placed.rods().len();
+            for _ in 0..*count {
+                let mut attempt = 0;
+                loop {
+                    if attempt == ATTEMPTS_PER_ROD {
+                        return Err(PlacementError::Full { placed: placed.rods().len() - start, wanted: *count });
+                    }
+                    attempt += 1;
+                    let u = Vec3::new(rng.random::<f64>(), rng.random::<f64>(), rng.random::<f64>());
+                    let centre = lo + (hi - lo).component_mul(&u);
+                    let cos_polar = 2.0 * rng.random::<f64>() - 1.0;
+                    let azimuth = std::f64::consts::TAU * rng.random::<f64>();
+                    let sin_polar = (1.0 - cos_polar * cos_polar).sqrt();
+                    let axis = Vec3::new(sin_polar * azimuth.cos(), sin_polar * azimuth.sin(), cos_polar);
+                    if !placed.overlaps(&centre, &axis, rod) {
+                        placed.push(centre, axis, *rod);
+                        break;
+                    }
+                }
+            }
+        }
+        Placement::Lattice { origin, spacing, counts, axis } => {
+            let axis = axis.normalize();
+            for i in 0..counts.0 {
+                for j in 0..counts.1 {
+                    for k in 0..counts.2 {
+                        let centre = origin + Vec3::new(i as f64, j as f64, k as f64).component_mul(spacing);
+                        placed.push(centre, axis, *rod);
+                    }
+                }
+            }
+        }
+        Placement::File(name) => {
+            let path = folder.join(name);
+            let file = path.display().to_string();
+            let fail = |line, message: String| PlacementError::File { file: file.clone(), line, message };
+            let text = std::fs::read_to_string(&path).map_err(|e| fail(0, format!("cannot read it: {e}")))?;
+            let mut any = false;
+            for (n, line) in text.lines().enumerate() {
+                let fields: Vec<&str> = line.split(',').map(str::trim).collect();
+                if line.trim().is_empty() || (n == 0 && fields.iter().any(|f| f.parse::<f64>().is_err())) {
+                    continue;
+                }
+                let values: Vec<f64> = fields
+                    .iter()
+                    .map(|f| f.parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| fail(n + 1, format!("`{line}` is not six numbers x,y,z,axis_x,axis_y,axis_z")))?;
+                if values.len() != 6 || !values.iter().all(|v| v.is_finite()) {
+                    return Err(fail(n + 1, format!("`{line}` is not six finite numbers x,y,z,axis_x,axis_y,axis_z")));
+                }
+                let axis = Vec3::new(values[3], values[4], values[5]);
+                if axis.norm() == 0.0 {
+                    return Err(fail(n + 1, "the axis is zero".into()));
+                }
+                placed.push(Vec3::new(values[0], values[1], values[2]), axis.normalize(), *rod);
+                any = true;
+            }
+            if !any {
+                return Err(fail(0, "no rods listed".into()));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Whether any two of `placed` overlap (for lattices and files, which are not placed by this module's
+/// overlap test): `Some((a, b))` names the first pair.
+pub fn first_overlap(placed: &Placed) -> Option<(usize, usize)> {
+    let rods = placed.rods();
+    let mut check = Placed::new(placed.width);
+    for (k, (centre, axis, rod)) in rods.iter().enumerate() {
+        let c = check.cell(centre);
+        for dx in -1..=1 {
+            for dy in -1..=1 {
+                for dz in -1..=1 {
+                    if let Some(list) = check.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
+                        for &j in list {
+                            let (oc, oa, or) = &check.rods[j];
+                            if rods_overlap(centre, axis, rod, oc, oa, or) {
+                                return Some((j, k));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        check.push(*centre, *axis, *rod);
+    }
+    None
+}

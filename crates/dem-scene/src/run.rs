@@ -1,0 +1,361 @@
+//! Building and running a general scene: the rods of every kind placed (checked for overlaps), their
+//! bonds, the walls with their own materials, gravity, the time step from the stiffest thing present
+//! (bonds, particle contacts, wall contacts), then velocity Verlet to `duration` (or until the packing is at
+//! rest), sampling energies, wall forces and measurements every `sample_interval`.
+//!
+//! The energy books close with gravity and moving walls: `E_kin + E_bond + E_contact + W_dissipated
+//! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
+
+use crate::measure::{angle_of_repose, packing_fraction};
+use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
+use crate::scene::{Boundaries, GeneralScene, Measurement};
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
+use dem_geometry::{GeometryError, OpenSpace, PeriodicBox, Space};
+use dem_integrate::{Bonds, Guard, Simulation, StepError, TimeStepAdvice, TimeStepError, WallSet, World};
+use dem_shear::budget::{BudgetError, Cost, RunPlan};
+use dem_shear::{Estimate, RodModel, SceneError, push_rod};
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use thiserror::Error;
+
+/// Why a general scene could not be built or run.
+#[derive(Debug, Error)]
+pub enum GeneralError {
+    /// A scene value is out of range.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// The rods could not be placed.
+    #[error(transparent)]
+    Placement(#[from] PlacementError),
+    /// Two rods of a lattice or a file overlap.
+    #[error("rods {0} and {1} overlap (a lattice spacing or the file's positions are too close)")]
+    Overlap(usize, usize),
+    /// The periodic box cannot be made.
+    #[error("boundaries: {0}")]
+    Geometry(#[from] GeometryError),
+    /// The time step cannot be used.
+    #[error(transparent)]
+    TimeStep(#[from] TimeStepError),
+    /// The run blew up.
+    #[error(transparent)]
+    Step(#[from] StepError),
+    /// The run cannot fit or would not finish.
+    #[error(transparent)]
+    Budget(#[from] BudgetError),
+}
+
+impl GeneralError {
+    /// The scene field the error is about, where there is one.
+    pub fn field(&self) -> Option<String> {
+        match self {
+            GeneralError::Scene(scene) => Some(scene.field()),
+            GeneralError::Placement(_) | GeneralError::Overlap(..) => Some("placement".into()),
+            GeneralError::Geometry(_) => Some("boundaries".into()),
+            GeneralError::TimeStep(_) => Some("time_step".into()),
+            GeneralError::Budget(BudgetError::Memory { .. }) => Some("particles".into()),
+            GeneralError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
+            GeneralError::Step(_) => None,
+        }
+    }
+}
+
+/// One sample of a general run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralSample {
+    /// Time, s.
+    pub time: f64,
+    /// Kinetic energy, J.
+    pub kinetic: f64,
+    /// Bond potential energy, J.
+    pub bond_potential: f64,
+    /// Contact elastic energy (walls included), J.
+    pub contact_elastic: f64,
+    /// Work dissipated so far, J.
+    pub dissipated: f64,
+    /// Gravitational potential energy `-sum m g . x`, J.
+    pub gravity_potential: f64,
+    /// Work done by moving walls so far, J.
+    pub wall_work: f64,
+    /// Force on each wall, N.
+    pub wall_forces: Vec<Vec3>,
+    /// Each measurement of the scene, now.
+    pub measurements: Vec<f64>,
+}
+
+impl GeneralSample {
+    /// The conserved total, `E_kin + E_bond + E_contact + W_dissipated + U_gravity - W_walls`, J.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.bond_potential + self.contact_elastic + self.dissipated + self.gravity_potential
+            - self.wall_work
+    }
+}
+
+/// What a general run gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralResult {
+    /// Spheres and bodies.
+    pub spheres: usize,
+    /// Bodies.
+    pub bodies: usize,
+    /// The time step used, s.
+    pub time_step: f64,
+    /// The advisor's stable limit, s.
+    pub stable_time_step: f64,
+    /// Steps taken.
+    pub steps: u64,
+    /// Whether the run stopped because the packing came to rest.
+    pub at_rest: bool,
+    /// The samples.
+    pub samples: Vec<GeneralSample>,
+    /// Each measurement summarised: the last value (packing fraction) or the block average from its start
+    /// time (angle of repose), with its error (0 for a last value).
+    pub measured: Vec<(String, Estimate)>,
+}
+
+/// Observes the spheres and bond pairs at every sample (snapshots), with the time.
+pub type SphereObserver<'a> = dyn FnMut(&Spheres, &[(u32, u32)], f64) + 'a;
+
+/// The built world's parts: spheres, bodies, and what the advisor designs for.
+struct Built {
+    spheres: Spheres,
+    bodies: Bodies,
+    /// The kind of each body.
+    kinds: Vec<usize>,
+    impact_speed: f64,
+}
+
+fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
+    let longest = scene.particles.iter().map(|k| k.rod.length() + k.rod.sphere_diameter).fold(0.0, f64::max);
+    let mut placed = Placed::new(longest);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(scene.seed);
+    let mut kinds = Vec::new();
+    for kind in &scene.particles {
+        let before = placed.rods().len();
+        place_kind(&kind.rod, &kind.placement, &mut placed, &mut rng, folder)?;
+        kinds.push((before, placed.rods().len()));
+    }
+    if let Some((a, b)) = first_overlap(&placed) {
+        return Err(GeneralError::Overlap(a, b));
+    }
+    let spheres_wanted: usize = placed.rods().iter().map(|(_, _, rod)| rod.spheres).sum();
+    let mut spheres = Spheres::with_capacity(spheres_wanted);
+    let mut bodies = Bodies::default();
+    let mut body_kinds = Vec::with_capacity(placed.rods().len());
+    for (k, (kind, &(from, to))) in scene.particles.iter().zip(&kinds).enumerate() {
+        let body_kind = match kind.model {
+            RodModel::Rigid => BodyKind::Rigid,
+            RodModel::Flexible(_) => BodyKind::Flexible,
+        };
+        for (centre, axis, rod) in &placed.rods()[from..to] {
+            push_rod(&mut spheres, &mut bodies, rod, body_kind, *centre, *axis, kind.velocity);
+            body_kinds.push(k);
+        }
+    }
+    // The advisor designs for the fastest impact the scene can make: a fall over its height, the initial
+    // speeds, and the walls' surfaces; at least 0.1 m/s.
+    let (lo, hi) = spheres
+        .position
+        .iter()
+        .fold((Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)), |(lo, hi), x| (lo.inf(x), hi.sup(x)));
+    let height = if scene.gravity.norm() > 0.0 { (hi - lo).dot(&scene.gravity.normalize()).abs() } else { 0.0 };
+    let fall = (2.0 * scene.gravity.norm() * height).sqrt();
+    let initial = scene.particles.iter().map(|k| k.velocity.norm()).fold(0.0, f64::max);
+    let reach = (hi - lo).norm() + spheres.position.iter().map(|x| x.norm()).fold(0.0, f64::max);
+    let walls = scene.walls.iter().map(|w| w.surface_speed(reach)).fold(0.0, f64::max);
+    let impact_speed = scene.impact_speed.unwrap_or((fall + initial + walls).max(0.1));
+    Ok(Built { spheres, bodies, kinds: body_kinds, impact_speed })
+}
+
+/// A general scene ready to step: the simulation, the advisor's answer and the plan.
+pub type Prepared<S, C, B> = (Simulation<S, C, B>, TimeStepAdvice, RunPlan);
+
+/// The simulation of a general scene at time zero, ready to step, with the advisor's answer and its plan.
+/// `make_contact` makes the particles' law and each wall's (from the wall's own material).
+pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+    scene: &GeneralScene,
+    folder: &Path,
+    space: S,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+) -> Result<Prepared<S, C, B>, GeneralError> {
+    scene.validate()?;
+    let known: usize = scene.particles.iter().map(|k| k.placement.count().unwrap_or(0) * k.rod.spheres).sum();
+    Cost::of(known as f64, 0.0).check_memory(memory_limit_bytes)?;
+    let Built { spheres, bodies, kinds, impact_speed } = build(scene, folder)?;
+    let mut world = World::new(spheres, bodies, space);
+    world.gravity = (scene.gravity.norm() > 0.0).then_some(scene.gravity);
+    let mut bonds = Bonds::new();
+    for (body, &kind) in world.bodies.list.clone().iter().zip(&kinds) {
+        if let RodModel::Flexible(material) = &scene.particles[kind].model {
+            for i in body.first..body.first + body.count.saturating_sub(1) {
+                bonds.add(bond_law, &world, i, i + 1, material);
+            }
+        }
+    }
+    let mut walls = WallSet::new();
+    for spec in &scene.walls {
+        let material = spec.material.unwrap_or(scene.contact);
+        walls.push(spec.build(folder)?, make_contact(&material));
+    }
+    let advice = dem_shear::law_choice::contact_advice(
+        scene.contact_law.as_ref(),
+        &bonds,
+        &world,
+        &scene.contact,
+        make_contact,
+        impact_speed,
+    )
+    .including(&walls.time_step_limits(&world, impact_speed));
+    let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
+    if scene.sample_interval < dt {
+        let allowed = format!("at least the time step, {dt:e} s");
+        return Err(SceneError::Invalid { field: "sample_interval", value: scene.sample_interval, allowed }.into());
+    }
+    let cost = Cost::of(world.spheres.len() as f64, (scene.duration / dt).ceil());
+    cost.check_memory(memory_limit_bytes)?;
+    cost.check_time(scene.max_estimated_hours)?;
+    let (bodies, bond_count) = (world.bodies.len(), bonds.len());
+    let contact = make_contact(&scene.contact);
+    let mut simulation = Simulation::new(world, contact, bond_law.clone(), bonds, dt).with_guard(Guard::driven());
+    if !walls.is_empty() {
+        simulation = simulation.with_walls(walls);
+    }
+    let rods = scene.particles.iter().map(|k| format!("{:?}", k.model)).collect::<Vec<_>>().join(", ");
+    let plan = RunPlan::new(cost, dt, &advice, bodies, bond_count);
+    let plan = RunPlan {
+        laws: format!("contact: {}; {} walls; kinds: {rods}", scene.contact_law(), scene.walls.len()),
+        ..plan
+    };
+    Ok((simulation, advice, plan))
+}
+
+fn sample_of<S: Space, C: ContactLaw, B: BondLaw>(
+    scene: &GeneralScene,
+    simulation: &Simulation<S, C, B>,
+) -> GeneralSample {
+    let world = &simulation.world;
+    let energy = simulation.energy();
+    let s = &world.spheres;
+    let gravity_potential = -s.position.iter().zip(&s.mass).map(|(x, m)| m * scene.gravity.dot(x)).sum::<f64>();
+    let measurements = scene
+        .measurements
+        .iter()
+        .map(|m| match m {
+            Measurement::PackingFraction { min, max } => packing_fraction(s, min, max),
+            Measurement::AngleOfRepose { axis, .. } => angle_of_repose(s, axis, &scene.gravity),
+        })
+        .collect();
+    GeneralSample {
+        time: world.time,
+        kinetic: energy.kinetic(),
+        bond_potential: energy.bond_potential,
+        contact_elastic: energy.contact_elastic,
+        dissipated: energy.dissipated_contact + energy.dissipated_bond,
+        gravity_potential,
+        wall_work: simulation.wall_work(),
+        wall_forces: simulation.walls().map(|(_, load)| load.force).collect(),
+        measurements,
+    }
+}
+
+/// Runs a general scene with the laws given, reading files relative to `folder`; `observe` sees the spheres
+/// at every sample.
+pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+    scene: &GeneralScene,
+    folder: &Path,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+    observe: &mut SphereObserver<'_>,
+) -> Result<GeneralResult, GeneralError> {
+    match scene.boundaries {
+        Boundaries::Open => {
+            let (simulation, advice, _) =
+                general_simulation(scene, folder, OpenSpace, make_contact, bond_law, memory_limit_bytes)?;
+            finish(scene, simulation, &advice, observe)
+        }
+        Boundaries::Periodic(x, y, z) => {
+            let space = PeriodicBox::new(Vec3::new(x, y, z))?;
+            let (simulation, advice, _) =
+                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
+            finish(scene, simulation, &advice, observe)
+        }
+    }
+}
+
+/// The plan of a general scene (every check before the first step), with the laws given.
+pub fn plan_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+    scene: &GeneralScene,
+    folder: &Path,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+) -> Result<RunPlan, GeneralError> {
+    match scene.boundaries {
+        Boundaries::Open => {
+            general_simulation(scene, folder, OpenSpace, make_contact, bond_law, memory_limit_bytes).map(|r| r.2)
+        }
+        Boundaries::Periodic(x, y, z) => {
+            let space = PeriodicBox::new(Vec3::new(x, y, z))?;
+            general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes).map(|r| r.2)
+        }
+    }
+}
+
+fn finish<S: Space, C: ContactLaw, B: BondLaw>(
+    scene: &GeneralScene,
+    mut simulation: Simulation<S, C, B>,
+    advice: &TimeStepAdvice,
+    observe: &mut SphereObserver<'_>,
+) -> Result<GeneralResult, GeneralError> {
+    let dt = simulation.time_step();
+    simulation.prepare()?;
+    let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
+    let total_steps = (scene.duration / dt).ceil() as u64;
+    let mut samples = vec![sample_of(scene, &simulation)];
+    observe(&simulation.world.spheres, &simulation.bonds.pairs, simulation.world.time);
+    let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
+    while simulation.world.step < total_steps && !at_rest {
+        simulation.step()?;
+        if simulation.world.step.is_multiple_of(sample_every) {
+            let sample = sample_of(scene, &simulation);
+            observe(&simulation.world.spheres, &simulation.bonds.pairs, simulation.world.time);
+            most_kinetic = most_kinetic.max(sample.kinetic);
+            if let Some(fraction) = scene.stop_when_at_rest {
+                quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
+                at_rest = quiet >= 10;
+            }
+            samples.push(sample);
+        }
+    }
+    let measured = scene
+        .measurements
+        .iter()
+        .enumerate()
+        .map(|(k, m)| match m {
+            Measurement::PackingFraction { .. } => {
+                let last = samples.last().map_or(f64::NAN, |s| s.measurements[k]);
+                ("packing fraction".to_string(), Estimate { mean: last, error: 0.0 })
+            }
+            Measurement::AngleOfRepose { from_time, .. } => {
+                let values: Vec<f64> =
+                    samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
+                ("dynamic angle of repose (degrees)".to_string(), Estimate::block_average(&values, 5))
+            }
+        })
+        .collect();
+    Ok(GeneralResult {
+        spheres: simulation.world.spheres.len(),
+        bodies: simulation.world.bodies.len(),
+        time_step: dt,
+        stable_time_step: advice.stable.limit,
+        steps: simulation.world.step,
+        at_rest,
+        samples,
+        measured,
+    })
+}

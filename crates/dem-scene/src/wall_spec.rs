@@ -1,0 +1,145 @@
+//! Walls as a scene file writes them: a parry shape (half-space, box, solid cylinder, the inside of a
+//! drum, a triangle mesh from an OBJ or STL file), a prescribed motion, and optionally a contact material
+//! of its own (otherwise the particles'). Built into [`dem_geometry::Wall`]s by [`WallSpec::build`].
+
+use dem_core::{ContactMaterial, Quat, Vec3};
+use dem_geometry::{TriangleMesh, Wall, WallError, WallMotion, WallPose};
+use dem_shear::SceneError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// The shape of a wall.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum WallShapeSpec {
+    /// The solid half-space behind the plane through `point`; `normal` points into the domain.
+    Plane {
+        /// A point of the plane, m.
+        point: Vec3,
+        /// Its normal, toward the particles.
+        normal: Vec3,
+    },
+    /// A solid axis-aligned box.
+    Cuboid {
+        /// Centre, m.
+        centre: Vec3,
+        /// Half the edges, m.
+        half_extents: Vec3,
+    },
+    /// A solid cylinder.
+    Cylinder {
+        /// Centre, m.
+        centre: Vec3,
+        /// Axis direction.
+        axis: Vec3,
+        /// Radius, m.
+        radius: f64,
+        /// Half the length, m.
+        half_length: f64,
+    },
+    /// The inside of a hollow cylinder (open ends: close them with planes).
+    Drum {
+        /// Centre, m.
+        centre: Vec3,
+        /// Axis direction.
+        axis: Vec3,
+        /// Inner radius, m.
+        radius: f64,
+        /// Half the length, m.
+        half_length: f64,
+    },
+    /// A triangle mesh read from an OBJ or STL file (relative to the scene file), placed at `position`.
+    Mesh {
+        /// The file.
+        file: String,
+        /// Where the mesh's origin goes, m.
+        position: Vec3,
+    },
+}
+
+/// One wall.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallSpec {
+    /// Its shape.
+    pub shape: WallShapeSpec,
+    /// Its motion (default: fixed).
+    #[serde(default)]
+    pub motion: WallMotion,
+    /// Its own contact material (default: the particles').
+    #[serde(default)]
+    pub material: Option<ContactMaterial>,
+}
+
+fn scene_error(error: WallError) -> SceneError {
+    match error {
+        WallError::NotPositive { field, value } => {
+            SceneError::Invalid { field, value, allowed: "a finite number > 0".into() }
+        }
+        WallError::NoDirection { field, value } => SceneError::Invalid {
+            field,
+            value: Vec3::from(value).norm(),
+            allowed: "a finite vector of non-zero length".into(),
+        },
+        WallError::Mesh(e) => {
+            SceneError::Invalid { field: "walls.shape.file", value: f64::NAN, allowed: e.to_string() }
+        }
+    }
+}
+
+impl WallSpec {
+    /// Checks the values that need no file (the shape's lengths and directions, the motion, the material).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if let Some(material) = &self.material {
+            material.validate().map_err(|source| SceneError::Material { section: "walls.material", source })?;
+        }
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        let moving = match &self.motion {
+            WallMotion::Fixed => true,
+            WallMotion::Translating { velocity } => finite(velocity),
+            WallMotion::Rotating { centre, angular_velocity } => finite(centre) && finite(angular_velocity),
+        };
+        if !moving {
+            let allowed = "finite vectors".into();
+            return Err(SceneError::Invalid { field: "walls.motion", value: f64::NAN, allowed });
+        }
+        match &self.shape {
+            WallShapeSpec::Mesh { file, position } => {
+                if file.is_empty() || !finite(position) {
+                    let allowed = "a file name and a finite position".into();
+                    return Err(SceneError::Invalid { field: "walls.shape.file", value: f64::NAN, allowed });
+                }
+                Ok(())
+            }
+            _ => self.build(Path::new(".")).map(|_| ()),
+        }
+    }
+
+    /// The wall (a mesh file read relative to `folder`).
+    pub fn build(&self, folder: &Path) -> Result<Wall, SceneError> {
+        let wall = match &self.shape {
+            WallShapeSpec::Plane { point, normal } => Wall::plane(*point, *normal),
+            WallShapeSpec::Cuboid { centre, half_extents } => Wall::cuboid(*centre, *half_extents, Quat::identity()),
+            WallShapeSpec::Cylinder { centre, axis, radius, half_length } => {
+                Wall::cylinder(*centre, *axis, *radius, *half_length)
+            }
+            WallShapeSpec::Drum { centre, axis, radius, half_length } => {
+                Wall::drum(*centre, *axis, *radius, *half_length)
+            }
+            WallShapeSpec::Mesh { file, position } => {
+                let mesh = TriangleMesh::read(&folder.join(file)).map_err(|e| scene_error(WallError::Mesh(e)))?;
+                Wall::mesh(&mesh, WallPose { position: *position, orientation: Quat::identity() })
+            }
+        }
+        .map_err(scene_error)?;
+        Ok(wall.with_motion(self.motion))
+    }
+
+    /// The fastest its surface moves within `reach` of its reference point, m/s.
+    pub fn surface_speed(&self, reach: f64) -> f64 {
+        match &self.motion {
+            WallMotion::Fixed => 0.0,
+            WallMotion::Translating { velocity } => velocity.norm(),
+            WallMotion::Rotating { angular_velocity, .. } => angular_velocity.norm() * reach,
+        }
+    }
+}
