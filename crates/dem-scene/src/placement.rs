@@ -105,7 +105,7 @@ pub enum PlacementError {
         length: f64,
     },
     /// The CSV file cannot be read.
-    #[error("{file}:{line}: {message}")]
+    #[error("{file}{}: {message}", if *line > 0 { format!(":{line}") } else { String::new() })]
     File {
         /// The file.
         file: String,

@@ -224,7 +224,18 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     if !walls.is_empty() {
         simulation = simulation.with_walls(walls);
     }
-    let rods = scene.particles.iter().map(|k| format!("{:?}", k.model)).collect::<Vec<_>>().join(", ");
+    let rods = scene
+        .particles
+        .iter()
+        .map(|k| match &k.model {
+            RodModel::Rigid => format!("rigid rods of {} spheres (clumps)", k.rod.spheres),
+            RodModel::Flexible(b) => format!(
+                "flexible rods of {} spheres ({:?} bonds, E_b = {:e} Pa, beta_b = {})",
+                k.rod.spheres, scene.bond_law, b.youngs_modulus, b.damping_ratio
+            ),
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
     let plan = RunPlan::new(cost, dt, &advice, bodies, bond_count);
     let plan = RunPlan {
         laws: format!("contact: {}; {} walls; kinds: {rods}", scene.contact_law(), scene.walls.len()),

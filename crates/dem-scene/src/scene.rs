@@ -145,6 +145,9 @@ impl GeneralScene {
                 return Err(invalid("particles.velocity", f64::NAN, "a finite vector, m/s"));
             }
         }
+        if let Some(law) = &self.contact_law {
+            law.validate("contact_law")?;
+        }
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         dem_shear::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let Boundaries::Periodic(x, y, z) = self.boundaries {

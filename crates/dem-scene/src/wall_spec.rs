@@ -80,9 +80,7 @@ fn scene_error(error: WallError) -> SceneError {
             value: Vec3::from(value).norm(),
             allowed: "a finite vector of non-zero length".into(),
         },
-        WallError::Mesh(e) => {
-            SceneError::Invalid { field: "walls.shape.file", value: f64::NAN, allowed: e.to_string() }
-        }
+        WallError::Mesh(e) => SceneError::File { field: "walls.shape.file", message: e.to_string() },
     }
 }
 

@@ -185,6 +185,9 @@ impl CollisionScene {
     pub fn validate(&self) -> Result<(), CollisionError> {
         let positive = SceneError::positive;
         self.rod.validate()?;
+        if let Some(law) = &self.contact_law {
+            law.validate("contact_law")?;
+        }
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {

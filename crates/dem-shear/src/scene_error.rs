@@ -15,6 +15,14 @@ pub enum SceneError {
         /// What is wrong.
         source: MaterialError,
     },
+    /// A file the scene names cannot be used.
+    #[error("`{field}`: {message}")]
+    File {
+        /// The field naming the file.
+        field: &'static str,
+        /// What is wrong.
+        message: String,
+    },
     /// A scene value is out of range.
     #[error("`{field}` is {}, but it must be {allowed}", number(*value))]
     Invalid {
@@ -42,7 +50,7 @@ impl SceneError {
     pub fn field(&self) -> String {
         match self {
             SceneError::Material { section, source } => format!("{section}.{}", source.field),
-            SceneError::Invalid { field, .. } => (*field).to_string(),
+            SceneError::Invalid { field, .. } | SceneError::File { field, .. } => (*field).to_string(),
         }
     }
 

@@ -253,6 +253,9 @@ impl ShearCellScene {
         let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
         let positive = SceneError::positive;
         self.rod.validate()?;
+        if let Some(law) = &self.contact_law {
+            law.validate("contact_law")?;
+        }
         self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {
