@@ -1,7 +1,8 @@
 //! The cases of a sweep, run in parallel and each kept on disk the moment it finishes
 //! (`OUT/cases/NNN.ron`, atomically): an interrupted sweep (SIGINT, kill, a crash elsewhere) loses no
 //! finished case, a sweep run again into its folder skips them, and one failing case is reported with its
-//! label and error while the others go on.
+//! label and error while the others go on. A shard runs some of the cases, under their indices in the whole
+//! list, so shards may share a folder and their cases be merged.
 
 use crate::output::write_atomically;
 use anyhow::{Context, Result};
@@ -9,7 +10,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// A finished case, as kept in `OUT/cases/NNN.ron`.
@@ -55,27 +56,71 @@ impl<T> Outcomes<T> {
     }
 }
 
-/// Runs `cases` (label, input) in parallel with `run`, keeping each finished case in `out/cases/`; a case
-/// already kept there under the same label is read back instead of run again.
+/// How a sweep's results came about, for the end of its summary.
+pub enum Provenance {
+    /// Run here, since `start`.
+    Run(Instant),
+    /// Merged from the cases kept in this many folders.
+    Merged(usize),
+}
+
+impl Provenance {
+    /// `cases: X of Y finished, …` and the wall time (of this run, or the cases' sum), to `digits` decimals.
+    pub fn summary<T>(&self, outcomes: &Outcomes<T>, digits: usize) -> String {
+        let (finished, all) = (outcomes.finished().count(), outcomes.cases.len());
+        match self {
+            Provenance::Run(start) => format!(
+                "cases: {finished} of {all} finished, on {} threads\nwall time: {:.digits$} s\n",
+                rayon::current_num_threads(),
+                start.elapsed().as_secs_f64()
+            ),
+            Provenance::Merged(folders) => format!(
+                "cases: {finished} of {all} finished, merged from {folders} folder{}\nwall time: {:.digits$} s (the cases' sum)\n",
+                if *folders == 1 { "" } else { "s" },
+                outcomes.finished().map(|(_, _, wall)| wall).sum::<f64>()
+            ),
+        }
+    }
+}
+
+/// The file that keeps case `k` (0-based, in the whole list) under `out`.
+pub fn case_path(out: &Path, k: usize) -> PathBuf {
+    out.join("cases").join(format!("{k:03}.ron"))
+}
+
+/// Case `k` as kept under `out`: `None` if it is not there, an error if its file is damaged.
+pub fn read_case<T: DeserializeOwned>(out: &Path, k: usize) -> Result<Option<CaseRecord<T>>> {
+    let path = case_path(out, k);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let record = ron::from_str(&text).with_context(|| format!("{} is damaged", path.display()))?;
+    Ok(Some(record))
+}
+
+/// Runs the cases `selected` (indices into `cases`, each a label and an input) in parallel with `run`,
+/// keeping each finished case in `out/cases/`; a case already kept there under the same label is read back
+/// instead of run again. The outcomes are in the order of `selected`.
 pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
     out: &Path,
     cases: &[(String, I)],
+    selected: &[usize],
     run: impl Fn(&I) -> Result<T> + Sync,
 ) -> Outcomes<T> {
-    let folder = out.join("cases");
     let kept = |k: usize, label: &str| -> Option<(T, f64)> {
-        let text = std::fs::read_to_string(folder.join(format!("{k:03}.ron"))).ok()?;
-        let record: CaseRecord<T> = ron::from_str(&text).ok()?;
+        let record = read_case::<T>(out, k).ok()??;
         (record.label == label).then_some((record.result, record.wall_seconds))
     };
-    let progress = ProgressBar::new(cases.len() as u64);
+    let progress = ProgressBar::new(selected.len() as u64);
     progress
         .set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, ETA {eta}").expect("a valid template"));
     let plain_log = progress.is_hidden();
-    let outcomes = cases
+    let outcomes = selected
         .par_iter()
-        .enumerate()
-        .map(|(k, (label, input))| {
+        .map(|&k| {
+            let (label, input) = &cases[k];
             if let Some(done) = kept(k, label) {
                 progress.inc(1);
                 if plain_log {
@@ -88,7 +133,7 @@ pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
                 let wall_seconds = start.elapsed().as_secs_f64();
                 let record = CaseRecord { label: label.clone(), wall_seconds, result };
                 let text = ron::ser::to_string(&record).context("cannot encode the case")?;
-                write_atomically(&folder.join(format!("{k:03}.ron")), |o| o.write_all(text.as_bytes()))?;
+                write_atomically(&case_path(out, k), |o| o.write_all(text.as_bytes()))?;
                 Ok((record.result, wall_seconds))
             });
             progress.inc(1);

@@ -2,24 +2,31 @@
 //!
 //! - `dem run [SCENE.ron] [--out DIR] [--checkpoint-every K]`: one scene (no argument: the embedded two-rod
 //!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow;
-//! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts;
+//! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts; `--shard K/N` runs
+//!   a part of it, `dem sweep merge SWEEP.ron DIR… --out OUT` merges the parts, `--plan` lists the cases and
+//!   their cost, `--slurm` writes (and `--submit`s) a SLURM job array of shards and its merge;
 //! - `dem stability --out DIR`: the stability map of a free vibrating rod;
 //! - `dem accuracy --out DIR`: COR error versus cost, and stiff bonds versus rigid clumps;
 //! - `dem bench`: throughput in sphere-steps per second on named scenes.
 
 mod accuracy;
 mod bench;
+mod calibration;
 mod cases;
 mod chart;
 mod checkpoint;
 mod laws;
+mod lock;
+mod merge;
 mod output;
 #[cfg(test)]
 mod parser_fuzz;
 mod plan;
 mod run;
 mod scene;
+mod shard;
 mod shear;
+mod slurm;
 mod snapshots;
 mod stability;
 mod sweep;
@@ -61,16 +68,49 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Run a sweep of scenes in parallel and chart the results.
+    /// Run a sweep of scenes in parallel and chart the results (or a shard of it, its plan, its SLURM jobs).
+    #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
     Sweep {
+        #[command(subcommand)]
+        merge: Option<SweepCommand>,
         /// Sweep file (RON).
-        sweep: PathBuf,
+        #[arg(required = true)]
+        sweep: Option<PathBuf>,
         /// Output folder (a sweep run again into its folder goes on from the cases already finished).
         #[arg(long, default_value = "out/sweep")]
         out: PathBuf,
         /// Replace the results of another run in the output folder (of this sweep too: start it afresh).
-        #[arg(long)]
+        #[arg(long, conflicts_with_all = ["shard", "plan", "slurm"])]
         force: bool,
+        /// Run only the K-th of N cost-balanced parts of the cases (1 <= K <= N), keeping them in
+        /// `OUT/cases/` for `dem sweep merge`; shards may share one folder.
+        #[arg(long, value_name = "K/N", conflicts_with = "slurm")]
+        shard: Option<shard::Shard>,
+        /// Print the cases (of the shard, with `--shard`), each one's estimated cost and the total; run
+        /// nothing and touch no folder.
+        #[arg(long, conflicts_with = "slurm")]
+        plan: bool,
+        /// Write `OUT/sweep.sbatch` (a SLURM job array, task K runs `--shard K/N`) and `OUT/merge.sbatch`.
+        #[arg(long)]
+        slurm: bool,
+        /// Tasks (shards) of the SLURM job array.
+        #[arg(long, default_value_t = 4, requires = "slurm")]
+        shards: usize,
+        /// Time limit of each task, [D-]HH:MM:SS (default: three times the largest shard's estimate, +10 min).
+        #[arg(long, requires = "slurm")]
+        time: Option<String>,
+        /// CPUs (threads) of each task.
+        #[arg(long, default_value_t = 1, requires = "slurm")]
+        cpus_per_task: usize,
+        /// Memory of each task (e.g. 4G; default: the cluster's).
+        #[arg(long, requires = "slurm")]
+        mem: Option<String>,
+        /// SLURM partition (default: the cluster's).
+        #[arg(long, requires = "slurm")]
+        partition: Option<String>,
+        /// Submit the job array with `sbatch`, and the merge to run once every task has succeeded.
+        #[arg(long, requires = "slurm")]
+        submit: bool,
     },
     /// Load, validate and plan scene or sweep files without running them: every check `dem run` makes
     /// before its first step, and what each file will compute and cost.
@@ -116,6 +156,22 @@ enum Command {
     },
 }
 
+#[derive(Subcommand)]
+enum SweepCommand {
+    /// Merge the cases that shards of a sweep kept in one or more folders into the sweep's results (the CSV
+    /// and charts of the sweep run on one machine).
+    Merge {
+        /// Sweep file (RON) the shards ran.
+        sweep: PathBuf,
+        /// Output folders of the shards.
+        #[arg(required = true)]
+        folders: Vec<PathBuf>,
+        /// Where the results go (may be a shards' folder).
+        #[arg(long)]
+        out: PathBuf,
+    },
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     // Each command checks its input first, then owns its output folder while it writes it (locked, with a
@@ -129,7 +185,24 @@ fn main() -> ExitCode {
             let flags = run::OptionFlags { snapshot_every, checkpoint_every };
             run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force)
         }
-        Command::Sweep { sweep, out, force } => sweep::sweep(&sweep, &out, force),
+        Command::Sweep { merge: Some(SweepCommand::Merge { sweep, folders, out }), .. } => {
+            merge::merge(&sweep, &folders, &out)
+        }
+        Command::Sweep { sweep: None, .. } => unreachable!("clap requires the sweep file"),
+        Command::Sweep { sweep: Some(file), plan: true, shard, .. } => sweep_plan(&file, shard),
+        Command::Sweep {
+            sweep: Some(file),
+            slurm: true,
+            out,
+            shards,
+            time,
+            cpus_per_task,
+            mem,
+            partition,
+            submit,
+            ..
+        } => slurm::slurm(&file, &out, &slurm::SlurmOptions { shards, time, cpus_per_task, mem, partition, submit }),
+        Command::Sweep { sweep: Some(file), out, force, shard, .. } => sweep::sweep(&file, &out, force, shard),
         Command::Check { files } => check(&files),
         Command::Bench { files, steps, warmup, threads, scale } => {
             bench::bench(&bench::BenchOptions { files, steps, warmup, threads, scale })
@@ -151,6 +224,18 @@ fn builtin(out: &Path, command: &str, force: bool, study: fn(&Path) -> anyhow::R
     let folder = output::OutputFolder::open(out, command, "built-in", "", output::Reuse::Fresh, force)?;
     study(out)?;
     folder.complete()
+}
+
+/// `dem sweep FILE --plan`: the cases (of `shard`), their estimated costs and the total.
+fn sweep_plan(file: &Path, shard: Option<shard::Shard>) -> anyhow::Result<()> {
+    let (text, origin) = scene::read(file)?;
+    let parsed = scene::parse(&text, &origin)?;
+    if let scene::SceneFile::TwoRodCollision(_) | scene::SceneFile::ShearFlow(_) = parsed {
+        anyhow::bail!("{origin} holds a single scene, not a sweep: `dem check {origin}` shows its plan");
+    }
+    let plan = plan::plan(&parsed, &text, &origin)?;
+    println!("{}", plan.listing(&origin, shard));
+    Ok(())
 }
 
 /// `dem check`: every file, each reported; an error if any fails.

@@ -6,8 +6,11 @@
 //! An output folder belongs to one run at a time ([`OutputFolder`]): `OUT/manifest.ron` names the command
 //! and input that wrote it, every file it wrote, and whether it completed. A folder holding another run's
 //! results is refused unless `--force` (which removes what that run wrote, and nothing else); a folder
-//! holding files dem did not write is refused; temporaries left by a killed run are removed.
+//! holding files dem did not write is refused; temporaries left by a killed run are removed. The parts of
+//! one run (the shards of a sweep, its SLURM scripts) may share a folder: each keeps its own manifest,
+//! `OUT/manifest.PART.ron`, and lock, and a folder whose parts are of another input is refused.
 
+use crate::lock::{OutputLock, is_lock, running};
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -49,11 +52,33 @@ pub fn write_atomically(path: &Path, write: impl FnOnce(&mut dyn Write) -> std::
     note_written(path)
 }
 
-/// The manifest of this process's output folder, while one is open.
-static ACTIVE: Mutex<Option<(PathBuf, Manifest)>> = Mutex::new(None);
+/// The manifest of this process's output folder while one is open: the folder, the manifest's file name,
+/// and what it holds.
+static ACTIVE: Mutex<Option<(PathBuf, String, Manifest)>> = Mutex::new(None);
 
 /// The name of the manifest file.
 pub const MANIFEST: &str = "manifest.ron";
+
+/// The manifest file of `part` of a run (`manifest.PART.ron`), or of a whole run (`manifest.ron`).
+pub fn manifest_name(part: Option<&str>) -> String {
+    part.map_or_else(|| MANIFEST.to_string(), |part| format!("manifest.{part}.ron"))
+}
+
+/// Every manifest in `folder` (the whole run's and the parts'), with its file name, in name order.
+pub fn manifests(folder: &Path) -> Result<Vec<(String, Manifest)>> {
+    let mut found = Vec::new();
+    for name in entries(folder)? {
+        if !(name.starts_with("manifest.") && name.ends_with(".ron")) {
+            continue;
+        }
+        let path = folder.join(&name);
+        let text = fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let manifest = ron::from_str(&text)
+            .with_context(|| format!("{} is damaged; remove the folder or choose another --out", path.display()))?;
+        found.push((name, manifest));
+    }
+    Ok(found)
+}
 
 /// What `OUT/manifest.ron` holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -71,9 +96,9 @@ pub struct Manifest {
     pub complete: bool,
 }
 
-fn write_manifest(folder: &Path, manifest: &Manifest) -> Result<()> {
+fn write_manifest(folder: &Path, name: &str, manifest: &Manifest) -> Result<()> {
     let text = ron::ser::to_string_pretty(manifest, Default::default())?;
-    write_plain(&folder.join(MANIFEST), text.as_bytes())
+    write_plain(&folder.join(name), text.as_bytes())
 }
 
 /// Writes `path` atomically without noting it in the manifest (the manifest itself).
@@ -88,12 +113,12 @@ fn write_plain(path: &Path, bytes: &[u8]) -> Result<()> {
 /// run's manifest still lists what it wrote).
 fn note_written(path: &Path) -> Result<()> {
     let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
-    let Some((folder, manifest)) = active.as_mut() else { return Ok(()) };
+    let Some((folder, manifest_name, manifest)) = active.as_mut() else { return Ok(()) };
     let Ok(inside) = path.strip_prefix(&*folder) else { return Ok(()) };
     let Some(top) = inside.components().next() else { return Ok(()) };
     let name = top.as_os_str().to_string_lossy().into_owned();
     if manifest.files.insert(name) {
-        write_manifest(folder, manifest)?;
+        write_manifest(folder, manifest_name, manifest)?;
     }
     Ok(())
 }
@@ -105,7 +130,7 @@ pub fn digest(bytes: &[u8]) -> String {
 }
 
 /// How a run may use a folder that already holds results.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Reuse {
     /// Only an empty folder, or with `--force` one of dem's (its old results removed).
     Fresh,
@@ -113,6 +138,9 @@ pub enum Reuse {
     Continue,
     /// The folder of a run goes on from its checkpoint (whatever its input: the checkpoint holds the scene).
     Resume,
+    /// A part of a run (`shard-1-of-4`, `slurm`) that shares the folder with the other parts of the same
+    /// input: it has its own manifest and lock, and goes on from its earlier run (never `--force`d).
+    Share(String),
 }
 
 /// A run's output folder: locked, checked, and its manifest kept.
@@ -122,8 +150,10 @@ pub struct OutputFolder {
 }
 
 impl OutputFolder {
-    /// Opens `folder` for `command` on `input` (whose text is `input_text`): locks it, removes temporaries
-    /// of killed runs, and refuses it if it holds other results (unless `force`) or files dem did not write.
+    /// Opens `folder` for `command` on `input` (whose text is `input_text`): locks it (or its part), removes
+    /// temporaries of killed runs, and refuses it if it holds other results (unless `force`) or files dem did
+    /// not write. The manifests of the parts of the same input (shards of the sweep) are kept, and their files
+    /// with them (unless `force`).
     pub fn open(
         folder: &Path,
         command: &str,
@@ -132,29 +162,61 @@ impl OutputFolder {
         reuse: Reuse,
         force: bool,
     ) -> Result<Self> {
-        let lock = OutputLock::acquire(folder)?;
-        remove_stale_temporaries(folder);
-        let manifest_path = folder.join(MANIFEST);
-        let old: Option<Manifest> = match fs::read_to_string(&manifest_path) {
-            Ok(text) => Some(ron::from_str(&text).with_context(|| {
-                format!("{} is damaged; remove the folder or choose another --out", manifest_path.display())
-            })?),
-            Err(_) => None,
+        let part = match &reuse {
+            Reuse::Share(part) => Some(part.as_str()),
+            _ => None,
         };
-        let others: Vec<String> = entries(folder)?
-            .into_iter()
-            .filter(|name| name != MANIFEST && old.as_ref().is_none_or(|m| !m.files.contains(name)))
-            .collect();
-        if !others.is_empty() {
-            let shown: Vec<&str> = others.iter().take(5).map(String::as_str).collect();
+        let lock = OutputLock::acquire(folder, part)?;
+        remove_stale_temporaries(folder);
+        let name = manifest_name(part);
+        // The names before the manifests: a part declares a file in its manifest before it creates it, so
+        // every name seen here is declared in the manifests read next.
+        let names = entries(folder)?;
+        let (mut old, mut others) = (None, Vec::new());
+        for (file, manifest) in manifests(folder)? {
+            if file == name { old = Some(manifest) } else { others.push((file, manifest)) }
+        }
+        let known = |n: &String| {
+            *n == name
+                || old.as_ref().is_some_and(|m: &Manifest| m.files.contains(n))
+                || others.iter().any(|(file, m)| file == n || m.files.contains(n))
+        };
+        let unknown: Vec<&String> = names.iter().filter(|n| !known(n)).collect();
+        if !unknown.is_empty() {
+            let shown: Vec<&str> = unknown.iter().take(5).map(|n| n.as_str()).collect();
             bail!(
                 "{} holds files that no dem run recorded ({}{}); choose an empty or new --out",
                 folder.display(),
                 shown.join(", "),
-                if others.len() > 5 { ", …" } else { "" }
+                if unknown.len() > 5 { ", …" } else { "" }
             );
         }
         let digest = digest(input_text.as_bytes());
+        let shared = matches!(reuse, Reuse::Continue | Reuse::Share(_));
+        let hint = if part.is_some() {
+            "choose another --out"
+        } else {
+            "use --force to replace them, or choose another --out"
+        };
+        let refuse = |old: &Manifest, file: Option<&str>| -> Result<()> {
+            bail!(
+                "{} holds the {} results of `dem {} {}`{}; {hint}",
+                folder.display(),
+                if old.complete { "complete" } else { "unfinished" },
+                old.command,
+                old.input,
+                file.map(|f| format!(" ({f})")).unwrap_or_default()
+            )
+        };
+        for (file, other) in &others {
+            if shared && other.input_digest == digest && !force {
+                continue;
+            }
+            if part.is_some() || !force {
+                refuse(other, Some(file))?;
+            }
+            remove(folder, other.files.iter().chain([file]))?;
+        }
         let same = old.as_ref().is_some_and(|m| m.command == command && m.input_digest == digest);
         let mut manifest = Manifest {
             command: command.into(),
@@ -164,7 +226,7 @@ impl OutputFolder {
             complete: false,
         };
         match old {
-            Some(old) if reuse == Reuse::Continue && same && !force => manifest.files = old.files,
+            Some(old) if shared && same && !force => manifest.files = old.files,
             Some(old) if reuse == Reuse::Resume && old.command == command => {
                 manifest = Manifest { complete: false, ..old }
             }
@@ -173,41 +235,52 @@ impl OutputFolder {
                 folder.display()
             ),
             Some(old) if !old.files.is_empty() || old.complete => {
-                if !force {
-                    bail!(
-                        "{} holds the {} results of `dem {} {}`; use --force to replace them, or choose another --out",
-                        folder.display(),
-                        if old.complete { "complete" } else { "unfinished" },
-                        old.command,
-                        old.input
-                    );
+                if part.is_some() || !force {
+                    refuse(&old, part.map(|_| name.as_str()))?;
                 }
-                for name in &old.files {
-                    let path = folder.join(name);
-                    let removed = if path.is_dir() { fs::remove_dir_all(&path) } else { fs::remove_file(&path) };
-                    removed
-                        .or_else(|e| if e.kind() == std::io::ErrorKind::NotFound { Ok(()) } else { Err(e) })
-                        .with_context(|| format!("cannot remove {}", path.display()))?;
-                }
+                remove(folder, old.files.iter())?;
             }
             _ => {}
         }
-        write_manifest(folder, &manifest)
+        write_manifest(folder, &name, &manifest)
             .with_context(|| format!("cannot write into {} (checked before any work)", folder.display()))?;
-        *ACTIVE.lock().unwrap_or_else(|e| e.into_inner()) = Some((folder.to_path_buf(), manifest));
+        *ACTIVE.lock().unwrap_or_else(|e| e.into_inner()) = Some((folder.to_path_buf(), name, manifest));
         Ok(Self { _lock: lock })
+    }
+
+    /// Records `names` (top-level files and folders) in the manifest before they are written: the other
+    /// parts sharing the folder then know them from the moment they exist.
+    pub fn declare(&self, names: &[&str]) -> Result<()> {
+        let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some((folder, manifest_name, manifest)) = active.as_mut() {
+            manifest.files.extend(names.iter().map(|n| n.to_string()));
+            write_manifest(folder, manifest_name, manifest)?;
+        }
+        Ok(())
     }
 
     /// Marks the run complete in the manifest.
     pub fn complete(self) -> Result<()> {
         let mut active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some((folder, manifest)) = active.as_mut() {
+        if let Some((folder, manifest_name, manifest)) = active.as_mut() {
             manifest.complete = true;
-            write_manifest(folder, manifest)?;
+            write_manifest(folder, manifest_name, manifest)?;
         }
         *active = None;
         Ok(())
     }
+}
+
+/// Removes `names` (files or folders) from `folder`; a name already gone is no error.
+fn remove<'a>(folder: &Path, names: impl Iterator<Item = &'a String>) -> Result<()> {
+    for name in names {
+        let path = folder.join(name);
+        let removed = if path.is_dir() { fs::remove_dir_all(&path) } else { fs::remove_file(&path) };
+        removed
+            .or_else(|e| if e.kind() == std::io::ErrorKind::NotFound { Ok(()) } else { Err(e) })
+            .with_context(|| format!("cannot remove {}", path.display()))?;
+    }
+    Ok(())
 }
 
 /// The names in `folder` but the lock and temporaries.
@@ -215,7 +288,7 @@ fn entries(folder: &Path) -> Result<Vec<String>> {
     let mut names = Vec::new();
     for entry in fs::read_dir(folder).with_context(|| format!("cannot read {}", folder.display()))? {
         let name = entry?.file_name().to_string_lossy().into_owned();
-        if name != ".dem.lock" && !name.ends_with(".tmp") {
+        if !is_lock(&name) && !name.ends_with(".tmp") {
             names.push(name);
         }
     }
@@ -239,65 +312,6 @@ fn remove_stale_temporaries(folder: &Path) {
         if pid.is_some_and(|pid| pid != std::process::id() && !running(pid)) {
             let _ = fs::remove_file(&path);
         }
-    }
-}
-
-/// A run's claim on its output folder: `DIR/.dem.lock`, created exclusively and holding the process id,
-/// removed when the run ends (dropped). A second run into the same folder is refused while the first is
-/// alive; a lock left by a killed run (its process gone) is taken over.
-#[derive(Debug)]
-pub struct OutputLock {
-    path: PathBuf,
-}
-
-impl OutputLock {
-    /// Locks `folder` (creating it) for this process.
-    pub fn acquire(folder: &Path) -> Result<Self> {
-        fs::create_dir_all(folder).with_context(|| format!("cannot create {}", folder.display()))?;
-        let path = folder.join(".dem.lock");
-        for _ in 0..2 {
-            match fs::OpenOptions::new().write(true).create_new(true).open(&path) {
-                Ok(mut file) => {
-                    write!(file, "{}", std::process::id())
-                        .with_context(|| format!("cannot write {}", path.display()))?;
-                    return Ok(Self { path });
-                }
-                Err(error) if error.kind() == std::io::ErrorKind::AlreadyExists => {
-                    let holder = fs::read_to_string(&path).unwrap_or_default();
-                    let alive = holder.trim().parse::<u32>().is_ok_and(|pid| pid == std::process::id() || running(pid));
-                    if alive {
-                        bail!(
-                            "{} is being written by another run (process {}); choose another --out, or wait for it",
-                            folder.display(),
-                            holder.trim()
-                        );
-                    }
-                    // The run that held it is gone (killed): take it over.
-                    let _ = fs::remove_file(&path);
-                }
-                Err(error) => return Err(error).with_context(|| format!("cannot create {}", path.display())),
-            }
-        }
-        bail!("cannot lock {}: another run keeps taking it", folder.display())
-    }
-}
-
-/// Whether process `pid` runs (Linux: it has a `/proc` entry that is not a zombie's). Elsewhere a lock
-/// file is taken to be held while it exists.
-fn running(pid: u32) -> bool {
-    if !Path::new("/proc/self").exists() {
-        return true;
-    }
-    match fs::read_to_string(format!("/proc/{pid}/stat")) {
-        // `pid (name) state ...`: the state follows the last parenthesis.
-        Ok(stat) => stat.rsplit(')').next().and_then(|rest| rest.split_whitespace().next()).is_some_and(|s| s != "Z"),
-        Err(_) => false,
-    }
-}
-
-impl Drop for OutputLock {
-    fn drop(&mut self) {
-        let _ = fs::remove_file(&self.path);
     }
 }
 
@@ -346,24 +360,6 @@ mod tests {
         let leftovers: Vec<_> =
             fs::read_dir(&folder).unwrap().filter_map(|e| e.ok()).filter(|e| e.file_name() != "energy.csv").collect();
         assert!(leftovers.is_empty(), "temporary files left: {leftovers:?}");
-        fs::remove_dir_all(&folder).unwrap();
-    }
-
-    #[test]
-    fn a_locked_folder_is_refused_until_its_run_ends_and_a_dead_run_lock_is_taken_over() {
-        let folder = std::env::temp_dir().join(format!("dem-lock-test-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&folder);
-        fs::create_dir_all(&folder).unwrap();
-        // A lock held by a live process other than this one (process 1 is always alive) is refused.
-        fs::write(folder.join(".dem.lock"), "1").unwrap();
-        let error = OutputLock::acquire(&folder).unwrap_err().to_string();
-        assert!(error.contains("being written by another run (process 1)"), "{error}");
-        // A lock whose process is gone is taken over, and released when dropped.
-        fs::write(folder.join(".dem.lock"), "4294967295").unwrap();
-        let lock = OutputLock::acquire(&folder).unwrap();
-        assert_eq!(fs::read_to_string(folder.join(".dem.lock")).unwrap(), std::process::id().to_string());
-        drop(lock);
-        assert!(!folder.join(".dem.lock").exists());
         fs::remove_dir_all(&folder).unwrap();
     }
 }

@@ -14,9 +14,52 @@ use dem_shear::{CollisionScene, Cost, RodModel, RunPlan, ShearCellScene};
 pub struct FilePlan {
     /// `(case, plan)` per case.
     pub cases: Vec<(String, RunPlan)>,
+    /// How many of the first `cases` a sweep runs before its cases (a collision sweep's calibration), in
+    /// every shard.
+    pub before: usize,
 }
 
 impl FilePlan {
+    /// The cases of a sweep proper, in the order of their indices (`OUT/cases/NNN.ron`).
+    pub fn sweep_cases(&self) -> &[(String, RunPlan)] {
+        &self.cases[self.before..]
+    }
+
+    /// What `dem sweep --plan` prints: every case (or `shard`'s) with its index and estimated cost, and the
+    /// total.
+    pub fn listing(&self, origin: &str, shard: Option<crate::shard::Shard>) -> String {
+        let selected: Vec<usize> = match shard {
+            None => (0..self.sweep_cases().len()).collect(),
+            Some(shard) => crate::shard::Part::of(shard, self).cases,
+        };
+        let mut text = match shard {
+            None => format!("{origin}: {} cases\n", selected.len()),
+            Some(shard) => {
+                format!("{origin}, shard {shard}: {} of {} cases\n", selected.len(), self.sweep_cases().len())
+            }
+        };
+        let line = |plan: &RunPlan| format!("dt {:.3e} s, {}", plan.time_step, plan.cost);
+        for (case, plan) in &self.cases[..self.before] {
+            let every = if shard.is_some() { " (in every shard)" } else { "" };
+            text.push_str(&format!("  first{every}: {case}: {}\n", line(plan)));
+        }
+        for &k in &selected {
+            let (case, plan) = &self.sweep_cases()[k];
+            text.push_str(&format!("  {k:03} {case}: {}\n", line(plan)));
+        }
+        let total = self.cases[..self.before]
+            .iter()
+            .map(|(_, p)| p.cost)
+            .chain(selected.iter().map(|&k| self.sweep_cases()[k].1.cost))
+            .reduce(Cost::then)
+            .unwrap_or(Cost::of(0.0, 0.0));
+        match shard {
+            None => text.push_str(&format!("in all: {total}")),
+            Some(shard) => text.push_str(&format!("shard {shard}, in all: {total}")),
+        }
+        text
+    }
+
     /// The cost of all cases, one after the other.
     pub fn total(&self) -> Cost {
         self.cases.iter().map(|(_, p)| p.cost).reduce(Cost::then).unwrap_or(Cost::of(0.0, 0.0))
@@ -63,6 +106,7 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
         let job = PlanShear { scene, memory };
         with_laws(scene.contact.friction, scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
     };
+    let before = usize::from(matches!(file, SceneFile::CollisionSweep(_)));
     let cases = match file {
         SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],
         SceneFile::ShearFlow(scene) => vec![("shear flow".into(), shear(scene)?)],
@@ -77,7 +121,7 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
             shear_cases(sweep)?.into_iter().map(|(label, scene)| Ok((label, shear(&scene)?))).collect::<Result<_>>()?
         }
     };
-    Ok(FilePlan { cases })
+    Ok(FilePlan { cases, before })
 }
 
 /// The flexible cases of a collision sweep (the base's calibration not yet applied): the grid, then the

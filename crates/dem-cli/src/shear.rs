@@ -1,18 +1,20 @@
 //! Shear-flow commands: one Lees–Edwards run (`dem run` on a `ShearFlow` scene) and the Fig. 5 sweep
-//! (`dem sweep` on a `ShearSweep`): stress time series and steady averages as CSV with charts.
+//! (`dem sweep` on a `ShearSweep`, or a shard of it): stress time series and steady averages as CSV with
+//! charts.
 
-use crate::cases::run_cases;
+use crate::cases::{Outcomes, Provenance, run_cases};
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
 use crate::laws::{ShearStart, shear, shear_scene};
 use crate::output::{write_atomically, write_csv};
 use crate::plan::shear_cases;
 use crate::scene::ShearSweep;
+use crate::shard::Part;
 use crate::snapshots::Snapshots;
 use anyhow::Result;
 use dem_geometry::ShearedBox;
 use dem_integrate::World;
-use dem_shear::{Estimate, RodModel, ShearCellResult};
+use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 use std::time::Instant;
@@ -154,11 +156,28 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
 }
 
 /// Runs the Fig. 5 grid (and rigid rods) in parallel, each case kept under `out/cases/` as it finishes;
-/// writes `shear_sweep.csv` and `fig5_shear_stress.svg`.
-pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
+/// writes `shear_sweep.csv` and `fig5_shear_stress.svg`. With `part`, runs that shard's cases only.
+pub fn sweep_shear(sweep: &ShearSweep, out: &Path, part: Option<&Part>) -> Result<()> {
     let start = Instant::now();
     let cases = shear_cases(sweep)?;
-    let outcomes = run_cases(out, &cases, |scene| shear_scene(scene, &mut |_, _| {}));
+    let run = |scene: &ShearCellScene| shear_scene(scene, &mut |_, _| {});
+    if let Some(part) = part {
+        return part.report(&run_cases(out, &cases, &part.cases, run), out);
+    }
+    let all: Vec<usize> = (0..cases.len()).collect();
+    let outcomes = run_cases(out, &cases, &all, run);
+    shear_results(sweep, &cases, &outcomes, out, &Provenance::Run(start))
+}
+
+/// Writes `shear_sweep.csv`, `fig5_shear_stress.svg` and `summary.txt` from the outcomes of every case (run
+/// here, or merged), then fails naming the failed cases if any.
+pub fn shear_results(
+    sweep: &ShearSweep,
+    cases: &[(String, ShearCellScene)],
+    outcomes: &Outcomes<ShearCellResult>,
+    out: &Path,
+    provenance: &Provenance,
+) -> Result<()> {
     let mut rows = Vec::new();
     let mut rigid = None;
     for ((_, scene), (_, outcome)) in cases.iter().zip(&outcomes.cases) {
@@ -215,12 +234,9 @@ pub fn sweep_shear(sweep: &ShearSweep, out: &Path) -> Result<()> {
         },
     )?;
     let text = format!(
-        "rigid rods tau* = {}\ncases: {} of {} finished, on {} threads\nwall time: {:.1} s\n",
+        "rigid rods tau* = {}\n{}",
         rigid.map_or("(failed)".to_string(), |rigid| estimate(&rigid)),
-        outcomes.finished().count(),
-        cases.len(),
-        rayon::current_num_threads(),
-        start.elapsed().as_secs_f64()
+        provenance.summary(outcomes, 1)
     );
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
     print!("{text}");

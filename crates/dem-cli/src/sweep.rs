@@ -1,23 +1,26 @@
 //! `dem sweep`: the Fig. 3 grid (bond Young's modulus × bond damping) and the Fig. 2 energy histories,
-//! run in parallel, written as CSV with charts.
+//! run in parallel, written as CSV with charts; or one shard of the cases (`--shard K/N`), kept for a merge.
 //!
-//! `beta_c` is calibrated once on rigid rods and used by every flexible case, as the paper does.
+//! `beta_c` is calibrated once on rigid rods and used by every flexible case, as the paper does (see
+//! `calibration.rs` for shards).
 
-use crate::cases::run_cases;
+use crate::calibration::{self, Calibration};
+use crate::cases::{Outcomes, Provenance, run_cases};
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
-use crate::laws::{calibrate, collide};
+use crate::laws::collide;
 use crate::output::{OutputFolder, Reuse, write_atomically, write_csv};
-use crate::plan::collision_cases;
 use crate::run::{ENERGY_HEADER, energy_chart, energy_rows};
 use crate::scene::{CollisionSweep, SceneFile, parse, read};
-use anyhow::{Context, Result, bail};
-use dem_shear::{CollisionScene, RodModel};
+use crate::shard::{Part, Shard};
+use anyhow::{Result, bail};
+use dem_shear::{CollisionResult, CollisionScene, RodModel};
 use std::path::Path;
 use std::time::Instant;
 
 /// Runs the sweep in `path` and writes results under `out` (a sweep run again into its folder goes on from
-/// the cases already finished; `force` replaces another run's results).
-pub fn sweep(path: &Path, out: &Path, force: bool) -> Result<()> {
+/// the cases already finished; `force` replaces another run's results). With `shard`, runs that part of the
+/// cases only and keeps them in `out/cases/` (its manifest `out/manifest.shard-K-of-N.ron`), for a merge.
+pub fn sweep(path: &Path, out: &Path, force: bool, shard: Option<Shard>) -> Result<()> {
     let (text, origin) = read(path)?;
     let file = parse(&text, &origin)?;
     if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) = file {
@@ -25,29 +28,54 @@ pub fn sweep(path: &Path, out: &Path, force: bool) -> Result<()> {
     }
     let plan = crate::plan::plan(&file, &text, &origin)?;
     eprintln!("{plan}");
-    let output = OutputFolder::open(out, "sweep", &origin, &text, Reuse::Continue, force)?;
+    let part = shard.map(|shard| Part::of(shard, &plan));
+    let output = match &part {
+        None => OutputFolder::open(out, "sweep", &origin, &text, Reuse::Continue, force)?,
+        Some(part) => {
+            eprintln!("shard {}: {} of {} cases", part.shard, part.cases.len(), plan.sweep_cases().len());
+            let command = format!("sweep --shard {}", part.shard);
+            let output = OutputFolder::open(out, &command, &origin, &text, Reuse::Share(part.shard.name()), false)?;
+            match file {
+                SceneFile::CollisionSweep(_) => output.declare(&["cases", &calibration::file_name(part.shard)])?,
+                _ => output.declare(&["cases"])?,
+            }
+            output
+        }
+    };
     match file {
-        SceneFile::CollisionSweep(sweep) => collision_sweep(&sweep, out)?,
-        SceneFile::ShearSweep(sweep) => crate::shear::sweep_shear(&sweep, out)?,
+        SceneFile::CollisionSweep(sweep) => collision_sweep(&sweep, out, part.as_ref())?,
+        SceneFile::ShearSweep(sweep) => crate::shear::sweep_shear(&sweep, out, part.as_ref())?,
         SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) => unreachable!("refused above"),
     }
     output.complete()
 }
 
-/// The Fig. 3 grid and the Fig. 2 energy histories.
-fn collision_sweep(sweep: &CollisionSweep, out: &Path) -> Result<()> {
+/// The Fig. 3 grid and the Fig. 2 energy histories (or a shard's part of them).
+fn collision_sweep(sweep: &CollisionSweep, out: &Path, part: Option<&Part>) -> Result<()> {
     let start = Instant::now();
-    let mut base = sweep.base.clone();
-    if let Some(target) = base.calibrate_rigid_cor.take() {
-        base.contact.damping_ratio = calibrate(&base, target).context("calibrating beta_c on rigid rods")?;
+    let calibration = Calibration::compute(sweep)?;
+    eprintln!("beta_c = {:.6} gives rigid rods COR {:.5}", calibration.damping_ratio, calibration.rigid_cor);
+    let cases = calibration.cases(sweep)?;
+    let run = |scene: &CollisionScene| Ok(collide(scene, &mut |_, _| {})?);
+    if let Some(part) = part {
+        calibration.keep(out, part.shard)?;
+        return part.report(&run_cases(out, &cases, &part.cases, run), out);
     }
-    let rigid = collide(&CollisionScene { model: RodModel::Rigid, ..base.clone() }, &mut |_, _| {})?;
-    eprintln!("beta_c = {:.6} gives rigid rods COR {:.5}", base.contact.damping_ratio, rigid.cor);
-    let cases: Vec<(String, CollisionScene)> = collision_cases(sweep)?
-        .into_iter()
-        .map(|(label, scene)| (label, CollisionScene { contact: base.contact, ..scene }))
-        .collect();
-    let outcomes = run_cases(out, &cases, |scene| Ok(collide(scene, &mut |_, _| {})?));
+    let all: Vec<usize> = (0..cases.len()).collect();
+    let outcomes = run_cases(out, &cases, &all, run);
+    collision_results(sweep, &calibration, &cases, &outcomes, out, &Provenance::Run(start))
+}
+
+/// Writes `cor_sweep.csv`, the Fig. 3 charts, the Fig. 2 energy histories and `summary.txt` from the
+/// outcomes of every case (run here, or merged), then fails naming the failed cases if any.
+pub fn collision_results(
+    sweep: &CollisionSweep,
+    calibration: &Calibration,
+    cases: &[(String, CollisionScene)],
+    outcomes: &Outcomes<CollisionResult>,
+    out: &Path,
+    provenance: &Provenance,
+) -> Result<()> {
     let grid = sweep.bond_youngs_moduli.len() * sweep.bond_damping_ratios.len();
     let mut rows = Vec::new();
     for ((_, scene), (_, outcome)) in cases.iter().zip(&outcomes.cases).take(grid) {
@@ -79,7 +107,7 @@ fn collision_sweep(sweep: &CollisionSweep, out: &Path) -> Result<()> {
             })
             .collect()
     };
-    let reference = Some((format!("rigid rods (clumps): {:.3}", rigid.cor), rigid.cor));
+    let reference = Some((format!("rigid rods (clumps): {:.3}", calibration.rigid_cor), calibration.rigid_cor));
     draw(
         &out.join("fig3_cor.svg"),
         &Chart {
@@ -118,14 +146,11 @@ fn collision_sweep(sweep: &CollisionSweep, out: &Path) -> Result<()> {
         );
         energy_chart(&out.join(format!("fig2_{name}.svg")), &title, &result.series)?;
     }
-    let wall = start.elapsed().as_secs_f64();
     let text = format!(
-        "beta_c = {:.6} (rigid rods COR {:.5})\ncases: {} of {} finished, on {} threads\nwall time: {wall:.2} s\n",
-        base.contact.damping_ratio,
-        rigid.cor,
-        outcomes.finished().count(),
-        cases.len(),
-        rayon::current_num_threads()
+        "beta_c = {:.6} (rigid rods COR {:.5})\n{}",
+        calibration.damping_ratio,
+        calibration.rigid_cor,
+        provenance.summary(outcomes, 2)
     );
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
     print!("{text}");
