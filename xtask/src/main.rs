@@ -3,19 +3,24 @@
 //! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the stability map and the speed–accuracy study in release mode and
 //!   copies their CSV and charts to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
-//! - `ci`: runs `.ci/run` (format, lint, tests).
+//! - `ci`: runs `.ci/run` (format, lint, tests);
+//! - `slurm-check`: runs a small sweep as a 2-task job array on a real one-node SLURM (installed here) and
+//!   compares its merged results with the unsharded run's.
+
+mod slurm_check;
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-const TASKS: [(&str, &str); 3] = [
+const TASKS: [(&str, &str); 4] = [
     (
         "figures",
         "run the Fig. 2-3 and Fig. 5 sweeps, the stability map and the speed-accuracy study; copy CSV and charts to figures/",
     ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
+    ("slurm-check", "install SLURM (apt-get, root), start a one-node cluster, submit a sweep as a job array, compare"),
 ];
 
 fn root() -> PathBuf {
@@ -69,6 +74,7 @@ fn main() -> Result<()> {
             run("cargo", &["run", "--release", "--quiet", "-p", "dem-cli", "--", "bench"])
         }
         Some("ci") => run("bash", &[".ci/run"]),
+        Some("slurm-check") => slurm_check::slurm_check(&root()),
         other => {
             if let Some(task) = other {
                 eprintln!("unknown task `{task}`\n");

@@ -1,0 +1,204 @@
+//! `cargo xtask slurm-check`: `dem sweep --slurm --submit` against a real one-node SLURM on this machine.
+//!
+//! Installs Debian's `slurm-wlm` and `munge` (apt-get; needs root), writes a one-node `slurm.conf` for
+//! localhost (the node's CPUs and memory as `slurmd -C` reports them, no accounting), starts `munged`,
+//! `slurmctld` and `slurmd` in the foreground as children of this task, builds `dem` in release, runs a small
+//! collision sweep unsharded, submits it as a 2-task job array plus its merge, waits for both (`squeue`), and
+//! compares the merged results with the unsharded ones (the wall-time column dropped): PASS or FAIL. The
+//! daemons it started are stopped at the end.
+
+use anyhow::{Context, Result, bail};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+/// The sweep submitted: 9 cases of unequal cost, `beta_c` calibrated by each shard.
+const SWEEP: &str = "CollisionSweep((
+    base: (
+        rod: (spheres: 6, sphere_diameter: 1.0e-3, density: 2500.0),
+        model: Rigid,
+        contact: (youngs_modulus: 1.0e8, poisson_ratio: 0.3, friction: 0.0, damping_ratio: 0.0),
+        calibrate_rigid_cor: Some(0.95),
+        impact_speed: 1.0,
+        gap: 0.05e-3,
+        separation_distance: 3.0e-3,
+        max_time: 0.05,
+    ),
+    bond_poisson_ratio: 0.3,
+    bond_youngs_moduli: [1.0e6, 1.0e7, 1.0e8, 1.0e9],
+    bond_damping_ratios: [0.0, 0.676],
+    energy_history_youngs_modulus: 1.0e8,
+    energy_history_damping_ratios: [0.676],
+))
+";
+
+/// The daemons started here, stopped (by their process ids) when dropped.
+struct Daemons(Vec<(String, Child)>);
+
+impl Drop for Daemons {
+    fn drop(&mut self) {
+        for (name, child) in self.0.iter_mut().rev() {
+            let _ = Command::new("kill").arg(child.id().to_string()).status();
+            let _ = child.wait();
+            eprintln!("stopped {name} (process {})", child.id());
+        }
+    }
+}
+
+fn output(program: &str, args: &[&str]) -> Result<String> {
+    let out = Command::new(program).args(args).output().with_context(|| format!("cannot run {program}"))?;
+    if !out.status.success() {
+        bail!("{program} {} failed ({}): {}", args.join(" "), out.status, String::from_utf8_lossy(&out.stderr).trim());
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+fn step(program: &str, args: &[&str], root: &Path) -> Result<()> {
+    eprintln!("$ {program} {}", args.join(" "));
+    let status =
+        Command::new(program).args(args).current_dir(root).status().with_context(|| format!("cannot run {program}"))?;
+    if !status.success() {
+        bail!("{program} {} failed with {status}", args.join(" "));
+    }
+    Ok(())
+}
+
+fn start(daemons: &mut Daemons, name: &str, program: &str, args: &[&str], log: &Path) -> Result<()> {
+    eprintln!("$ {program} {} (log {})", args.join(" "), log.display());
+    let log_file = std::fs::File::create(log)?;
+    let child = Command::new(program)
+        .args(args)
+        .stdout(log_file.try_clone()?)
+        .stderr(log_file)
+        .stdin(Stdio::null())
+        .spawn()
+        .with_context(|| format!("cannot start {program}"))?;
+    daemons.0.push((name.to_string(), child));
+    Ok(())
+}
+
+/// The one-node configuration for this machine: `node` is the `NodeName=… CPUs=… RealMemory=…` line of
+/// `slurmd -C`.
+fn slurm_conf(node: &str, host: &str, state: &Path) -> String {
+    format!(
+        "# Written by `cargo xtask slurm-check`: one node, localhost, no accounting.\n\
+         ClusterName=demcheck\nSlurmctldHost={host}\nSlurmUser=root\nSlurmdUser=root\nAuthType=auth/munge\n\
+         StateSaveLocation={s}/slurmctld\nSlurmdSpoolDir={s}/slurmd\nSlurmctldPidFile={s}/slurmctld.pid\n\
+         SlurmdPidFile={s}/slurmd.pid\nProctrackType=proctrack/linuxproc\nTaskPlugin=task/none\n\
+         SelectType=select/cons_tres\nSelectTypeParameters=CR_Core\nSchedulerType=sched/backfill\n\
+         AccountingStorageType=accounting_storage/none\nJobAcctGatherType=jobacct_gather/none\nMpiDefault=none\n\
+         ReturnToService=2\nSlurmctldTimeout=30\nSlurmdTimeout=30\n{node} State=UNKNOWN\n\
+         PartitionName=debug Nodes={host} Default=YES MaxTime=INFINITE State=UP\n",
+        s = state.display()
+    )
+}
+
+/// `cor_sweep.csv` of `folder` without its last (wall-time) column.
+fn results(folder: &Path) -> Result<Vec<String>> {
+    let path = folder.join("cor_sweep.csv");
+    let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+    Ok(text.lines().map(|l| l.rsplit_once(',').map_or(l, |(rest, _)| rest).to_string()).collect())
+}
+
+pub fn slurm_check(root: &Path) -> Result<()> {
+    let started = Instant::now();
+    step("apt-get", &["update", "-qq"], root)?;
+    step("apt-get", &["install", "-y", "-qq", "slurm-wlm", "munge"], root)?;
+    let work = root.join("target/slurm-check");
+    let _ = std::fs::remove_dir_all(&work);
+    let state = work.join("state");
+    for folder in ["slurmctld", "slurmd"] {
+        std::fs::create_dir_all(state.join(folder))?;
+    }
+    let host = output("hostname", &["-s"])?.trim().to_string();
+    let node = output("slurmd", &["-C"])?.lines().next().context("`slurmd -C` printed nothing")?.to_string();
+    let conf = slurm_conf(&node, &host, &state);
+    std::fs::create_dir_all("/etc/slurm")?;
+    std::fs::write("/etc/slurm/slurm.conf", &conf).context("cannot write /etc/slurm/slurm.conf (run as root)")?;
+    eprintln!("/etc/slurm/slurm.conf:\n{conf}");
+    std::fs::create_dir_all("/run/munge")?;
+    let mut daemons = Daemons(Vec::new());
+    start(&mut daemons, "munged", "munged", &["-F", "--force"], &work.join("munged.log"))?;
+    std::thread::sleep(Duration::from_secs(1));
+    start(&mut daemons, "slurmctld", "slurmctld", &["-D", "-i"], &work.join("slurmctld.log"))?;
+    std::thread::sleep(Duration::from_secs(2));
+    start(&mut daemons, "slurmd", "slurmd", &["-D"], &work.join("slurmd.log"))?;
+    let ready = Instant::now();
+    loop {
+        let states = output("sinfo", &["-h", "-o", "%T"]).unwrap_or_default();
+        if states.trim() == "idle" {
+            eprintln!("$ sinfo\n{}", output("sinfo", &[])?);
+            break;
+        }
+        if ready.elapsed() > Duration::from_secs(60) {
+            bail!("the node is not idle after 60 s (sinfo: {:?}); see the logs in {}", states.trim(), work.display());
+        }
+        std::thread::sleep(Duration::from_secs(1));
+    }
+
+    step("cargo", &["build", "--release", "--quiet", "--locked", "-p", "dem-cli"], root)?;
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
+    let dem = target.join("release/dem");
+    let dem = dem.to_str().context("a target path in UTF-8")?;
+    let sweep = work.join("sweep.ron");
+    std::fs::write(&sweep, SWEEP)?;
+    let sweep = sweep.to_str().context("a work path in UTF-8")?;
+    let (straight, cluster) = (work.join("straight"), work.join("cluster"));
+    step(dem, &["sweep", sweep, "--out", straight.to_str().context("UTF-8")?], root)?;
+    let cluster_dir = cluster.to_str().context("UTF-8")?;
+    let args = ["sweep", sweep, "--slurm", "--out", cluster_dir, "--shards", "2", "--time", "00:10:00", "--submit"];
+    eprintln!("$ dem {}", args.join(" "));
+    let submitted = output(dem, &args)?;
+    let line = submitted.lines().find(|l| l.starts_with("submitted")).context("dem printed no job ids")?;
+    eprintln!("{line}");
+    let ids: Vec<&str> =
+        line.split_whitespace().filter(|w| w.chars().all(|c| c.is_ascii_digit()) && w.len() > 0).collect();
+    let (array_job, merge_job) = match ids.as_slice() {
+        [array, _tasks, merge, ..] => (array.to_string(), merge.to_string()),
+        _ => bail!("cannot read the job ids from {line:?}"),
+    };
+    let waiting = Instant::now();
+    loop {
+        let queue =
+            output("squeue", &["-h", "-j", &format!("{array_job},{merge_job}"), "-o", "%i %T"]).unwrap_or_default();
+        if queue.trim().is_empty() {
+            break;
+        }
+        if waiting.elapsed() > Duration::from_secs(600) {
+            bail!("the jobs are still queued after 10 min:\n{queue}");
+        }
+        std::thread::sleep(Duration::from_secs(2));
+    }
+    eprintln!(
+        "jobs {array_job} (array) and {merge_job} (merge) left the queue after {:.0} s",
+        waiting.elapsed().as_secs_f64()
+    );
+    for log in ["shard-1-of-2.log", "shard-2-of-2.log", "merge.log"] {
+        let text = std::fs::read_to_string(cluster.join("logs").join(log)).unwrap_or_else(|e| format!("(none: {e})"));
+        eprintln!(
+            "--- logs/{log}:\n{}",
+            text.lines().filter(|l| !l.starts_with("case ")).collect::<Vec<_>>().join("\n")
+        );
+    }
+    let mut failures = Vec::new();
+    match (results(&cluster), results(&straight)) {
+        (Ok(merged), Ok(alone)) if merged == alone => {
+            eprintln!("cor_sweep.csv: {} rows, identical to the unsharded run but for the wall times", merged.len() - 1)
+        }
+        (Ok(_), Ok(_)) => failures.push("cor_sweep.csv differs from the unsharded run's".to_string()),
+        (Err(e), _) | (_, Err(e)) => failures.push(format!("{e:#}")),
+    }
+    for name in ["energy_beta_b_0.676.csv", "fig3_cor.svg", "fig3_episodes.svg", "fig2_energy_beta_b_0.676.svg"] {
+        if std::fs::read(cluster.join(name)).ok() != std::fs::read(straight.join(name)).ok() {
+            failures.push(format!("{name} differs (or is missing)"));
+        }
+    }
+    drop(daemons);
+    if failures.is_empty() {
+        println!("slurm-check: PASS ({:.0} s in all)", started.elapsed().as_secs_f64());
+        Ok(())
+    } else {
+        println!("slurm-check: FAIL: {}", failures.join("; "));
+        bail!("the SLURM check failed; the daemons' logs are in {}", work.display())
+    }
+}
