@@ -151,10 +151,11 @@ pub fn slurm_check(root: &Path) -> Result<()> {
     let submitted = output(dem, &args)?;
     let line = submitted.lines().find(|l| l.starts_with("submitted")).context("dem printed no job ids")?;
     eprintln!("{line}");
+    // `submitted the sweep as job array A (2 tasks) and the merge as job M (…)`: the bare numbers are A and M.
     let ids: Vec<&str> =
-        line.split_whitespace().filter(|w| w.chars().all(|c| c.is_ascii_digit()) && w.len() > 0).collect();
+        line.split_whitespace().filter(|w| !w.is_empty() && w.chars().all(|c| c.is_ascii_digit())).collect();
     let (array_job, merge_job) = match ids.as_slice() {
-        [array, _tasks, merge, ..] => (array.to_string(), merge.to_string()),
+        [array, merge] => (array.to_string(), merge.to_string()),
         _ => bail!("cannot read the job ids from {line:?}"),
     };
     let waiting = Instant::now();
@@ -177,7 +178,7 @@ pub fn slurm_check(root: &Path) -> Result<()> {
         let text = std::fs::read_to_string(cluster.join("logs").join(log)).unwrap_or_else(|e| format!("(none: {e})"));
         eprintln!(
             "--- logs/{log}:\n{}",
-            text.lines().filter(|l| !l.starts_with("case ")).collect::<Vec<_>>().join("\n")
+            text.lines().filter(|l| !l.starts_with("case ") && !l.starts_with("  ")).collect::<Vec<_>>().join("\n")
         );
     }
     let mut failures = Vec::new();

@@ -62,6 +62,7 @@ pub fn accuracy(out: &Path) -> Result<()> {
             curves: vec![Curve {
                 label: "velocity Verlet, dt = 0.95 ... 0.01 of the stable limit".to_string(),
                 points: rows.iter().map(|r| (r[5], r[3])).collect(),
+                errors: None,
             }],
             legend: SeriesLabelPosition::UpperRight,
             reference: None,
@@ -88,6 +89,7 @@ pub fn accuracy(out: &Path) -> Result<()> {
             .map(|&b| Curve {
                 label: format!("flexible rods, beta_b = {b}"),
                 points: model_rows.iter().filter(|r| r[1] == b).map(|r| (r[0], r[column])).collect(),
+                errors: None,
             })
             .collect()
     };

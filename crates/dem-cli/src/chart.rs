@@ -1,5 +1,5 @@
-//! Charts as SVG (plotters): curves of (x, y) points, optionally on a log x axis, with a legend and a
-//! dashed horizontal reference line.
+//! Charts as SVG (plotters): curves of (x, y) points, optionally on a log x axis and with vertical error
+//! bars, with a legend and a dashed horizontal reference line.
 
 use crate::output::write_atomically;
 use anyhow::{Result, anyhow};
@@ -16,6 +16,16 @@ pub struct Curve {
     pub label: String,
     /// Points, in order of x.
     pub points: Vec<(f64, f64)>,
+    /// The uncertainty of each point's y (half the error bar's height), or no error bars.
+    pub errors: Option<Vec<f64>>,
+}
+
+impl Curve {
+    /// Each point's error bar, `(x, y - error, y + error)` (none without errors).
+    fn bars(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
+        let errors = self.errors.iter().flatten();
+        self.points.iter().zip(errors).map(|(&(x, y), &e)| (x, y - e, y + e))
+    }
 }
 
 /// What to draw.
@@ -71,6 +81,19 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
             points
         );
     }
+    for curve in &chart.curves {
+        let errors = curve.errors.as_deref().unwrap_or_default();
+        let bad = errors.iter().any(|e| !(e.is_finite() && *e >= 0.0));
+        if curve.errors.is_some() && (errors.len() != curve.points.len() || bad) {
+            anyhow::bail!(
+                "cannot draw {}: curve `{}` has {} points but {} error bars, or an error that is not a finite number >= 0",
+                path.display(),
+                curve.label,
+                curve.points.len(),
+                errors.len()
+            );
+        }
+    }
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (900, 600)).into_drawing_area();
@@ -82,8 +105,13 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         } else {
             bounds(xs)
         };
-        let ys =
-            chart.curves.iter().flat_map(|c| c.points.iter().map(|p| p.1)).chain(chart.reference.iter().map(|r| r.1));
+        let bar_ends = chart.curves.iter().flat_map(|c| c.bars().flat_map(|(_, lo, hi)| [lo, hi]));
+        let ys = chart
+            .curves
+            .iter()
+            .flat_map(|c| c.points.iter().map(|p| p.1))
+            .chain(chart.reference.iter().map(|r| r.1))
+            .chain(bar_ends.filter(|y| !chart.log_y || *y > 0.0));
         let (y_lo, y_hi) = if chart.log_y {
             let (lo, hi) = ys.fold((f64::INFINITY, 0.0f64), |(lo, hi), y| (lo.min(y), hi.max(y)));
             (lo / 1.5, hi * 1.5)
@@ -109,6 +137,24 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
                         .map_err(|e| anyhow!("{e}"))?
                         .label(curve.label.clone())
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    // A bar from y - error to y + error, with caps 1/50 of the x axis wide.
+                    let cap = |x: f64, side: f64| {
+                        if chart.log_x {
+                            x * (x_hi / x_lo).powf(side / 100.0)
+                        } else {
+                            x + side * (x_hi - x_lo) / 100.0
+                        }
+                    };
+                    for (x, lo, hi) in curve.bars() {
+                        let lo = if chart.log_y && lo <= 0.0 { y_lo } else { lo };
+                        let lines = [
+                            vec![(x, lo), (x, hi)],
+                            vec![(cap(x, -1.0), lo), (cap(x, 1.0), lo)],
+                            vec![(cap(x, -1.0), hi), (cap(x, 1.0), hi)],
+                        ];
+                        plot.draw_series(lines.into_iter().map(|l| PathElement::new(l, color.stroke_width(1))))
+                            .map_err(|e| anyhow!("{e}"))?;
+                    }
                     // Markers only where they can be told apart; dense time series are lines.
                     if curve.points.len() <= MAX_MARKED_POINTS {
                         plot.draw_series(curve.points.iter().map(|&p| Circle::new(p, 3, color.filled())))
@@ -159,4 +205,56 @@ pub fn draw(path: &Path, chart: &Chart<'_>) -> Result<()> {
         root.present().map_err(|e| anyhow!("{e}"))?;
     }
     write_atomically(path, |out| out.write_all(svg.as_bytes()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chart(errors: Option<Vec<f64>>) -> Chart<'static> {
+        let curve = Curve { label: "tau*".into(), points: vec![(1e6, 0.5), (1e7, 0.7), (1e8, 0.6)], errors };
+        Chart {
+            title: "t",
+            x_label: "x",
+            y_label: "y",
+            log_x: true,
+            log_y: false,
+            curves: vec![curve],
+            legend: SeriesLabelPosition::LowerRight,
+            reference: None,
+        }
+    }
+
+    fn svg(chart: &Chart<'_>, name: &str) -> String {
+        let path = std::env::temp_dir().join(format!("dem-chart-{}-{name}.svg", std::process::id()));
+        draw(&path, chart).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        text
+    }
+
+    #[test]
+    fn error_bars_add_a_bar_and_two_caps_per_point_and_widen_the_y_range() {
+        let plain = svg(&chart(None), "plain");
+        let barred = svg(&chart(Some(vec![0.05, 0.0, 0.2])), "barred");
+        // The curve's colour (blue) 1 px wide: only the bars (the curve and its legend are 2 px, the mesh black).
+        let bars = |svg: &str| svg.matches(r##"stroke="#0000FF" stroke-width="1""##).count();
+        assert_eq!((bars(&plain), bars(&barred)), (0, 9), "three points, a bar and two caps each");
+        // The y axis reaches 0.6 + 0.2 = 0.8 with the bars only (ticks every 0.05).
+        let ticks = |svg: &str| -> Vec<String> {
+            svg.split("</text>").filter_map(|t| t.rsplit('>').next()).map(str::to_string).collect()
+        };
+        let has = |svg: &str, tick: &str| ticks(svg).iter().any(|t| t.trim() == tick);
+        assert!(has(&barred, "0.8") && !has(&plain, "0.8"), "{:?}", ticks(&barred));
+    }
+
+    #[test]
+    fn error_bars_must_match_the_points_and_be_finite() {
+        let path = std::env::temp_dir().join(format!("dem-chart-{}-bad.svg", std::process::id()));
+        for errors in [vec![0.1], vec![0.1, f64::NAN, 0.1], vec![0.1, -0.1, 0.1]] {
+            let error = draw(&path, &chart(Some(errors))).unwrap_err().to_string();
+            assert!(error.contains("curve `tau*` has 3 points but"), "{error}");
+        }
+        assert!(!path.exists());
+    }
 }

@@ -32,6 +32,7 @@ pub fn energy_chart(path: &Path, title: &str, series: &[EnergySample]) -> Result
     let curve = |label: &str, f: fn(&EnergySample) -> f64| Curve {
         label: label.to_string(),
         points: series.iter().map(|e| (e.time * 1e3, f(e))).collect(),
+        errors: None,
     };
     draw(
         path,

@@ -134,6 +134,7 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
     let curve = |label: &str, column: usize| Curve {
         label: label.to_string(),
         points: rows.iter().map(|r| (r[0], r[column])).collect(),
+        errors: None,
     };
     draw(
         &out.join("stress.svg"),
@@ -218,6 +219,7 @@ pub fn shear_results(
         .map(|&b| Curve {
             label: format!("beta_b = {b}"),
             points: rows.iter().filter(|r| r[1] == b).map(|r| (r[0], r[2])).collect(),
+            errors: Some(rows.iter().filter(|r| r[1] == b).map(|r| r[3]).collect()),
         })
         .collect();
     draw(

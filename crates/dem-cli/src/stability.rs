@@ -134,6 +134,7 @@ pub fn stability(out: &Path) -> Result<()> {
     let curve = |label: &str, column: usize| Curve {
         label: label.to_string(),
         points: rows.iter().map(|r| (r[0], r[column])).collect(),
+        errors: None,
     };
     draw(
         &out.join("stability.svg"),

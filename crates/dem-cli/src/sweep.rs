@@ -104,6 +104,7 @@ pub fn collision_results(
             .map(|&b| Curve {
                 label: format!("beta_b = {b}"),
                 points: rows.iter().filter(|r| r[1] == b).map(|r| (r[0], r[column])).collect(),
+                errors: None,
             })
             .collect()
     };
