@@ -167,7 +167,12 @@ impl OutputFolder {
             _ => None,
         };
         let lock = OutputLock::acquire(folder, part)?;
-        remove_stale_temporaries(folder);
+        // A part leaves the others' temporaries alone: on a cluster they may be written by a live process of
+        // another node, whose id means nothing here. (Left by a killed part, they are ignored, being hidden,
+        // and removed by the next whole-folder run: the merge.)
+        if part.is_none() {
+            remove_stale_temporaries(folder);
+        }
         let name = manifest_name(part);
         // The names before the manifests: a part declares a file in its manifest before it creates it, so
         // every name seen here is declared in the manifests read next.
