@@ -147,6 +147,7 @@ fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> Re
     let curve = |label: &str, column: usize| Curve {
         label: label.into(),
         points: rows.iter().map(|r| (r[0], r[column])).collect(),
+        errors: None,
     };
     draw(
         &out.join("energy.svg"),
