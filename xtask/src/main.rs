@@ -50,6 +50,8 @@ fn figures() -> Result<()> {
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;
     for (out, command) in studies {
+        // A scratch folder of this task's own (it may predate manifests): cleared so every figure is re-measured.
+        let _ = std::fs::remove_dir_all(root().join(out));
         let mut args = vec!["run", "--release", "--quiet", "-p", "dem-cli", "--"];
         args.extend_from_slice(command);
         // Always measured afresh: `--force` replaces the results (and a sweep's kept cases) of the last time.
