@@ -116,17 +116,14 @@ pub struct GeneralScene {
 
 impl GeneralScene {
     /// The scene with its material's friction and damping set from its `contact_law` (if any).
-    pub fn normalized(mut self) -> Self {
+    pub fn normalized(self) -> Self {
         // A wall's own material keeps its own friction and damping ratio.
-        if let Some(law) = &self.contact_law {
-            self.contact = law.apply_to(&self.contact);
-        }
-        self
+        Self { contact: dem_shear::law_choice::normalized(self.contact_law.as_ref(), &self.contact), ..self }
     }
 
     /// The contact law the scene runs.
     pub fn contact_law(&self) -> ContactLawChoice {
-        self.contact_law.unwrap_or_else(|| ContactLawChoice::from_material(&self.contact))
+        dem_shear::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
     /// Checks every value of the scene.
@@ -145,10 +142,6 @@ impl GeneralScene {
                 return Err(invalid("particles.velocity", f64::NAN, "a finite vector, m/s"));
             }
         }
-        if let Some(law) = &self.contact_law {
-            law.validate("contact_law")?;
-        }
-        self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         dem_shear::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let Boundaries::Periodic(x, y, z) = self.boundaries {
             for (field, l) in [("boundaries.x", x), ("boundaries.y", y), ("boundaries.z", z)] {

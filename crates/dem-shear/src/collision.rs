@@ -185,10 +185,6 @@ impl CollisionScene {
     pub fn validate(&self) -> Result<(), CollisionError> {
         let positive = SceneError::positive;
         self.rod.validate()?;
-        if let Some(law) = &self.contact_law {
-            law.validate("contact_law")?;
-        }
-        self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
@@ -256,16 +252,13 @@ impl CollisionScene {
     }
 
     /// The scene with its material's friction and damping set from its `contact_law` (if any).
-    pub fn normalized(mut self) -> Self {
-        if let Some(law) = &self.contact_law {
-            self.contact = law.apply_to(&self.contact);
-        }
-        self
+    pub fn normalized(self) -> Self {
+        Self { contact: crate::law_choice::normalized(self.contact_law.as_ref(), &self.contact), ..self }
     }
 
     /// The contact law the scene runs.
     pub fn contact_law(&self) -> ContactLawChoice {
-        self.contact_law.unwrap_or_else(|| ContactLawChoice::from_material(&self.contact))
+        crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
     /// The same scene with rigid rods.

@@ -166,6 +166,16 @@ impl std::fmt::Display for ContactLawChoice {
     }
 }
 
+/// `material` with the friction and damping ratio of `choice` (unchanged without one).
+pub fn normalized(choice: Option<&ContactLawChoice>, material: &ContactMaterial) -> ContactMaterial {
+    choice.map_or(*material, |law| law.apply_to(material))
+}
+
+/// The law a scene runs: its `contact_law`, or the short form of its material.
+pub fn resolved(choice: Option<&ContactLawChoice>, material: &ContactMaterial) -> ContactLawChoice {
+    choice.copied().unwrap_or_else(|| ContactLawChoice::from_material(material))
+}
+
 /// The time-step advice for a scene's contacts: the material's Hertz formula for the Hertz law (the one the
 /// studies' figures were made with), the contact law itself (its stiffness and dashpots probed) otherwise,
 /// so that a Hooke spring gets a Hooke step.
@@ -185,11 +195,15 @@ pub fn contact_advice<S: dem_geometry::Space, C: dem_contact::ContactLaw, B: dem
     }
 }
 
-/// Checks a scene's `contact_law` against its material: with a law, the material's friction and damping
-/// ratio must be the law's (as [`ContactLawChoice::apply_to`] makes them; the CLI does so on reading).
+/// Checks a scene's contact section: the `contact_law` (first: its parameters set the material's), the
+/// material, and that the material's friction and damping ratio are the law's (as
+/// [`ContactLawChoice::apply_to`] makes them; the CLI does so on reading).
 pub fn check_contact_law(choice: Option<&ContactLawChoice>, material: &ContactMaterial) -> Result<(), SceneError> {
+    if let Some(law) = choice {
+        law.validate("contact_law")?;
+    }
+    material.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
     let Some(law) = choice else { return Ok(()) };
-    law.validate("contact_law")?;
     let allowed = |what: &str, value: f64| format!("{value} as `contact_law` gives (leave the {what} to the law)");
     if material.friction != law.friction() {
         let allowed = allowed("friction", law.friction());

@@ -225,16 +225,13 @@ impl ShearCellScene {
     }
 
     /// The scene with its material's friction and damping set from its `contact_law` (if any).
-    pub fn normalized(mut self) -> Self {
-        if let Some(law) = &self.contact_law {
-            self.contact = law.apply_to(&self.contact);
-        }
-        self
+    pub fn normalized(self) -> Self {
+        Self { contact: crate::law_choice::normalized(self.contact_law.as_ref(), &self.contact), ..self }
     }
 
     /// The contact law the scene runs.
     pub fn contact_law(&self) -> ContactLawChoice {
-        self.contact_law.unwrap_or_else(|| ContactLawChoice::from_material(&self.contact))
+        crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
     /// Steps to the total strain at the time step `dt`.
@@ -253,10 +250,6 @@ impl ShearCellScene {
         let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
         let positive = SceneError::positive;
         self.rod.validate()?;
-        if let Some(law) = &self.contact_law {
-            law.validate("contact_law")?;
-        }
-        self.contact.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
         check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
