@@ -121,6 +121,7 @@ emit('scene_gravity_nan', sub(g, 'gravity: (0.0, 0.0, -9.81)', 'gravity: (0.0, N
 emit('scene_stop_when_at_rest_two', sub(g, 'stop_when_at_rest: 1.0e-3', 'stop_when_at_rest: 2.0'), 'stop_when_at_rest')
 emit('scene_contact_law_restitution_zero', sub(g, 'Restitution(0.5)', 'Restitution(0.0)'), 'contact_law.damping')
 emit('scene_periodic_zero', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: Periodic(0.0, 0.01, 0.01),'), 'boundaries.x', located=True)
+emit('scene_placement_count_huge', sub(g, 'Random(count: 12', 'Random(count: 18446744073709551615'), 'memory', located=True)
 emit('scene_duration_1e300', sub(g, 'duration: 0.3', 'duration: 1.0e300'), 'max_estimated_hours', located=False)
 # --- sweeps
 f3 = FIG3

@@ -4,7 +4,8 @@
 //! read, validated and planned — every check before a first step. Each must give `Ok` or an error, never a
 //! panic or an abort; and a refusal names the file. Run briefly in CI (a few hundred cases, a fixed seed);
 //! `PROPTEST_CASES=100000 PROPTEST_RNG_SEED=$RANDOM cargo test -p dem-cli parser_fuzz` fuzzes longer (it found
-//! the panic of a rod of 1e19 m spheres, now in the corpus).
+//! a panic (a rod of spheres without inertia), an overflow (a count of 2^64 - 1 rods) and a start-up of minutes
+//! (rods placed 1e6 m apart: every clump a shape of its own, each searched), all fixed and in the corpus).
 
 use crate::checkpoint::{CheckpointWriter, RunOptions, seal};
 use crate::laws::{ShearStart, check_checkpoint, shear};
@@ -45,6 +46,7 @@ fn scenes() -> Vec<String> {
         }
     }
     texts.push(std::fs::read_to_string(root.join("tests/data/tiny_shear.ron")).unwrap());
+    texts.push(std::fs::read_to_string(root.join("tests/data/tiny_pour.ron")).unwrap());
     texts
 }
 

@@ -326,9 +326,12 @@ fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inerti
     }
     let mut step = PI / polar_steps as f64;
     for _ in 0..30 {
-        let mut moved = true;
-        while moved {
+        // A converged climb moves a few times per step size; rounding noise on a flat ridge (a shape at the
+        // edge of f64's precision, found by fuzzing) could keep it creeping for minutes: at most 64 moves.
+        let (mut moved, mut moves) = (true, 0);
+        while moved && moves < 64 {
             moved = false;
+            moves += 1;
             for (du, dv) in [(step, 0.0), (-step, 0.0), (0.0, step), (0.0, -step)] {
                 let value = at(polar + du, azimuth + dv);
                 if value > best {
@@ -339,6 +342,28 @@ fn largest_tangential_rotation(branch_vector: &Vec3, radius: f64, inverse_inerti
         step *= 0.5;
     }
     best
+}
+
+/// Distinct clump shapes whose mobilities are searched; the others get [`mobility_bound`].
+const SEARCHED_SHAPES: usize = 16;
+
+/// An upper bound of a clump's contact mobilities, without a search: `(p x t)^T I^-1 (p x t) <= |p|^2
+/// lambda_max(I^-1)`, with `|p| <= |r| + R` tangentially and the branch vector `r` normally, so
+/// `1/M + |r|^2 lambda_max` and `1/M + (|r| + R)^2 lambda_max` (a smaller, safe time step).
+fn mobility_bound(body: &Body, s: &Spheres, displacement: &dyn Fn(&Vec3, &Vec3) -> Vec3) -> ContactMobility {
+    let mass = body.mass(s);
+    let centre = body.centre_of_mass(s, displacement);
+    let Some(inverse_inertia) = body.inertia_tensor(s, displacement).try_inverse() else {
+        return ContactMobility { normal: f64::INFINITY, tangential: f64::INFINITY };
+    };
+    let largest = inverse_inertia.symmetric_eigenvalues().max();
+    body.spheres().fold(ContactMobility { normal: 0.0, tangential: 0.0 }, |most, k| {
+        let r = displacement(&s.position[k], &centre).norm();
+        ContactMobility {
+            normal: most.normal.max(1.0 / mass + r * r * largest),
+            tangential: most.tangential.max(1.0 / mass + (r + s.radius[k]).powi(2) * largest),
+        }
+    })
 }
 
 /// The largest contact mobilities over the bodies of a scene, and the lightest body's mass.
@@ -363,6 +388,9 @@ pub(crate) fn most_mobile(
                     normal: shared.normal * (1.0 + 1e-8),
                     tangential: shared.tangential * (1.0 + 1e-8),
                 },
+                // Past a few shapes (a mixture, or clumps whose shapes differ at the rounding of huge
+                // coordinates) the search per shape would dominate start-up: the cheap upper bound instead.
+                None if shapes.len() >= SEARCHED_SHAPES => mobility_bound(body, s, displacement),
                 None => {
                     let own = contact_mobility(body, s, displacement);
                     shapes.insert(key, own);
@@ -461,4 +489,33 @@ pub fn advise_time_step(inputs: &TimeStepInputs<'_>) -> TimeStepAdvice {
         .unwrap_or(StabilityLimit { limit: f64::INFINITY, source: LimitSource::Contact { impact_speed: 0.0 } });
     let recommended = (0.5 * stable.limit).min(contact_time.map_or(f64::INFINITY, |t| t / STEPS_PER_CONTACT));
     TimeStepAdvice { stable, contact_time, recommended }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dem_core::BodyKind;
+
+    #[test]
+    fn the_cheap_mobility_bound_is_above_the_searched_mobility() {
+        // Rods of 2 to 6 spheres at several tilts: the bound used past SEARCHED_SHAPES shapes must never be
+        // below the searched value (it would give a time step above the stable one).
+        for n in 2..=6usize {
+            for tilt in [0.0f64, 0.3, 1.1] {
+                let mut spheres = Spheres::with_capacity(n);
+                let mut bodies = Bodies::default();
+                let body = bodies.push(n, BodyKind::Rigid);
+                let axis = Vec3::new(tilt.cos(), tilt.sin(), 0.2).normalize();
+                for k in 0..n {
+                    spheres.push(axis * (k as f64 * 1e-3), 0.5e-3, 2500.0, body);
+                }
+                let displacement = |a: &Vec3, b: &Vec3| a - b;
+                let body = &bodies.list[0];
+                let searched = contact_mobility(body, &spheres, &displacement);
+                let bound = mobility_bound(body, &spheres, &displacement);
+                assert!(bound.normal >= searched.normal * (1.0 - 1e-12), "n {n}: {bound:?} < {searched:?}");
+                assert!(bound.tangential >= searched.tangential * (1.0 - 1e-12), "n {n}: {bound:?} < {searched:?}");
+            }
+        }
+    }
 }

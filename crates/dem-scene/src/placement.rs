@@ -58,7 +58,7 @@ impl Placement {
                 if !(finite(origin) && finite(spacing) && spacing.iter().all(|s| *s > 0.0)) {
                     return Err(invalid("placement.spacing", spacing.x, "finite and > 0 on every axis"));
                 }
-                if counts.0 * counts.1 * counts.2 == 0 {
+                if counts.0 == 0 || counts.1 == 0 || counts.2 == 0 {
                     return Err(invalid("placement.counts", 0.0, "at least 1 along every axis"));
                 }
                 if !(finite(axis) && axis.norm() > 0.0) {
@@ -74,11 +74,12 @@ impl Placement {
         Ok(())
     }
 
-    /// How many rods the placement asks for, if known without reading a file.
-    pub fn count(&self) -> Option<usize> {
+    /// How many rods the placement asks for, if known without reading a file (as a float: a count of
+    /// 2^64 - 1 rods must be refused by the memory budget, not overflow).
+    pub fn count(&self) -> Option<f64> {
         match self {
-            Placement::Random { count, .. } => Some(*count),
-            Placement::Lattice { counts, .. } => Some(counts.0 * counts.1 * counts.2),
+            Placement::Random { count, .. } => Some(*count as f64),
+            Placement::Lattice { counts, .. } => Some(counts.0 as f64 * counts.1 as f64 * counts.2 as f64),
             Placement::File(_) => None,
         }
     }

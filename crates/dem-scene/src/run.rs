@@ -183,8 +183,8 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     memory_limit_bytes: f64,
 ) -> Result<Prepared<S, C, B>, GeneralError> {
     scene.validate()?;
-    let known: usize = scene.particles.iter().map(|k| k.placement.count().unwrap_or(0) * k.rod.spheres).sum();
-    Cost::of(known as f64, 0.0).check_memory(memory_limit_bytes)?;
+    let known: f64 = scene.particles.iter().map(|k| k.placement.count().unwrap_or(0.0) * k.rod.spheres as f64).sum();
+    Cost::of(known, 0.0).check_memory(memory_limit_bytes)?;
     let Built { spheres, bodies, kinds, impact_speed } = build(scene, folder)?;
     let mut world = World::new(spheres, bodies, space);
     world.gravity = (scene.gravity.norm() > 0.0).then_some(scene.gravity);
