@@ -2,15 +2,10 @@
 //! of two spheres (rods of one sphere) gives the restitution its damping asks for, with Hooke and with
 //! Hertz, and the time step follows the law (a soft Hooke spring gets a longer step than Hertz).
 
-use std::path::PathBuf;
 use std::process::Command;
 
-fn scratch(name: &str) -> PathBuf {
-    let folder = std::env::temp_dir().join(format!("dem-laws-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&folder);
-    std::fs::create_dir_all(&folder).unwrap();
-    folder
-}
+mod common;
+use common::scratch;
 
 /// Runs a two-sphere collision with `law` and returns `(COR, time step)` from its summary.
 fn collide(name: &str, law: &str) -> (f64, f64) {

@@ -3,18 +3,14 @@
 //! not write is refused even then, an unwritable `--out` is refused before any work with its cause,
 //! temporaries of a killed run are cleaned, a resume keeps its options, and `dem check` checks every file.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
+
+mod common;
+use common::scratch;
 
 fn dem(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dem")).args(args).output().unwrap()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let folder = std::env::temp_dir().join(format!("dem-folders-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&folder);
-    std::fs::create_dir_all(&folder).unwrap();
-    folder
 }
 
 fn tiny_shear() -> String {

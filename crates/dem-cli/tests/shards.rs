@@ -6,6 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+mod common;
+use common::scratch;
+
 fn dem(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));
     for arg in args {
@@ -21,13 +24,6 @@ fn stderr(output: &Output) -> String {
 fn ok(output: Output) -> Output {
     assert!(output.status.success(), "{}", stderr(&output));
     output
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let folder = std::env::temp_dir().join(format!("dem-shards-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&folder);
-    std::fs::create_dir_all(&folder).unwrap();
-    folder
 }
 
 /// A small collision sweep that calibrates `beta_c` (so every shard calibrates), 9 cases of unequal cost.

@@ -6,17 +6,13 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+mod common;
+use common::scratch;
+
 fn dem() -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));
     command.stdout(Stdio::null()).stderr(Stdio::piped());
     command
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let folder = std::env::temp_dir().join(format!("dem-sweep-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&folder);
-    std::fs::create_dir_all(&folder).unwrap();
-    folder
 }
 
 /// A small collision sweep with rigid rods' `beta_c` given (no calibration).
