@@ -41,15 +41,30 @@ fn run(program: &str, args: &[&str]) -> Result<()> {
 }
 
 fn figures() -> Result<()> {
-    let studies: [(&str, &[&str]); 4] = [
-        ("out/fig3", &["sweep", "configs/fig3_cor_sweep.ron"]),
-        ("out/fig5", &["sweep", "configs/fig5_shear_sweep.ron"]),
-        ("out/stability", &["stability"]),
-        ("out/accuracy", &["accuracy"]),
+    // Each study's folder, its command, and the files copied under another name (a sweep's `results.csv`,
+    // and Fig. 2's energy histories: cases 006 and 045 of the Fig. 3 sweep, E_b = 1e8 Pa with beta_b 0 and
+    // 0.676); every other CSV and SVG at the folder's top keeps its name.
+    type Study<'a> = (&'a str, &'a [&'a str], &'a [(&'a str, &'a str)]);
+    let studies: [Study; 5] = [
+        (
+            "out/fig3",
+            &["sweep", "configs/fig3_cor_sweep.ron"],
+            &[
+                ("results.csv", "cor_sweep.csv"),
+                ("cases/006/energy.csv", "energy_beta_b_0.csv"),
+                ("cases/006/energy.svg", "fig2_energy_beta_b_0.svg"),
+                ("cases/045/energy.csv", "energy_beta_b_0.676.csv"),
+                ("cases/045/energy.svg", "fig2_energy_beta_b_0.676.svg"),
+            ],
+        ),
+        ("out/fig5", &["sweep", "configs/fig5_shear_sweep.ron"], &[("results.csv", "shear_sweep.csv")]),
+        ("out/lun", &["sweep", "configs/lun_validation.ron"], &[("results.csv", "lun_validation.csv")]),
+        ("out/stability", &["stability"], &[]),
+        ("out/accuracy", &["accuracy"], &[]),
     ];
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;
-    for (out, command) in studies {
+    for (out, command, renamed) in studies {
         // A scratch folder of this task's own (it may predate manifests): cleared so every figure is re-measured.
         let _ = std::fs::remove_dir_all(root().join(out));
         let mut args = vec!["run", "--release", "--quiet", "-p", "dem-cli", "--"];
@@ -59,9 +74,15 @@ fn figures() -> Result<()> {
         run("cargo", &args)?;
         for entry in std::fs::read_dir(root().join(out))? {
             let path = entry?.path();
-            if path.extension().is_some_and(|e| e == "svg" || e == "csv") {
-                std::fs::copy(&path, target.join(path.file_name().expect("a file")))?;
+            let name = path.file_name().expect("a file").to_string_lossy().to_string();
+            let kept = renamed.iter().any(|(from, _)| *from == name);
+            if !kept && path.extension().is_some_and(|e| e == "svg" || e == "csv") {
+                std::fs::copy(&path, target.join(name))?;
             }
+        }
+        for (from, to) in renamed {
+            std::fs::copy(root().join(out).join(from), target.join(to))
+                .with_context(|| format!("cannot copy {out}/{from} to figures/{to}"))?;
         }
     }
     eprintln!("figures written to {}", target.display());

@@ -12,23 +12,24 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// The sweep submitted: 9 cases of unequal cost, `beta_c` calibrated by each shard.
-const SWEEP: &str = "CollisionSweep((
-    base: (
+/// The sweep submitted: 9 cases of unequal cost (bond damping × bond modulus, and rigid rods), each
+/// calibrating `beta_c`.
+const SWEEP: &str = "Sweep((
+    base: TwoRodCollision((
         rod: (spheres: 6, sphere_diameter: 1.0e-3, density: 2500.0),
-        model: Rigid,
+        model: Flexible((youngs_modulus: 1.0e8, poisson_ratio: 0.3, damping_ratio: 0.0)),
         contact: (youngs_modulus: 1.0e8, poisson_ratio: 0.3, friction: 0.0, damping_ratio: 0.0),
         calibrate_rigid_cor: Some(0.95),
         impact_speed: 1.0,
         gap: 0.05e-3,
         separation_distance: 3.0e-3,
         max_time: 0.05,
-    ),
-    bond_poisson_ratio: 0.3,
-    bond_youngs_moduli: [1.0e6, 1.0e7, 1.0e8, 1.0e9],
-    bond_damping_ratios: [0.0, 0.676],
-    energy_history_youngs_modulus: 1.0e8,
-    energy_history_damping_ratios: [0.676],
+    )),
+    cases: [
+        Grid([(\"model.Flexible.damping_ratio\", [0.0, 0.676]), (\"model.Flexible.youngs_modulus\", [1.0e6, 1.0e7, 1.0e8, 1.0e9])]),
+        Zip([(\"model\", [Rigid])]),
+    ],
+    charts: [(file: \"cor\", y: \"cor\", x: \"model.Flexible.youngs_modulus\", curves: \"model.Flexible.damping_ratio\")],
 ))
 ";
 
@@ -93,11 +94,20 @@ fn slurm_conf(node: &str, host: &str, state: &Path) -> String {
     )
 }
 
-/// `cor_sweep.csv` of `folder` without its last (wall-time) column.
+/// `results.csv` of `folder` without its wall-time column (the last but one).
 fn results(folder: &Path) -> Result<Vec<String>> {
-    let path = folder.join("cor_sweep.csv");
+    let path = folder.join("results.csv");
     let text = std::fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
-    Ok(text.lines().map(|l| l.rsplit_once(',').map_or(l, |(rest, _)| rest).to_string()).collect())
+    Ok(text
+        .lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            if cells.len() >= 2 {
+                cells.remove(cells.len() - 2);
+            }
+            cells.join(",")
+        })
+        .collect())
 }
 
 pub fn slurm_check(root: &Path) -> Result<()> {
@@ -184,12 +194,14 @@ pub fn slurm_check(root: &Path) -> Result<()> {
     let mut failures = Vec::new();
     match (results(&cluster), results(&straight)) {
         (Ok(merged), Ok(alone)) if merged == alone => {
-            eprintln!("cor_sweep.csv: {} rows, identical to the unsharded run but for the wall times", merged.len() - 1)
+            eprintln!("results.csv: {} rows, identical to the unsharded run but for the wall times", merged.len() - 1)
         }
-        (Ok(_), Ok(_)) => failures.push("cor_sweep.csv differs from the unsharded run's".to_string()),
+        (Ok(_), Ok(_)) => failures.push("results.csv differs from the unsharded run's".to_string()),
         (Err(e), _) | (_, Err(e)) => failures.push(format!("{e:#}")),
     }
-    for name in ["energy_beta_b_0.676.csv", "fig3_cor.svg", "fig3_episodes.svg", "fig2_energy_beta_b_0.676.svg"] {
+    let mut names = vec!["cor.svg".to_string()];
+    names.extend((0..9).flat_map(|k| [format!("cases/{k:03}/energy.csv"), format!("cases/{k:03}/energy.svg")]));
+    for name in &names {
         if std::fs::read(cluster.join(name)).ok() != std::fs::read(straight.join(name)).ok() {
             failures.push(format!("{name} differs (or is missing)"));
         }

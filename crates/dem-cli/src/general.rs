@@ -43,6 +43,20 @@ pub fn plan(scene: &GeneralScene, origin: &str, memory: f64) -> Result<RunPlan, 
 
 /// Runs a general scene and writes its results under `out`, a snapshot every `snapshot_every` samples.
 pub fn run(scene: &GeneralScene, origin: &str, out: &Path, snapshot_every: usize) -> Result<()> {
+    let (_, text) = run_in(scene, origin, out, snapshot_every, true)?;
+    print!("{text}");
+    println!("results in {}", out.display());
+    Ok(())
+}
+
+/// [`run`] without printing (progress lines only with `log`): the result and the summary written.
+pub fn run_in(
+    scene: &GeneralScene,
+    origin: &str,
+    out: &Path,
+    snapshot_every: usize,
+    log: bool,
+) -> Result<(GeneralResult, String)> {
     struct Run<'a, 'o> {
         scene: &'a GeneralScene,
         folder: &'a Path,
@@ -70,7 +84,7 @@ pub fn run(scene: &GeneralScene, origin: &str, out: &Path, snapshot_every: usize
     let duration = scene.duration;
     let mut next_tenth = 1;
     let mut progress = |time: f64| {
-        if time >= 0.1 * next_tenth as f64 * duration && next_tenth < 10 {
+        if log && time >= 0.1 * next_tenth as f64 * duration && next_tenth < 10 {
             let elapsed = start.elapsed().as_secs_f64();
             eprintln!("t = {time:.4} of {duration} s, {elapsed:.1} s so far");
             next_tenth = (10.0 * time / duration).floor() as usize + 1;
@@ -111,9 +125,7 @@ pub fn run(scene: &GeneralScene, origin: &str, out: &Path, snapshot_every: usize
     }
     text += &format!("wall time: {wall:.2} s\n");
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
-    print!("{text}");
-    println!("results in {}", out.display());
-    Ok(())
+    Ok((result, text))
 }
 
 fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> Result<()> {

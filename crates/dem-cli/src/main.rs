@@ -11,10 +11,10 @@
 
 mod accuracy;
 mod bench;
-mod calibration;
 mod cases;
 mod chart;
 mod checkpoint;
+mod field_sweep;
 mod general;
 mod laws;
 mod lock;
@@ -23,6 +23,7 @@ mod output;
 #[cfg(test)]
 mod parser_fuzz;
 mod plan;
+mod ron_tree;
 mod run;
 mod scene;
 mod shard;
@@ -31,6 +32,7 @@ mod slurm;
 mod snapshots;
 mod stability;
 mod sweep;
+mod sweep_results;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -231,7 +233,7 @@ fn builtin(out: &Path, command: &str, force: bool, study: fn(&Path) -> anyhow::R
 fn sweep_plan(file: &Path, shard: Option<shard::Shard>) -> anyhow::Result<()> {
     let (text, origin) = scene::read(file)?;
     let parsed = scene::parse(&text, &origin)?;
-    if let scene::SceneFile::TwoRodCollision(_) | scene::SceneFile::ShearFlow(_) = parsed {
+    if !parsed.is_sweep() {
         anyhow::bail!("{origin} holds a single scene, not a sweep: `dem check {origin}` shows its plan");
     }
     let plan = plan::plan(&parsed, &text, &origin)?;

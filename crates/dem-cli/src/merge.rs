@@ -1,14 +1,12 @@
 //! `dem sweep merge SWEEP.ron DIR… --out OUT`: the results of a sweep from the cases its shards kept in one
 //! or more folders: the same CSV and charts as the sweep run on one machine (the wall times aside).
 //!
-//! Every folder must be of this sweep (each manifest's input digest is the sweep file's), every case must be
-//! kept in one of them under its label, and the collision sweep's shards must agree on `beta_c`; otherwise
-//! the merge is refused, naming the folder or the missing cases, before it writes anything.
+//! Every folder must be of this sweep (each manifest's input digest is the sweep file's) and every case must
+//! be kept in one of them under its label; otherwise the merge is refused, naming the folder or the missing
+//! cases, before it writes anything. Each case's own outputs (`cases/NNN/`) are copied into `OUT`.
 
-use crate::calibration::Calibration;
 use crate::cases::{Outcomes, Provenance, case_path, read_case};
 use crate::output::{OutputFolder, Reuse, digest, manifests};
-use crate::plan::shear_cases;
 use crate::scene::{SceneFile, parse, read};
 use anyhow::{Context, Result, bail};
 use serde::de::DeserializeOwned;
@@ -18,7 +16,7 @@ use std::path::{Path, PathBuf};
 pub fn merge(path: &Path, folders: &[PathBuf], out: &Path) -> Result<()> {
     let (text, origin) = read(path)?;
     let file = parse(&text, &origin)?;
-    if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) | SceneFile::Scene(_) = file {
+    if !file.is_sweep() {
         bail!("{origin} holds a single scene, not a sweep: there is nothing to merge");
     }
     let input_digest = digest(text.as_bytes());
@@ -26,24 +24,46 @@ pub fn merge(path: &Path, folders: &[PathBuf], out: &Path) -> Result<()> {
         check_folder(folder, &input_digest, &origin)?;
     }
     let provenance = Provenance::Merged(folders.len());
-    match file {
-        SceneFile::CollisionSweep(sweep) => {
-            let calibration = Calibration::gather(folders)?;
-            let cases = calibration.cases(&sweep)?;
-            let outcomes = gather(folders, &cases, &origin)?;
-            let output = OutputFolder::open(out, "sweep merge", &origin, &text, Reuse::Continue, false)?;
-            crate::sweep::collision_results(&sweep, &calibration, &cases, &outcomes, out, &provenance)?;
-            output.complete()
+    let SceneFile::Sweep(sweep) = file else { unreachable!("refused above") };
+    let cases: Vec<(String, ())> = sweep.cases.iter().map(|c| (c.label.clone(), ())).collect();
+    let outcomes = gather(folders, &cases, &origin)?;
+    let output = OutputFolder::open(out, "sweep merge", &origin, &text, Reuse::Continue, false)?;
+    output.declare(&["cases"])?;
+    copy_case_folders(folders, cases.len(), out)?;
+    crate::sweep_results::results(&sweep, &outcomes, out, &provenance)?;
+    output.complete()
+}
+
+/// Copies each case's own outputs (`cases/NNN/`) from the first of `folders` that holds its record into
+/// `out`, with the record, so that the merged folder holds what an unsharded run writes (a folder that is
+/// `out` itself is left as it is).
+fn copy_case_folders(folders: &[PathBuf], cases: usize, out: &Path) -> Result<()> {
+    let same = |folder: &Path| match (std::fs::canonicalize(folder), std::fs::canonicalize(out)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    };
+    for k in 0..cases {
+        let Some(folder) = folders.iter().find(|f| case_path(f, k).exists()) else { continue };
+        if same(folder) {
+            continue;
         }
-        SceneFile::ShearSweep(sweep) => {
-            let cases = shear_cases(&sweep)?;
-            let outcomes = gather(folders, &cases, &origin)?;
-            let output = OutputFolder::open(out, "sweep merge", &origin, &text, Reuse::Continue, false)?;
-            crate::shear::shear_results(&sweep, &cases, &outcomes, out, &provenance)?;
-            output.complete()
+        let from = crate::sweep_results::case_folder(folder, k);
+        let to = crate::sweep_results::case_folder(out, k);
+        std::fs::create_dir_all(&to).with_context(|| format!("cannot create {}", to.display()))?;
+        if let Ok(entries) = std::fs::read_dir(&from) {
+            for entry in entries {
+                let entry = entry.with_context(|| format!("cannot read {}", from.display()))?;
+                if entry.file_type().is_ok_and(|t| t.is_file()) {
+                    let bytes = std::fs::read(entry.path())
+                        .with_context(|| format!("cannot read {}", entry.path().display()))?;
+                    crate::output::write_atomically(&to.join(entry.file_name()), |o| o.write_all(&bytes))?;
+                }
+            }
         }
-        SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) | SceneFile::Scene(_) => unreachable!("refused above"),
+        let record = std::fs::read(case_path(folder, k)).with_context(|| format!("cannot read case {k:03}"))?;
+        crate::output::write_atomically(&case_path(out, k), |o| o.write_all(&record))?;
     }
+    Ok(())
 }
 
 /// Refuses `folder` unless it is an output folder of the sweep whose text has `input_digest`.

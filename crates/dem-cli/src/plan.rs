@@ -3,56 +3,39 @@
 //! and `dem sweep` refuse a file whose plan fails.
 
 use crate::laws::{WithLaws, with_laws};
-use crate::scene::{CollisionSweep, SceneFile, ShearSweep, locate};
+use crate::scene::{SceneFile, locate};
 use anyhow::Result;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
-use dem_shear::{CollisionScene, Cost, RodModel, RunPlan, ShearCellScene};
+use dem_shear::{CollisionScene, Cost, RunPlan, ShearCellScene};
 
 /// The plan of a whole file: one line per case and the total.
 pub struct FilePlan {
-    /// `(case, plan)` per case.
+    /// `(case, plan)` per case, in the order of their indices (`OUT/cases/NNN.ron`).
     pub cases: Vec<(String, RunPlan)>,
-    /// How many of the first `cases` a sweep runs before its cases (a collision sweep's calibration), in
-    /// every shard.
-    pub before: usize,
 }
 
 impl FilePlan {
-    /// The cases of a sweep proper, in the order of their indices (`OUT/cases/NNN.ron`).
-    pub fn sweep_cases(&self) -> &[(String, RunPlan)] {
-        &self.cases[self.before..]
-    }
-
     /// What `dem sweep --plan` prints: every case (or `shard`'s) with its index and estimated cost, and the
     /// total.
     pub fn listing(&self, origin: &str, shard: Option<crate::shard::Shard>) -> String {
         let selected: Vec<usize> = match shard {
-            None => (0..self.sweep_cases().len()).collect(),
+            None => (0..self.cases.len()).collect(),
             Some(shard) => crate::shard::Part::of(shard, self).cases,
         };
         let mut text = match shard {
             None => format!("{origin}: {} cases\n", selected.len()),
             Some(shard) => {
-                format!("{origin}, shard {shard}: {} of {} cases\n", selected.len(), self.sweep_cases().len())
+                format!("{origin}, shard {shard}: {} of {} cases\n", selected.len(), self.cases.len())
             }
         };
         let line = |plan: &RunPlan| format!("dt {:.3e} s, {}", plan.time_step, plan.cost);
-        for (case, plan) in &self.cases[..self.before] {
-            let every = if shard.is_some() { " (in every shard)" } else { "" };
-            text.push_str(&format!("  first{every}: {case}: {}\n", line(plan)));
-        }
         for &k in &selected {
-            let (case, plan) = &self.sweep_cases()[k];
+            let (case, plan) = &self.cases[k];
             text.push_str(&format!("  {k:03} {case}: {}\n", line(plan)));
         }
-        let total = self.cases[..self.before]
-            .iter()
-            .map(|(_, p)| p.cost)
-            .chain(selected.iter().map(|&k| self.sweep_cases()[k].1.cost))
-            .reduce(Cost::then)
-            .unwrap_or(Cost::of(0.0, 0.0));
+        let total = selected.iter().map(|&k| self.cases[k].1.cost).reduce(Cost::then).unwrap_or(Cost::of(0.0, 0.0));
         match shard {
             None => text.push_str(&format!("in all: {total}")),
             Some(shard) => text.push_str(&format!("shard {shard}, in all: {total}")),
@@ -106,7 +89,6 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
         let job = PlanShear { scene, memory };
         with_laws(&scene.contact_law(), scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
     };
-    let before = usize::from(matches!(file, SceneFile::CollisionSweep(_)));
     let cases = match file {
         SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],
         SceneFile::ShearFlow(scene) => vec![("shear flow".into(), shear(scene)?)],
@@ -114,51 +96,19 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
             let plan = crate::general::plan(scene, origin, memory).map_err(|e| locate(text, origin, e.field(), &e))?;
             vec![("scene".into(), plan)]
         }
-        SceneFile::CollisionSweep(sweep) => {
-            let mut cases = vec![("rigid rods (and calibration)".to_string(), collision(&sweep.base)?)];
-            for (label, scene) in collision_cases(sweep)? {
-                cases.push((label, collision(&scene)?));
+        SceneFile::Sweep(sweep) => {
+            let mut cases = Vec::new();
+            for (k, case) in sweep.cases.iter().enumerate() {
+                // A general scene's files are read relative to the base's file.
+                let origin = if matches!(*case.scene, SceneFile::Scene(_)) { &sweep.base_origin } else { "case" };
+                let planned = plan_within(&case.scene, &case.text, origin, memory)
+                    .map_err(|e| crate::field_sweep::case_error(case, k, &e))?;
+                cases.push((case.label.clone(), planned.cases.into_iter().next().expect("one scene").1));
             }
             cases
         }
-        SceneFile::ShearSweep(sweep) => {
-            shear_cases(sweep)?.into_iter().map(|(label, scene)| Ok((label, shear(&scene)?))).collect::<Result<_>>()?
-        }
     };
-    Ok(FilePlan { cases, before })
-}
-
-/// The flexible cases of a collision sweep (the base's calibration not yet applied): the grid, then the
-/// energy histories.
-pub fn collision_cases(sweep: &CollisionSweep) -> Result<Vec<(String, CollisionScene)>> {
-    let flexible = |e: f64, b: f64| -> Result<CollisionScene> {
-        let bond = dem_core::BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
-        Ok(CollisionScene { model: RodModel::Flexible(bond), calibrate_rigid_cor: None, ..sweep.base.clone() })
-    };
-    let mut cases = Vec::new();
-    for &b in &sweep.bond_damping_ratios {
-        for &e in &sweep.bond_youngs_moduli {
-            cases.push((format!("E_b = {e:e} Pa, beta_b = {b}"), flexible(e, b)?));
-        }
-    }
-    let e = sweep.energy_history_youngs_modulus;
-    for &b in &sweep.energy_history_damping_ratios {
-        cases.push((format!("energy history E_b = {e:e} Pa, beta_b = {b}"), flexible(e, b)?));
-    }
-    Ok(cases)
-}
-
-/// The cases of a shear sweep: rigid rods first, then the grid.
-pub fn shear_cases(sweep: &ShearSweep) -> Result<Vec<(String, ShearCellScene)>> {
-    let mut cases = vec![("rigid rods".to_string(), ShearCellScene { model: RodModel::Rigid, ..sweep.base.clone() })];
-    for &b in &sweep.bond_damping_ratios {
-        for &e in &sweep.bond_youngs_moduli {
-            let bond = dem_core::BondMaterial::new(e, sweep.bond_poisson_ratio, b)?;
-            let scene = ShearCellScene { model: RodModel::Flexible(bond), ..sweep.base.clone() };
-            cases.push((format!("E_b = {e:e} Pa, beta_b = {b}"), scene));
-        }
-    }
-    Ok(cases)
+    Ok(FilePlan { cases })
 }
 
 struct PlanCollision<'a> {

@@ -70,6 +70,16 @@ fn summary(result: &CollisionResult, wall_seconds: f64) -> String {
     )
 }
 
+/// Writes a collision's `energy.csv`, `energy.svg` and `summary.txt` under `out`; returns the summary.
+/// The chart is titled `title`.
+pub fn write_collision(out: &Path, result: &CollisionResult, wall: f64, title: &str) -> Result<String> {
+    write_csv(&out.join("energy.csv"), &ENERGY_HEADER, &energy_rows(&result.series))?;
+    energy_chart(&out.join("energy.svg"), title, &result.series)?;
+    let text = summary(result, wall);
+    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    Ok(text)
+}
+
 /// Continues the shear flow of the checkpoint file `checkpoint` in its own folder (the folder of the run
 /// that wrote it), with the options that run was started with: an option given again must agree.
 pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: bool) -> Result<()> {
@@ -123,7 +133,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
         None => (DEFAULT_SCENE.to_string(), "embedded configs/two_rod_collision.ron".to_string()),
     };
     let file = parse(&text, &origin)?;
-    if let SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) = file {
+    if file.is_sweep() {
         bail!("{origin} holds a sweep: run it with `dem sweep {origin}`");
     }
     if matches!(file, SceneFile::TwoRodCollision(_) | SceneFile::Scene(_)) && options.checkpoint_every > 0 {
@@ -142,7 +152,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
             crate::general::run(&scene, &origin, out, options.snapshot_every)?;
             return output.complete();
         }
-        SceneFile::CollisionSweep(_) | SceneFile::ShearSweep(_) => unreachable!("refused above"),
+        SceneFile::Sweep(_) => unreachable!("refused above"),
     };
     let snapshot_every = options.snapshot_every;
     let mut snapshots = Snapshots::new(out.join("snapshots"), "collision", snapshot_every);
@@ -150,10 +160,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
     let result = crate::laws::collide(&scene, &mut |world, bonds| snapshots.observe(world, bonds))?;
     let wall = start.elapsed().as_secs_f64();
     snapshots.finish()?;
-    write_csv(&out.join("energy.csv"), &ENERGY_HEADER, &energy_rows(&result.series))?;
-    energy_chart(&out.join("energy.svg"), "Two-rod collision: energy history", &result.series)?;
-    let text = summary(&result, wall);
-    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    let text = write_collision(out, &result, wall, "Two-rod collision: energy history")?;
     print!("{text}");
     println!("results in {}", out.display());
     output.complete()

@@ -11,46 +11,20 @@ use std::path::Path;
 pub enum SceneFile {
     /// One two-rod collision.
     TwoRodCollision(CollisionScene),
-    /// A grid of two-rod collisions (paper Figs. 2–3).
-    CollisionSweep(CollisionSweep),
     /// Simple shear flow in a Lees–Edwards cell.
     ShearFlow(ShearCellScene),
-    /// A grid of shear flows (paper Fig. 5).
-    ShearSweep(ShearSweep),
     /// A general scene: rods from generators, walls, gravity (`dem-scene`).
     Scene(dem_scene::GeneralScene),
+    /// A sweep over any fields of a base scene (`Sweep((…))`, read by [`crate::field_sweep`], not serde).
+    #[serde(skip)]
+    Sweep(crate::field_sweep::FieldSweep),
 }
 
-/// A sweep over bond stiffness and damping of a base shear-flow scene, plus rigid rods.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShearSweep {
-    /// The scene every case starts from (its `model` is replaced per case).
-    pub base: ShearCellScene,
-    /// Bond Poisson ratio `xi` of every case.
-    pub bond_poisson_ratio: f64,
-    /// Bond Young's moduli `E_b`, Pa.
-    pub bond_youngs_moduli: Vec<f64>,
-    /// Bond damping ratios `beta_b`.
-    pub bond_damping_ratios: Vec<f64>,
-}
-
-/// A sweep over bond stiffness and damping of a base collision scene.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CollisionSweep {
-    /// The scene every case starts from (its `model` is replaced per case).
-    pub base: CollisionScene,
-    /// Bond Poisson ratio `xi` of every case.
-    pub bond_poisson_ratio: f64,
-    /// Bond Young's moduli `E_b`, Pa.
-    pub bond_youngs_moduli: Vec<f64>,
-    /// Bond damping ratios `beta_b`.
-    pub bond_damping_ratios: Vec<f64>,
-    /// `E_b` of the energy-history cases (Fig. 2), Pa.
-    pub energy_history_youngs_modulus: f64,
-    /// `beta_b` of the energy-history cases.
-    pub energy_history_damping_ratios: Vec<f64>,
+impl SceneFile {
+    /// Whether the file holds a sweep (many scenes) rather than one scene.
+    pub fn is_sweep(&self) -> bool {
+        matches!(self, SceneFile::Sweep(_))
+    }
 }
 
 /// The embedded default scene: the two-rod collision of `configs/two_rod_collision.ron`.
@@ -59,10 +33,24 @@ pub const DEFAULT_SCENE: &str = include_str!("../../../configs/two_rod_collision
 /// Parses and validates `text` read from `origin` (a UTF-8 byte-order mark is skipped).
 pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match crate::field_sweep::detect(text) {
+        Some(Ok(root)) => return Ok(SceneFile::Sweep(crate::field_sweep::parse(text, origin, &root)?)),
+        Some(Err(e)) => {
+            let (line, column) = crate::ron_tree::Span { start: e.at, end: e.at }.line_column(text);
+            anyhow::bail!("{origin}:{line}:{column}: {}", e.message);
+        }
+        None => {}
+    }
     // Optional sections may be written without `Some(…)`: `contact_law: (normal: Hertz, …)`.
     let options = ron::Options::default().with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME);
     let scene: SceneFile = options.from_str(text).map_err(|e| {
-        if text.trim_start().starts_with("ShearFlow") && text.contains("stable_time_step:") {
+        let first = text.lines().map(str::trim_start).find(|l| !l.is_empty() && !l.starts_with("//")).unwrap_or("");
+        if let Some(kind) = ["CollisionSweep", "ShearSweep"].into_iter().find(|k| first.starts_with(k)) {
+            anyhow::anyhow!(
+                "{origin}: `{kind}` is now written as a sweep over fields, `Sweep((base: …, cases: [Grid([…])]))`: see \
+                 configs/fig3_cor_sweep.ron and configs/fig5_shear_sweep.ron, which are the two former grids"
+            )
+        } else if text.trim_start().starts_with("ShearFlow") && text.contains("stable_time_step:") {
             anyhow::anyhow!(
                 "{origin} is a checkpoint, not a scene file: continue it with `dem run --resume {origin} --out DIR`"
             )
@@ -74,52 +62,18 @@ pub fn parse(text: &str, origin: &str) -> Result<SceneFile> {
     let scene = match scene {
         SceneFile::TwoRodCollision(s) => SceneFile::TwoRodCollision(s.normalized()),
         SceneFile::ShearFlow(s) => SceneFile::ShearFlow(s.normalized()),
-        SceneFile::CollisionSweep(s) => SceneFile::CollisionSweep(CollisionSweep { base: s.base.normalized(), ..s }),
-        SceneFile::ShearSweep(s) => SceneFile::ShearSweep(ShearSweep { base: s.base.normalized(), ..s }),
         SceneFile::Scene(s) => SceneFile::Scene(s.normalized()),
+        SceneFile::Sweep(_) => unreachable!("read above"),
     };
     let check =
         |scene: &CollisionScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
     let check_shear =
         |scene: &ShearCellScene| -> Result<()> { scene.validate().map_err(|e| locate(text, origin, e.field(), &e)) };
-    // Each list: a value out of range is located at its list; an empty list is refused (it gave a
-    // header-only CSV and a chart that tried to allocate 4 GiB).
-    let check_list = |field: &str, values: &[f64], lowest: f64, allowed: &str| -> Result<()> {
-        let at = |message: String| locate(text, origin, Some(field.to_string()), &message);
-        if let Some((i, v)) = values.iter().enumerate().find(|(_, v)| !(v.is_finite() && **v >= lowest)) {
-            return Err(at(format!("`{field}[{i}]` is {v}, but every value must be {allowed}")));
-        }
-        if values.is_empty() {
-            return Err(at(format!("`{field}` is empty, but it must list at least one value")));
-        }
-        Ok(())
-    };
-    let check_poisson = |poisson_ratio: f64| -> Result<()> {
-        dem_core::BondMaterial::new(1.0, poisson_ratio, 0.0)
-            .map(|_| ())
-            .map_err(|e| locate(text, origin, Some("bond_poisson_ratio".into()), &format!("`bond_poisson_ratio`: {e}")))
-    };
-    let moduli = "a finite number > 0";
-    let ratios = "a finite number >= 0";
     match &scene {
         SceneFile::TwoRodCollision(scene) => check(scene)?,
-        SceneFile::CollisionSweep(sweep) => {
-            check(&sweep.base)?;
-            check_list("bond_youngs_moduli", &sweep.bond_youngs_moduli, f64::MIN_POSITIVE, moduli)?;
-            check_list("bond_damping_ratios", &sweep.bond_damping_ratios, 0.0, ratios)?;
-            let e = [sweep.energy_history_youngs_modulus];
-            check_list("energy_history_youngs_modulus", &e, f64::MIN_POSITIVE, moduli)?;
-            check_list("energy_history_damping_ratios", &sweep.energy_history_damping_ratios, 0.0, ratios)?;
-            check_poisson(sweep.bond_poisson_ratio)?;
-        }
         SceneFile::ShearFlow(scene) => check_shear(scene)?,
+        SceneFile::Sweep(_) => unreachable!("read above"),
         SceneFile::Scene(scene) => scene.validate().map_err(|e| locate(text, origin, Some(e.field()), &e))?,
-        SceneFile::ShearSweep(sweep) => {
-            check_shear(&sweep.base)?;
-            check_list("bond_youngs_moduli", &sweep.bond_youngs_moduli, f64::MIN_POSITIVE, moduli)?;
-            check_list("bond_damping_ratios", &sweep.bond_damping_ratios, 0.0, ratios)?;
-            check_poisson(sweep.bond_poisson_ratio)?;
-        }
     }
     Ok(scene)
 }

@@ -1,20 +1,15 @@
-//! Shear-flow commands: one Lees–Edwards run (`dem run` on a `ShearFlow` scene) and the Fig. 5 sweep
-//! (`dem sweep` on a `ShearSweep`, or a shard of it): stress time series and steady averages as CSV with
-//! charts.
+//! `dem run` on a `ShearFlow` scene: one Lees–Edwards run (or its resume), its stress time series and
+//! steady averages as CSV with a chart and a summary (also each case of a shear-flow sweep's own outputs).
 
-use crate::cases::{Outcomes, Provenance, run_cases};
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
-use crate::laws::{ShearStart, shear, shear_scene};
+use crate::laws::{ShearStart, shear};
 use crate::output::{write_atomically, write_csv};
-use crate::plan::shear_cases;
-use crate::scene::ShearSweep;
-use crate::shard::Part;
 use crate::snapshots::Snapshots;
 use anyhow::Result;
 use dem_geometry::ShearedBox;
 use dem_integrate::World;
-use dem_shear::{Estimate, RodModel, ShearCellResult, ShearCellScene};
+use dem_shear::{Estimate, ShearCellResult};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::Path;
 use std::time::Instant;
@@ -101,6 +96,14 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
     progress.finish_and_clear();
     snapshots.finish()?;
     let wall = start_time.elapsed().as_secs_f64();
+    let text = write_shear(out, &result, wall)?;
+    print!("{text}");
+    println!("results in {}", out.display());
+    Ok(())
+}
+
+/// Writes a shear flow's `stress.csv`, `stress.svg` and `summary.txt` under `out`; returns the summary.
+pub fn write_shear(out: &Path, result: &ShearCellResult, wall: f64) -> Result<String> {
     let scale = result.stress_scale;
     let rows: Vec<Vec<f64>> = result
         .samples
@@ -149,99 +152,7 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
             reference: None,
         },
     )?;
-    let text = summary(&result, wall);
+    let text = summary(result, wall);
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
-    print!("{text}");
-    println!("results in {}", out.display());
-    Ok(())
-}
-
-/// Runs the Fig. 5 grid (and rigid rods) in parallel, each case kept under `out/cases/` as it finishes;
-/// writes `shear_sweep.csv` and `fig5_shear_stress.svg`. With `part`, runs that shard's cases only.
-pub fn sweep_shear(sweep: &ShearSweep, out: &Path, part: Option<&Part>) -> Result<()> {
-    let start = Instant::now();
-    let cases = shear_cases(sweep)?;
-    let run = |scene: &ShearCellScene| shear_scene(scene, &mut |_, _| {});
-    if let Some(part) = part {
-        return part.report(&run_cases(out, &cases, &part.cases, run), out);
-    }
-    let all: Vec<usize> = (0..cases.len()).collect();
-    let outcomes = run_cases(out, &cases, &all, run);
-    shear_results(sweep, &cases, &outcomes, out, &Provenance::Run(start))
-}
-
-/// Writes `shear_sweep.csv`, `fig5_shear_stress.svg` and `summary.txt` from the outcomes of every case (run
-/// here, or merged), then fails naming the failed cases if any.
-pub fn shear_results(
-    sweep: &ShearSweep,
-    cases: &[(String, ShearCellScene)],
-    outcomes: &Outcomes<ShearCellResult>,
-    out: &Path,
-    provenance: &Provenance,
-) -> Result<()> {
-    let mut rows = Vec::new();
-    let mut rigid = None;
-    for ((_, scene), (_, outcome)) in cases.iter().zip(&outcomes.cases) {
-        let Ok((r, wall)) = outcome else { continue };
-        let a = r.averages;
-        let RodModel::Flexible(bond) = scene.model else {
-            rigid = Some(a.shear_stress);
-            continue;
-        };
-        rows.push(vec![
-            bond.youngs_modulus,
-            bond.damping_ratio,
-            a.shear_stress.mean,
-            a.shear_stress.error,
-            a.shear_stress_kinetic.mean,
-            a.shear_stress_collisional.mean,
-            a.normal_stress[1].mean,
-            *wall,
-        ]);
-    }
-    if rows.is_empty() {
-        return outcomes.failures();
-    }
-    let header = [
-        "bond_youngs_modulus_pa",
-        "bond_damping_ratio",
-        "tau_star",
-        "tau_star_error",
-        "tau_star_kinetic",
-        "tau_star_collisional",
-        "p_yy_star",
-        "wall_s",
-    ];
-    write_csv(&out.join("shear_sweep.csv"), &header, &rows)?;
-    let curves = sweep
-        .bond_damping_ratios
-        .iter()
-        .map(|&b| Curve {
-            label: format!("beta_b = {b}"),
-            points: rows.iter().filter(|r| r[1] == b).map(|r| (r[0], r[2])).collect(),
-            errors: Some(rows.iter().filter(|r| r[1] == b).map(|r| r[3]).collect()),
-        })
-        .collect();
-    draw(
-        &out.join("fig5_shear_stress.svg"),
-        &Chart {
-            title: "Shear stress of flexible rods vs bond Young's modulus (solid fraction 0.1)",
-            x_label: "bond Young's modulus E_b (Pa)",
-            y_label: "tau* = tau / (rho_p d_v^2 gamma_dot^2)",
-            log_x: true,
-            log_y: false,
-            curves,
-            legend: SeriesLabelPosition::LowerRight,
-            reference: rigid.map(|rigid| (format!("rigid rods (clumps): {}", estimate(&rigid)), rigid.mean)),
-        },
-    )?;
-    let text = format!(
-        "rigid rods tau* = {}\n{}",
-        rigid.map_or("(failed)".to_string(), |rigid| estimate(&rigid)),
-        provenance.summary(outcomes, 1)
-    );
-    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
-    print!("{text}");
-    println!("results in {}", out.display());
-    outcomes.failures()
+    Ok(text)
 }

@@ -4,7 +4,7 @@
 //! `sbatch`, the merge with `--dependency=afterok:<array job id>`. The logs go to `DIR/logs/`.
 
 use crate::output::{OutputFolder, Reuse};
-use crate::scene::{SceneFile, parse, read};
+use crate::scene::{parse, read};
 use crate::shard::Shard;
 use anyhow::{Context, Result, bail};
 use std::path::Path;
@@ -30,7 +30,7 @@ pub struct SlurmOptions {
 pub fn slurm(path: &Path, out: &Path, options: &SlurmOptions) -> Result<()> {
     let (text, origin) = read(path)?;
     let file = parse(&text, &origin)?;
-    if let SceneFile::TwoRodCollision(_) | SceneFile::ShearFlow(_) | SceneFile::Scene(_) = file {
+    if !file.is_sweep() {
         bail!("{origin} holds a single scene: run it with `dem run {origin}`");
     }
     let plan = crate::plan::plan(&file, &text, &origin)?;
@@ -115,16 +115,15 @@ fn checked<'a>(option: &str, value: &'a str, allowed: impl Fn(char) -> bool) -> 
     Ok(value)
 }
 
-/// Three times the estimate of the costliest shard (its cases and the calibration), and ten minutes.
+/// Three times the estimate of the costliest shard, and ten minutes.
 fn default_time(plan: &crate::plan::FilePlan, shards: usize) -> String {
-    let before: f64 = plan.cases[..plan.before].iter().map(|(_, p)| p.cost.seconds).sum();
     let largest = (1..=shards)
         .map(|index| {
             let part = crate::shard::Part::of(Shard { index, count: shards }, plan);
-            part.cases.iter().map(|&k| plan.sweep_cases()[k].1.cost.seconds).sum::<f64>()
+            part.cases.iter().map(|&k| plan.cases[k].1.cost.seconds).sum::<f64>()
         })
         .fold(0.0, f64::max);
-    let seconds = (3.0 * (before + largest) + 600.0).min(1.0e8).ceil() as u64;
+    let seconds = (3.0 * largest + 600.0).min(1.0e8).ceil() as u64;
     format!("{}:{:02}:{:02}", seconds / 3600, seconds / 60 % 60, seconds % 60)
 }
 

@@ -1,6 +1,6 @@
 //! Shards of a sweep and their merge: the merged results are those of the sweep run on one machine (byte for
-//! byte, the wall-time column aside), a merge refuses a missing case, a folder of another sweep and shards
-//! that disagree on `beta_c`; `--plan` lists the cases of the sweep or of a shard without touching a folder;
+//! byte, the wall-time column aside, and each case's own outputs), a merge refuses a missing case and a folder
+//! of another sweep; `--plan` lists the cases of the sweep or of a shard without touching a folder;
 //! `--slurm` writes the job scripts and names a missing `sbatch`.
 
 use std::path::{Path, PathBuf};
@@ -26,27 +26,20 @@ fn ok(output: Output) -> Output {
     output
 }
 
-/// A small collision sweep that calibrates `beta_c` (so every shard calibrates), 9 cases of unequal cost.
+/// A small collision sweep whose cases calibrate `beta_c` (so every shard calibrates), 9 cases of unequal
+/// cost: bond damping × bond modulus, and rigid rods.
 fn sweep(folder: &Path, name: &str, moduli: &str) -> PathBuf {
     let text = format!(
-        "CollisionSweep((
-    base: (
-        rod: (spheres: 6, sphere_diameter: 1.0e-3, density: 2500.0),
-        model: Rigid,
-        contact: (youngs_modulus: 1.0e8, poisson_ratio: 0.3, friction: 0.0, damping_ratio: 0.0),
-        calibrate_rigid_cor: Some(0.95),
-        impact_speed: 1.0,
-        gap: 0.05e-3,
-        separation_distance: 3.0e-3,
-        max_time: 0.05,
-    ),
-    bond_poisson_ratio: 0.3,
-    bond_youngs_moduli: {moduli},
-    bond_damping_ratios: [0.0, 0.676],
-    energy_history_youngs_modulus: 1.0e8,
-    energy_history_damping_ratios: [0.676],
+        "Sweep((
+    base: {},
+    cases: [
+        Grid([(\"model.Flexible.damping_ratio\", [0.0, 0.676]), (\"model.Flexible.youngs_modulus\", {moduli})]),
+        Zip([(\"model\", [Rigid])]),
+    ],
+    charts: [(file: \"cor\", y: \"cor\", x: \"model.Flexible.youngs_modulus\", curves: \"model.Flexible.damping_ratio\")],
 ))
-"
+",
+        common::collision_base(0.05, true)
     );
     let path = folder.join(name);
     std::fs::write(&path, text).unwrap();
@@ -55,17 +48,17 @@ fn sweep(folder: &Path, name: &str, moduli: &str) -> PathBuf {
 
 const MODULI: &str = "[1.0e6, 1.0e7, 1.0e8, 1.0e9]";
 
-/// `cor_sweep.csv` without its wall-time column (the last).
-fn results(folder: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(folder.join("cor_sweep.csv")).unwrap();
-    text.lines().map(|l| l.rsplit_once(',').unwrap().0.to_string()).collect()
-}
-
-/// The files of a collision sweep's results that hold no wall time, compared byte for byte.
+/// The files of a collision sweep's results that hold no wall time, compared byte for byte: the chart and
+/// each case's own energy history and its chart.
 fn assert_same_results(merged: &Path, straight: &Path) {
-    assert_eq!(results(merged), results(straight));
-    for name in ["energy_beta_b_0.676.csv", "fig3_cor.svg", "fig3_episodes.svg", "fig2_energy_beta_b_0.676.svg"] {
-        let read = |folder: &Path| std::fs::read(folder.join(name)).unwrap();
+    assert_eq!(common::results_without_wall_times(merged), common::results_without_wall_times(straight));
+    let mut names = vec!["cor.svg".to_string()];
+    for k in 0..9 {
+        names.push(format!("cases/{k:03}/energy.csv"));
+        names.push(format!("cases/{k:03}/energy.svg"));
+    }
+    for name in names {
+        let read = |folder: &Path| std::fs::read(folder.join(&name)).unwrap();
         assert!(
             read(merged) == read(straight),
             "{name} differs between {} and {}",
@@ -91,7 +84,7 @@ fn merged_shards_give_the_results_of_the_unsharded_sweep() {
     let (one, two, merged) = (root.join("one"), root.join("two"), root.join("merged"));
     ok(dem(&[&"sweep", &file, &"--shard", &"1/2", &"--out", &one]));
     ok(dem(&[&"sweep", &file, &"--shard", &"2/2", &"--out", &two]));
-    assert!(!one.join("cor_sweep.csv").exists(), "a shard writes no results");
+    assert!(!one.join("results.csv").exists(), "a shard writes no results");
     let manifest = std::fs::read_to_string(one.join("manifest.shard-1-of-2.ron")).unwrap();
     assert!(manifest.contains("complete: true"), "{manifest}");
     ok(dem(&[&"sweep", &"merge", &file, &one, &two, &"--out", &merged]));
@@ -116,7 +109,7 @@ fn merged_shards_give_the_results_of_the_unsharded_sweep() {
 }
 
 #[test]
-fn a_merge_refuses_a_missing_case_a_foreign_folder_and_shards_that_disagree() {
+fn a_merge_refuses_a_missing_case_and_a_foreign_folder() {
     let root = scratch("refusals");
     let file = sweep(&root, "sweep.ron", MODULI);
     let one = root.join("one");
@@ -127,7 +120,7 @@ fn a_merge_refuses_a_missing_case_a_foreign_folder_and_shards_that_disagree() {
     let error = stderr(&output);
     assert!(!output.status.success(), "{error}");
     assert!(error.contains(&format!("{} of the 9 cases of", missing.len())), "{error}");
-    assert!(error.contains(&format!("case {:03} (E_b = ", missing[0])), "{error}");
+    assert!(error.contains(&format!("case {:03} (model.", missing[0])), "{error}");
     assert!(!root.join("merged").exists(), "a refused merge wrote {}", root.join("merged").display());
     // A folder of another sweep (other moduli) is refused by its manifest's digest.
     let other_file = sweep(&root, "other.ron", "[1.0e6, 1.0e7, 1.0e8, 2.0e9]");
@@ -137,26 +130,13 @@ fn a_merge_refuses_a_missing_case_a_foreign_folder_and_shards_that_disagree() {
     assert!(error.contains("it is not a folder of this sweep"), "{error}");
     assert!(error.contains(&format!("{} holds the results of `dem sweep --shard 1/1", other.display())), "{error}");
     // A kept case of another sweep under this sweep's manifest is refused by its label (case 003 is
-    // E_b = 1e9 Pa, beta_b = 0 here, 2e9 Pa there).
+    // beta_b = 0, E_b = 1e9 Pa here, 2e9 Pa there).
     let k = 3;
     let foreign = other.join("cases").join(format!("{k:03}.ron"));
     std::fs::copy(&foreign, one.join("cases").join(format!("{k:03}.ron"))).unwrap();
     let error = stderr(&dem(&[&"sweep", &"merge", &file, &one, &"--out", &root.join("merged")]));
     assert!(error.contains("the folder holds cases of another sweep"), "{error}");
-    assert!(error.contains("2e9 Pa"), "the foreign case's label is shown: {error}");
-    // A shard whose calibration disagrees with one kept in its folder refuses to run.
-    let calibration = one.join("calibration.shard-1-of-2.ron");
-    let text = std::fs::read_to_string(&calibration).unwrap();
-    assert!(text.starts_with("(damping_ratio:0.01"), "{text}");
-    std::fs::write(&calibration, "(damping_ratio:0.5,rigid_cor:0.9)").unwrap();
-    let output = dem(&[&"sweep", &file, &"--shard", &"2/2", &"--out", &one]);
-    let error = stderr(&output);
-    assert!(!output.status.success());
-    assert!(
-        error.contains("holds beta_c = 0.5 (rigid rods COR 0.9), but shard 2/2 calibrated beta_c = 0.01"),
-        "{error}"
-    );
-    assert!(error.contains("the shards of one sweep must agree"), "{error}");
+    assert!(error.contains("youngs_modulus = 2.0e9"), "the foreign case's label is shown: {error}");
     std::fs::remove_dir_all(&root).unwrap();
 }
 
@@ -168,8 +148,7 @@ fn the_plan_lists_every_case_once_over_the_shards_and_touches_no_folder() {
     let all = ok(dem(&[&"sweep", &file, &"--plan", &"--out", &out]));
     let text = String::from_utf8_lossy(&all.stdout).into_owned();
     assert!(text.starts_with(&format!("{}: 9 cases\n", file.display())), "{text}");
-    assert!(text.contains("  first: rigid rods (and calibration): dt "), "{text}");
-    assert!(text.contains("  008 energy history E_b = 1e8 Pa, beta_b = 0.676: dt "), "{text}");
+    assert!(text.contains("  008 model = Rigid: dt "), "{text}");
     assert!(text.lines().last().unwrap().starts_with("in all: 12 spheres, "), "{text}");
     assert_eq!(listed(&all), (0..9).collect::<Vec<_>>());
     let mut shards: Vec<usize> = Vec::new();
@@ -177,7 +156,6 @@ fn the_plan_lists_every_case_once_over_the_shards_and_touches_no_folder() {
         let part = ok(dem(&[&"sweep", &file, &"--plan", &"--shard", &k]));
         let text = String::from_utf8_lossy(&part.stdout).into_owned();
         assert!(text.contains(&format!("shard {k}, in all: ")), "{text}");
-        assert!(text.contains("  first (in every shard): rigid rods"), "{text}");
         shards.extend(listed(&part));
     }
     shards.sort_unstable();
@@ -220,7 +198,7 @@ fn slurm_scripts_run_the_shards_and_the_merge_and_a_missing_sbatch_is_named() {
     ok(dem(&[&"sweep", &file, &"--shard", &"1/2", &"--out", &out]));
     ok(dem(&[&"sweep", &file, &"--shard", &"2/2", &"--out", &out]));
     ok(dem(&[&"sweep", &"merge", &file, &out, &"--out", &out]));
-    assert!(out.join("cor_sweep.csv").exists());
+    assert!(out.join("results.csv").exists());
     // `--submit` without SLURM: a clear error, and nothing submitted.
     let empty = root.join("no-slurm");
     std::fs::create_dir_all(&empty).unwrap();

@@ -148,21 +148,29 @@ impl Placed {
 
     /// Whether a rod at `centre` along unit `axis` overlaps a placed one (sphere against sphere).
     fn overlaps(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> bool {
+        self.first_overlapping(centre, axis, rod).is_some()
+    }
+
+    /// The first placed rod (in the order of the neighbouring cells) that a rod at `centre` along unit `axis`
+    /// overlaps.
+    fn first_overlapping(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> Option<usize> {
         let c = self.cell(centre);
         for dx in -1..=1 {
             for dy in -1..=1 {
                 for dz in -1..=1 {
-                    let Some(list) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) else { continue };
+                    // Saturating: a centre far out (1e300 m) has cell i64::MAX, whose neighbour must not overflow.
+                    let neighbour = [c[0].saturating_add(dx), c[1].saturating_add(dy), c[2].saturating_add(dz)];
+                    let Some(list) = self.cells.get(&neighbour) else { continue };
                     for &k in list {
                         let (other_centre, other_axis, other) = &self.rods[k];
                         if rods_overlap(centre, axis, rod, other_centre, other_axis, other) {
-                            return true;
+                            return Some(k);
                         }
                     }
                 }
             }
         }
-        false
+        None
     }
 }
 
@@ -267,25 +275,33 @@ pub fn place_kind(
 /// Whether any two of `placed` overlap (for lattices and files, which are not placed by this module's
 /// overlap test): `Some((a, b))` names the first pair.
 pub fn first_overlap(placed: &Placed) -> Option<(usize, usize)> {
-    let rods = placed.rods();
     let mut check = Placed::new(placed.width);
-    for (k, (centre, axis, rod)) in rods.iter().enumerate() {
-        let c = check.cell(centre);
-        for dx in -1..=1 {
-            for dy in -1..=1 {
-                for dz in -1..=1 {
-                    if let Some(list) = check.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
-                        for &j in list {
-                            let (oc, oa, or) = &check.rods[j];
-                            if rods_overlap(centre, axis, rod, oc, oa, or) {
-                                return Some((j, k));
-                            }
-                        }
-                    }
-                }
-            }
+    for (k, (centre, axis, rod)) in placed.rods().iter().enumerate() {
+        if let Some(j) = check.first_overlapping(centre, axis, rod) {
+            return Some((j, k));
         }
         check.push(*centre, *axis, *rod);
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rods_far_out_are_binned_without_overflow() {
+        // Found by the parser fuzz: a lattice 1e300 m out put centres in cell i64::MAX, and its neighbour
+        // overflowed (a panic in debug builds, a wrap to the far side in release).
+        let rod = RodGeometry { spheres: 2, sphere_diameter: 1e-3, density: 2500.0 };
+        let mut placed = Placed::new(3e-3);
+        let axis = Vec3::x();
+        for x in [1e300, -1e300, f64::MAX] {
+            let centre = Vec3::new(x, x, 0.0);
+            assert!(!placed.overlaps(&centre, &axis, &rod));
+            placed.push(centre, axis, rod);
+            assert!(placed.overlaps(&centre, &axis, &rod), "a rod overlaps itself placed again");
+        }
+        assert_eq!(first_overlap(&placed), None);
+    }
 }

@@ -189,21 +189,11 @@ impl CollisionScene {
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
-        if self.calibrate_rigid_cor.is_some()
-            && let Some(law) = &self.contact_law
-            && !matches!(law.damping, DampingChoice::Viscous(_))
-        {
-            let allowed =
-                "absent: the calibration sets a `Viscous` damping ratio, and the law asks for another damping".into();
-            let value = self.calibrate_rigid_cor.unwrap_or_default();
-            return Err(SceneError::Invalid { field: "calibrate_rigid_cor", value, allowed }.into());
-        }
-        if let Some(target) = self.calibrate_rigid_cor
-            && !(target > 0.0 && target < 1.0)
-        {
-            let allowed = "in (0, 1)".into();
-            return Err(SceneError::Invalid { field: "calibrate_rigid_cor", value: target, allowed }.into());
-        }
+        crate::law_choice::check_calibration(
+            "calibrate_rigid_cor",
+            self.calibrate_rigid_cor,
+            self.contact_law.as_ref(),
+        )?;
         positive("impact_speed", self.impact_speed)?;
         positive("gap", self.gap)?;
         positive("separation_distance", self.separation_distance)?;

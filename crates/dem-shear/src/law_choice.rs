@@ -216,6 +216,26 @@ pub fn check_contact_law(choice: Option<&ContactLawChoice>, material: &ContactMa
     Ok(())
 }
 
+/// Checks a calibration target `target` (the scene field `field`): a COR in (0, 1), and a contact law
+/// whose damping is `Viscous` (the calibration sets its ratio) or no law section.
+pub fn check_calibration(
+    field: &'static str,
+    target: Option<f64>,
+    law: Option<&ContactLawChoice>,
+) -> Result<(), SceneError> {
+    let Some(target) = target else { return Ok(()) };
+    if let Some(law) = law
+        && !matches!(law.damping, DampingChoice::Viscous(_))
+    {
+        let allowed = "absent: the calibration sets a `Viscous` damping ratio, and the law asks for another damping";
+        return Err(SceneError::Invalid { field, value: target, allowed: allowed.into() });
+    }
+    if !(target > 0.0 && target < 1.0) {
+        return Err(SceneError::Invalid { field, value: target, allowed: "in (0, 1)".into() });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -6,6 +6,7 @@
 
 pub mod budget;
 pub mod collision;
+pub mod kinetic_theory;
 pub mod law_choice;
 pub mod lees_edwards;
 pub mod placement;
@@ -25,6 +26,7 @@ pub use collision::{
     BondLawChoice, CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel,
     build_collision, calibrate_contact_damping, collision_simulation, run_collision,
 };
+pub use kinetic_theory::{SimpleShearTheory, lun_simple_shear};
 pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialChoice};
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;

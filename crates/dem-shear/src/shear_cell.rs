@@ -5,8 +5,9 @@
 //! the work balance of physics.md §6.
 
 use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
-use crate::collision::{BondLawChoice, Observer, RodModel};
-use crate::law_choice::{ContactLawChoice, check_contact_law, contact_advice};
+use crate::collision::{BondLawChoice, CollisionScene, Observer, RodModel, calibrate_contact_damping};
+use crate::kinetic_theory::{SimpleShearTheory, lun_simple_shear};
+use crate::law_choice::{ContactLawChoice, DampingChoice, check_contact_law, contact_advice};
 use crate::lees_edwards::LeesEdwards;
 use crate::placement::{ATTEMPTS_PER_ROD, place_rods};
 use crate::rods::{RodGeometry, push_rod};
@@ -54,6 +55,11 @@ pub struct ShearCellScene {
     /// The contact law composed of its sub-models (default: Hertz, viscous, Mindlin when `friction > 0`).
     #[serde(default)]
     pub contact_law: Option<ContactLawChoice>,
+    /// If set, `beta_c` is calibrated so that two of these rods, rigid, colliding head-on at
+    /// [`ShearCellScene::impact_speed`]`/2` part with this COR (for rods of one sphere: the spheres' COR);
+    /// it replaces `contact.damping_ratio`.
+    #[serde(default)]
+    pub calibrate_cor: Option<f64>,
     /// Solid volume fraction `phi` (0.1 in the paper).
     pub solid_fraction: f64,
     /// Edges of the cell.
@@ -117,6 +123,9 @@ pub enum ShearCellError {
     /// The run cannot fit or would not finish.
     #[error(transparent)]
     Budget(#[from] BudgetError),
+    /// The contact damping calibration (`calibrate_cor`) failed.
+    #[error("calibrate_cor: {0}")]
+    Calibration(String),
     /// A result came out as NaN or infinite (never reported as a number).
     #[error(
         "the run gave a non-finite {0}: it has blown up (its stresses overflowed); lower the time step (`Auto` \
@@ -150,6 +159,7 @@ impl ShearCellError {
             }
             ShearCellError::TimeStep(_) => Some("time_step".into()),
             ShearCellError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
+            ShearCellError::Calibration(_) => Some("calibrate_cor".into()),
             ShearCellError::Step(_)
             | ShearCellError::Checkpoint(_)
             | ShearCellError::Save(_)
@@ -172,6 +182,9 @@ pub struct ShearCellResult {
     pub time_step: f64,
     /// The advisor's stable limit, s.
     pub stable_time_step: f64,
+    /// The contact damping ratio `beta_c` used (calibrated, with `calibrate_cor`).
+    #[serde(default)]
+    pub contact_damping_ratio: f64,
     /// Steps taken.
     pub steps: u64,
     /// Samples from strain 0 to the end.
@@ -214,9 +227,19 @@ impl ShearCellScene {
         self.validate()?;
         let spheres = self.rods_wanted() * self.rod.spheres as f64;
         Cost::of(spheres, 0.0).check_memory(memory_limit_bytes)?;
-        let (simulation, advice) = shear_cell_simulation_advice(self, make_contact, bond_law)?;
+        // The calibration is run (it is short: rigid bodies of a few spheres), so that the plan's time step
+        // is the run's; its cost is budgeted as `CALIBRATION_RUNS` collisions.
+        let scene = self.calibrated(make_contact, bond_law)?;
+        let (simulation, advice) = shear_cell_simulation_advice(&scene, make_contact, bond_law)?;
         let dt = simulation.time_step();
-        let cost = Cost::of(spheres, self.steps(dt));
+        let mut cost = Cost::of(spheres, self.steps(dt));
+        if let Some(collision) = self.calibration_collision() {
+            let (rigid, advice) = crate::collision::collision_simulation(&collision, make_contact, bond_law)
+                .map_err(|e| ShearCellError::Calibration(e.to_string()))?;
+            let steps = collision.expected_steps(rigid.time_step(), &advice);
+            let one = Cost::of(2.0 * self.rod.spheres as f64, steps);
+            cost = (0..crate::collision::CALIBRATION_RUNS).fold(cost, |total, _| total.then(one));
+        }
         Ok(RunPlan::new(cost, dt, &advice, simulation.world.bodies.len(), simulation.bonds.pairs.len()).with_laws(
             &self.contact_law(),
             &self.model,
@@ -232,6 +255,58 @@ impl ShearCellScene {
     /// The contact law the scene runs.
     pub fn contact_law(&self) -> ContactLawChoice {
         crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
+    }
+
+    /// The rigid head-on collision `calibrate_cor` is calibrated on (none without it): two of the scene's
+    /// rods, end to end along x, approaching at `impact_speed() / 2` from a gap of a tenth of a sphere.
+    pub fn calibration_collision(&self) -> Option<CollisionScene> {
+        self.calibrate_cor.map(|_| CollisionScene {
+            rod: self.rod,
+            model: RodModel::Rigid,
+            bond_law: self.bond_law,
+            contact: self.contact,
+            contact_law: self.contact_law,
+            calibrate_rigid_cor: None,
+            impact_speed: 0.5 * self.impact_speed(),
+            gap: 0.1 * self.rod.sphere_diameter,
+            time_step: TimeStep::Auto,
+            allow_unstable_time_step: false,
+            separation_distance: 0.1 * self.rod.sphere_diameter,
+            max_time: 1.0,
+            sample_interval: 1.0,
+            max_estimated_hours: self.max_estimated_hours,
+        })
+    }
+
+    /// The scene with `contact.damping_ratio` calibrated to `calibrate_cor` (and `calibrate_cor` cleared);
+    /// the scene itself without one.
+    pub fn calibrated<C: ContactLaw, B: BondLaw + Clone>(
+        &self,
+        make_contact: &impl Fn(&ContactMaterial) -> C,
+        bond_law: &B,
+    ) -> Result<Self, ShearCellError> {
+        let (Some(collision), Some(target)) = (self.calibration_collision(), self.calibrate_cor) else {
+            return Ok(self.clone());
+        };
+        let beta = calibrate_contact_damping(&collision, target, make_contact, bond_law)
+            .map_err(|e| ShearCellError::Calibration(e.to_string()))?
+            .damping_ratio;
+        let contact = ContactMaterial { damping_ratio: beta, ..self.contact };
+        let contact_law = self.contact_law.map(|l| ContactLawChoice { damping: DampingChoice::Viscous(beta), ..l });
+        Ok(Self { contact, contact_law, calibrate_cor: None, ..self.clone() })
+    }
+
+    /// The kinetic theory's prediction for this cell (Lun et al. 1984, [`crate::kinetic_theory`]) when it
+    /// applies: rods of one sphere, no tangential force, and a restitution the scene states
+    /// (`calibrate_cor`, or a `Restitution(e)` damping); `None` otherwise.
+    pub fn kinetic_theory(&self) -> Option<SimpleShearTheory> {
+        let law = self.contact_law();
+        let restitution = match (self.calibrate_cor, law.damping) {
+            (Some(e), _) | (None, DampingChoice::Restitution(e)) => e,
+            _ => return None,
+        };
+        let smooth = self.rod.spheres == 1 && matches!(law.tangential, crate::law_choice::TangentialChoice::None);
+        if smooth { lun_simple_shear(self.solid_fraction, restitution) } else { None }
     }
 
     /// Steps to the total strain at the time step `dt`.
@@ -251,6 +326,7 @@ impl ShearCellScene {
         let positive = SceneError::positive;
         self.rod.validate()?;
         check_contact_law(self.contact_law.as_ref(), &self.contact)?;
+        crate::law_choice::check_calibration("calibrate_cor", self.calibrate_cor, self.contact_law.as_ref())?;
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
@@ -348,6 +424,7 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
     checkpoint_every: usize,
     save: &mut SaveCheckpoint<'_, C::History, B::State>,
 ) -> Result<ShearCellResult, ShearCellError> {
+    let scene = &scene.calibrated(make_contact, bond_law)?;
     let (mut simulation, stable_time_step) = shear_cell_simulation(scene, make_contact, bond_law)?;
     let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
     simulation.prepare()?;
@@ -378,6 +455,7 @@ fn shear_cell_simulation_advice<C: ContactLaw, B: BondLaw + Clone>(
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
 ) -> Result<(ShearSimulation<C, B>, TimeStepAdvice), ShearCellError> {
+    let scene = &scene.calibrated(make_contact, bond_law)?;
     let world = build_shear_cell(scene)?;
     let bonds = match &scene.model {
         RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
@@ -465,6 +543,7 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
             stress_scale,
             time_step: dt,
             stable_time_step: self.stable_time_step,
+            contact_damping_ratio: scene.contact.damping_ratio,
             steps: simulation.world.step,
             samples: self.samples,
             averages,
