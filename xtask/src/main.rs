@@ -1,6 +1,7 @@
 //! `cargo xtask <task>`: project chores that chain several commands.
 //!
-//! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the stability map and the speed–accuracy study in release mode and
+//! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the kinetic-theory validation, the stability map and the
+//!   speed–accuracy sweeps in release mode and
 //!   copies their CSV and charts to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
 //! - `ci`: runs `.ci/run` (format, lint, tests);
@@ -16,7 +17,7 @@ use std::process::Command;
 const TASKS: [(&str, &str); 4] = [
     (
         "figures",
-        "run the Fig. 2-3 and Fig. 5 sweeps, the stability map and the speed-accuracy study; copy CSV and charts to figures/",
+        "run the Fig. 2-3 and Fig. 5 sweeps, the validation, the stability map and the speed-accuracy sweeps; copy CSV and charts to figures/",
     ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
@@ -45,7 +46,7 @@ fn figures() -> Result<()> {
     // and Fig. 2's energy histories: cases 006 and 045 of the Fig. 3 sweep, E_b = 1e8 Pa with beta_b 0 and
     // 0.676); every other CSV and SVG at the folder's top keeps its name.
     type Study<'a> = (&'a str, &'a [&'a str], &'a [(&'a str, &'a str)]);
-    let studies: [Study; 5] = [
+    let studies: [Study; 6] = [
         (
             "out/fig3",
             &["sweep", "configs/fig3_cor_sweep.ron"],
@@ -60,7 +61,8 @@ fn figures() -> Result<()> {
         ("out/fig5", &["sweep", "configs/fig5_shear_sweep.ron"], &[("results.csv", "shear_sweep.csv")]),
         ("out/lun", &["sweep", "configs/lun_validation.ron"], &[("results.csv", "lun_validation.csv")]),
         ("out/stability", &["stability"], &[]),
-        ("out/accuracy", &["accuracy"], &[]),
+        ("out/accuracy_cor", &["sweep", "configs/accuracy_cor.ron"], &[("results.csv", "accuracy_cor.csv")]),
+        ("out/accuracy_shear", &["sweep", "configs/accuracy_shear.ron"], &[("results.csv", "accuracy_shear.csv")]),
     ];
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;

@@ -100,13 +100,14 @@ pub fn read_case<T: DeserializeOwned>(out: &Path, k: usize) -> Result<Option<Cas
     Ok(Some(record))
 }
 
-/// Runs the cases `selected` (indices into `cases`, each a label and an input) in parallel with `run`,
-/// keeping each finished case in `out/cases/`; a case already kept there under the same label is read back
-/// instead of run again. The outcomes are in the order of `selected`.
+/// Runs the cases `selected` (indices into `cases`, each a label and an input) with `run`, side by side
+/// (or `one_at_a_time`), keeping each finished case in `out/cases/`; a case already kept there under the
+/// same label is read back instead of run again. The outcomes are in the order of `selected`.
 pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
     out: &Path,
     cases: &[(String, I)],
     selected: &[usize],
+    one_at_a_time: bool,
     run: impl Fn(&I) -> Result<T> + Sync,
 ) -> Outcomes<T> {
     let kept = |k: usize, label: &str| -> Option<(T, f64)> {
@@ -117,35 +118,34 @@ pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
     progress
         .set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, ETA {eta}").expect("a valid template"));
     let plain_log = progress.is_hidden();
-    let outcomes = selected
-        .par_iter()
-        .map(|&k| {
-            let (label, input) = &cases[k];
-            if let Some(done) = kept(k, label) {
-                progress.inc(1);
-                if plain_log {
-                    eprintln!("case {}/{} kept from an earlier run: {label}", k + 1, cases.len());
-                }
-                return (label.clone(), Ok(done));
-            }
-            let start = Instant::now();
-            let outcome = run(input).and_then(|result| {
-                let wall_seconds = start.elapsed().as_secs_f64();
-                let record = CaseRecord { label: label.clone(), wall_seconds, result };
-                let text = ron::ser::to_string(&record).context("cannot encode the case")?;
-                write_atomically(&case_path(out, k), |o| o.write_all(text.as_bytes()))?;
-                Ok((record.result, wall_seconds))
-            });
+    let one = |&k: &usize| {
+        let (label, input) = &cases[k];
+        if let Some(done) = kept(k, label) {
             progress.inc(1);
             if plain_log {
-                match &outcome {
-                    Ok((_, wall)) => eprintln!("case {}/{} done in {wall:.1} s: {label}", k + 1, cases.len()),
-                    Err(e) => eprintln!("case {}/{} FAILED: {label}: {}", k + 1, cases.len(), crate::message(e)),
-                }
+                eprintln!("case {}/{} kept from an earlier run: {label}", k + 1, cases.len());
             }
-            (label.clone(), outcome)
-        })
-        .collect();
+            return (label.clone(), Ok(done));
+        }
+        let start = Instant::now();
+        let outcome = run(input).and_then(|result| {
+            let wall_seconds = start.elapsed().as_secs_f64();
+            let record = CaseRecord { label: label.clone(), wall_seconds, result };
+            let text = ron::ser::to_string(&record).context("cannot encode the case")?;
+            write_atomically(&case_path(out, k), |o| o.write_all(text.as_bytes()))?;
+            Ok((record.result, wall_seconds))
+        });
+        progress.inc(1);
+        if plain_log {
+            match &outcome {
+                Ok((_, wall)) => eprintln!("case {}/{} done in {wall:.1} s: {label}", k + 1, cases.len()),
+                Err(e) => eprintln!("case {}/{} FAILED: {label}: {}", k + 1, cases.len(), crate::message(e)),
+            }
+        }
+        (label.clone(), outcome)
+    };
+    let outcomes =
+        if one_at_a_time { selected.iter().map(one).collect() } else { selected.par_iter().map(one).collect() };
     progress.finish_and_clear();
     Outcomes { cases: outcomes }
 }

@@ -36,6 +36,9 @@ pub struct FieldSweep {
     pub cases: Vec<SweepCase>,
     /// The charts of the results.
     pub charts: Vec<ChartSpec>,
+    /// Run one case at a time (each with every thread), so that their wall times are comparable; by default
+    /// the cases run side by side.
+    pub one_case_at_a_time: bool,
 }
 
 /// The scene kind of a sweep's base.
@@ -114,15 +117,21 @@ impl SweepCase {
     }
 }
 
-/// A chart of the results: output `y` against axis `x`, one curve per value of axis `curves`.
+/// A chart of the results: output `y` (or its error against a reference case) against axis or output `x`,
+/// one curve per value of axis `curves`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChartSpec {
     /// File name under the output folder, without `.svg`.
     pub file: String,
     /// The output on the y axis.
     pub y: String,
-    /// The axis path on the x axis (numeric values).
+    /// The axis path (numeric values) or the output (`wall_s`, `steps`, …) on the x axis.
     pub x: String,
+    /// Draw `|y - y_ref| / |y_ref|` instead of `y`, against the case of this list with the curve's value of
+    /// `curves` (the first listed where none has it); the reference cases themselves are left out.
+    pub error_against: Vec<usize>,
+    /// Mark the Pareto front: the points no other point beats in both x and y.
+    pub pareto: bool,
     /// The axis whose values make the curves (one curve without).
     pub curves: Option<String>,
     /// Another output drawn beside each curve (a theory's prediction), one curve per value.
@@ -185,12 +194,12 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
     let fields = sweep_fields(root)
         .ok_or_else(|| at(text, origin, root.span, "a sweep is `Sweep((base: …, cases: [...], charts: [...]))`"))?;
     for (name, value) in fields {
-        if !["base", "cases", "charts"].contains(&name.as_str()) {
+        if !["base", "cases", "charts", "one_case_at_a_time"].contains(&name.as_str()) {
             return Err(at(
                 text,
                 origin,
                 value.span,
-                format!("unknown field `{name}`, expected `base`, `cases` or `charts`"),
+                format!("unknown field `{name}`, expected `base`, `cases`, `charts` or `one_case_at_a_time`"),
             ));
         }
     }
@@ -236,7 +245,7 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
             cases.push((label, values, parsed, scene_text, case_at));
         }
     }
-    let cases = cases
+    let cases: Vec<SweepCase> = cases
         .into_iter()
         .map(|(label, set, scene, text, at)| {
             let mut values = vec![None; axes.len()];
@@ -248,9 +257,17 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
         .collect();
     let charts = match field("charts") {
         None => Vec::new(),
-        Some(node) => charts(text, origin, node, &axes, kind)?,
+        Some(node) => charts(text, origin, node, &axes, kind, cases.len())?,
     };
-    Ok(FieldSweep { base_origin, kind, axes, cases, charts })
+    let one_case_at_a_time = match field("one_case_at_a_time") {
+        None => false,
+        Some(value) => match value.ident() {
+            Some("true") => true,
+            Some("false") => false,
+            _ => return Err(at(text, origin, value.span, "`one_case_at_a_time` is `true` or `false`")),
+        },
+    };
+    Ok(FieldSweep { base_origin, kind, axes, cases, charts, one_case_at_a_time })
 }
 
 /// The base scene's tree, the file it was written in, and its kind: written inline, or named as a file
@@ -377,13 +394,33 @@ fn block_cases<'a>(text: &str, origin: &str, base: &Node, block: &'a Node) -> Re
 }
 
 /// The chart specifications of `node`.
-fn charts(text: &str, origin: &str, node: &Node, axes: &[String], kind: BaseKind) -> Result<Vec<ChartSpec>> {
+fn charts(
+    text: &str,
+    origin: &str,
+    node: &Node,
+    axes: &[String],
+    kind: BaseKind,
+    cases: usize,
+) -> Result<Vec<ChartSpec>> {
     let form = "`charts` is a list of `(file: \"name\", y: \"output\", x: \"axis path\", …)`";
     let Kind::List(items) = &node.kind else { return Err(at(text, origin, node.span, form)) };
     let mut specs = Vec::new();
     for item in items {
         let Kind::Struct(None, fields) = &item.kind else { return Err(at(text, origin, item.span, form)) };
-        let known = ["file", "y", "x", "curves", "compare", "title", "x_label", "y_label", "log_x", "log_y"];
+        let known = [
+            "file",
+            "y",
+            "x",
+            "curves",
+            "compare",
+            "error_against",
+            "pareto",
+            "title",
+            "x_label",
+            "y_label",
+            "log_x",
+            "log_y",
+        ];
         for (name, value) in fields {
             if !known.contains(&name.as_str()) {
                 let message = format!("unknown chart field `{name}`, expected one of `{}`", known.join("`, `"));
@@ -429,9 +466,40 @@ fn charts(text: &str, origin: &str, node: &Node, axes: &[String], kind: BaseKind
                 format!("`file` is `{file}`: use letters, digits, `_`, `-` and `.` only"),
             ));
         }
+        // `error_against: 3`, `Some(3)` or `[0, 16]`: case indices.
+        let error_against = match get("error_against") {
+            None => Vec::new(),
+            Some(value) => {
+                let inner = match &value.kind {
+                    Kind::Tuple(Some(some), items) if some == "Some" && items.len() == 1 => &items[0],
+                    _ => value,
+                };
+                let listed: Vec<&Node> = match &inner.kind {
+                    Kind::List(items) => items.iter().collect(),
+                    Kind::Atom(a) if a == "None" => Vec::new(),
+                    _ => vec![inner],
+                };
+                let mut indices = Vec::new();
+                for node in listed {
+                    match node.to_string().parse::<usize>() {
+                        Ok(k) if k < cases => indices.push(k),
+                        _ => {
+                            let message = format!(
+                                "`error_against` lists case indices, 0 to {}, but has `{node}`",
+                                cases.saturating_sub(1)
+                            );
+                            return Err(at(text, origin, node.span, message));
+                        }
+                    }
+                }
+                indices
+            }
+        };
         let spec = ChartSpec {
             y: required("y")?,
             x: required("x")?,
+            error_against,
+            pareto: flag("pareto")?,
             curves: string("curves")?,
             compare: string("compare")?,
             title: string("title")?,
@@ -441,9 +509,11 @@ fn charts(text: &str, origin: &str, node: &Node, axes: &[String], kind: BaseKind
             log_y: flag("log_y")?,
             file,
         };
+        let is_output = |name: &str| kind == BaseKind::General || name == "wall_s" || kind.outputs().contains(&name);
         for (name, path) in [("x", Some(&spec.x)), ("curves", spec.curves.as_ref())] {
             if let Some(path) = path
                 && !axes.contains(path)
+                && !(name == "x" && is_output(path))
             {
                 let span = get(name).expect("present").span;
                 let message =
@@ -454,7 +524,7 @@ fn charts(text: &str, origin: &str, node: &Node, axes: &[String], kind: BaseKind
         if kind != BaseKind::General {
             for (name, output) in [("y", Some(&spec.y)), ("compare", spec.compare.as_ref())] {
                 if let Some(output) = output
-                    && !kind.outputs().contains(&output.as_str())
+                    && !is_output(output)
                 {
                     let span = get(name).expect("present").span;
                     let message = format!(

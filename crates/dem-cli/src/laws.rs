@@ -195,22 +195,3 @@ pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
     }
     with_laws(&scene.contact_law(), scene.bond_law, Check { text, origin })
 }
-
-/// Calibrates `beta_c` on rigid rods with the scene's contact law.
-pub fn calibrate(scene: &CollisionScene, target: f64) -> Result<f64, CollisionError> {
-    struct Calibrate<'a> {
-        scene: &'a CollisionScene,
-        target: f64,
-    }
-    impl WithLaws for Calibrate<'_> {
-        type Output = Result<f64, CollisionError>;
-        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
-            self,
-            contact: &F,
-            bond: &B,
-        ) -> Self::Output {
-            Ok(dem_shear::calibrate_contact_damping(self.scene, self.target, contact, bond)?.damping_ratio)
-        }
-    }
-    with_laws(&scene.contact_law(), scene.bond_law, Calibrate { scene, target })
-}

@@ -2,14 +2,13 @@
 //!
 //! - `dem run [SCENE.ron] [--out DIR] [--checkpoint-every K]`: one scene (no argument: the embedded two-rod
 //!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow;
-//! - `dem sweep SWEEP.ron --out DIR`: a grid of scenes in parallel, with CSV and charts; `--shard K/N` runs
+//! - `dem sweep SWEEP.ron --out DIR`: a sweep over any fields of a scene (the paper's figures, speed against
+//!   accuracy, validations), its cases in parallel, with CSV and charts; `--shard K/N` runs
 //!   a part of it, `dem sweep merge SWEEP.ron DIR… --out OUT` merges the parts, `--plan` lists the cases and
 //!   their cost, `--slurm` writes (and `--submit`s) a SLURM job array of shards and its merge;
 //! - `dem stability --out DIR`: the stability map of a free vibrating rod;
-//! - `dem accuracy --out DIR`: COR error versus cost, and stiff bonds versus rigid clumps;
 //! - `dem bench`: throughput in sphere-steps per second on named scenes.
 
-mod accuracy;
 mod bench;
 mod cases;
 mod chart;
@@ -33,6 +32,7 @@ mod snapshots;
 mod stability;
 mod sweep;
 mod sweep_results;
+mod vtk;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -131,15 +131,6 @@ enum Command {
         #[arg(long)]
         force: bool,
     },
-    /// Speed against accuracy: COR error versus cost over time steps, and stiff bonds versus rigid clumps.
-    Accuracy {
-        /// Output folder.
-        #[arg(long, default_value = "out/accuracy")]
-        out: PathBuf,
-        /// Replace the results of an earlier run in the output folder.
-        #[arg(long)]
-        force: bool,
-    },
     /// Measure throughput (sphere-steps per second) on the benchmark scenes, per thread count.
     Bench {
         /// Shear-flow scene files (default: the shipped `configs/bench_shear_*.ron`).
@@ -211,7 +202,6 @@ fn main() -> ExitCode {
             bench::bench(&bench::BenchOptions { files, steps, warmup, threads, scale })
         }
         Command::Stability { out, force } => builtin(&out, "stability", force, stability::stability),
-        Command::Accuracy { out, force } => builtin(&out, "accuracy", force, accuracy::accuracy),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,

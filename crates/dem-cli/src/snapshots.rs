@@ -35,7 +35,7 @@ impl Snapshots {
     pub fn observe_spheres(&mut self, spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64) {
         if self.every > 0 && self.seen.is_multiple_of(self.every) && self.error.is_none() {
             let path = self.folder.join(format!("{}_{:05}.vtk", self.name, self.seen / self.every));
-            let written = write_atomically(&path, |out| dem_shear::vtk::write_snapshot(out, spheres, bonds, time));
+            let written = write_atomically(&path, |out| crate::vtk::write_snapshot(out, spheres, bonds, time));
             self.error = written.err();
         }
         self.seen += 1;

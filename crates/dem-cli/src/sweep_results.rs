@@ -14,6 +14,7 @@ use crate::shard::Part;
 use anyhow::{Context, Result, bail};
 use dem_scene::GeneralResult;
 use dem_shear::{CollisionResult, Estimate, ShearCellResult, ShearCellScene};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -31,10 +32,10 @@ pub fn run(sweep: &FieldSweep, out: &Path, part: Option<&Part>) -> Result<()> {
     let cases: Vec<(String, usize)> = sweep.cases.iter().enumerate().map(|(k, c)| (c.label.clone(), k)).collect();
     let run = |&k: &usize| run_case(sweep, k, out);
     if let Some(part) = part {
-        return part.report(&run_cases(out, &cases, &part.cases, run), out);
+        return part.report(&run_cases(out, &cases, &part.cases, sweep.one_case_at_a_time, run), out);
     }
     let all: Vec<usize> = (0..cases.len()).collect();
-    let outcomes = run_cases(out, &cases, &all, run);
+    let outcomes = run_cases(out, &cases, &all, sweep.one_case_at_a_time, run);
     results(sweep, &outcomes, out, &Provenance::Run(start))
 }
 
@@ -51,12 +52,28 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path) -> Result<CaseOutputs> {
             Ok(collision_outputs(&result))
         }
         SceneFile::ShearFlow(scene) => {
-            let result = shear_scene(scene, &mut |_, _| {})?;
+            // A long case logs its progress (a tenth of its strain at a time) when the log is not a terminal;
+            // in a terminal the bar over cases shows the sweep's.
+            let plain_log = !std::io::stderr().is_terminal();
+            let mut next_tenth = 1;
+            let observe = &mut |world: &dem_integrate::World<dem_geometry::ShearedBox>, _: &[(u32, u32)]| {
+                let done = world.time * scene.shear_rate / scene.total_strain;
+                if plain_log && done >= 0.1 * f64::from(next_tenth) && next_tenth < 10 {
+                    eprintln!(
+                        "case {k:03}: {:.0} % of its strain, {:.1} s so far",
+                        100.0 * done,
+                        start.elapsed().as_secs_f64()
+                    );
+                    next_tenth = (10.0 * done).floor() as u32 + 1;
+                }
+            };
+            let result = shear_scene(scene, observe)?;
             crate::shear::write_shear(&folder, &result, start.elapsed().as_secs_f64())?;
             Ok(shear_outputs(scene, &result))
         }
         SceneFile::Scene(scene) => {
-            let (result, _) = crate::general::run_in(scene, &sweep.base_origin, &folder, 0, false)?;
+            let plain_log = !std::io::stderr().is_terminal();
+            let (result, _) = crate::general::run_in(scene, &sweep.base_origin, &folder, 0, plain_log)?;
             Ok(general_outputs(&result))
         }
         other => bail!("a sweep case is one scene, not {}", if other.is_sweep() { "a sweep" } else { "this" }),
@@ -182,7 +199,10 @@ pub fn results(
 ) -> Result<()> {
     let names = output_columns(sweep.kind, outcomes);
     let value = |k: usize, name: &str| -> Option<f64> {
-        let (_, Ok((outputs, _))) = &outcomes.cases[k] else { return None };
+        let (_, Ok((outputs, wall))) = &outcomes.cases[k] else { return None };
+        if name == "wall_s" {
+            return Some(*wall);
+        }
         outputs.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
     };
     let mut csv = String::from("case");
@@ -274,30 +294,62 @@ impl OwnedChart {
     }
 }
 
-/// The chart `spec` of the finished cases: `y` against the numeric values of axis `x`, one curve per value
-/// of `curves` (in order of first appearance), with error bars where `y_error` is an output, a theory curve
-/// per value where `compare` is one; the first case that does not set `x` but gives `y` (a reference, such
-/// as rigid rods in a sweep over bond stiffness) as a horizontal line. `None` when nothing can be drawn.
+/// The chart `spec` of the finished cases: `y` (or, with `error_against`, its relative error against that
+/// case) against `x` — the numeric values of an axis, or an output such as `wall_s` — one curve per value of
+/// `curves` (in order of first appearance), with error bars where `y_error` is an output, a curve per value
+/// for `compare`, and with `pareto` the front of the points no other point beats in both x and y. Against an
+/// axis, the first case that does not set it but gives `y` (rigid rods in a sweep over bond stiffness) is a
+/// horizontal reference line. `None` when nothing can be drawn.
 fn chart(sweep: &FieldSweep, spec: &ChartSpec, value: &dyn Fn(usize, &str) -> Option<f64>) -> Option<OwnedChart> {
-    let axis = |path: &str| sweep.axes.iter().position(|a| a == path).expect("checked when read");
+    let axis = |path: &str| sweep.axes.iter().position(|a| a == path);
     let x_axis = axis(&spec.x);
-    let curve_axis = spec.curves.as_deref().map(axis);
+    let curve_axis = spec.curves.as_deref().and_then(axis);
     let error_name = format!("{}_error", spec.y);
+    let x_of = |k: usize| match x_axis {
+        Some(a) => sweep.cases[k].number(a),
+        None => value(k, &spec.x),
+    };
+    // The reference of case k's curve: the listed case with the same value of `curves`, else the first listed.
+    let curve_value = |k: usize| curve_axis.and_then(|c| sweep.cases[k].values[c].clone());
+    let reference_of = |k: usize| -> Option<usize> {
+        let first = *spec.error_against.first()?;
+        Some(spec.error_against.iter().copied().find(|&r| curve_value(r) == curve_value(k)).unwrap_or(first))
+    };
+    // What is drawn for case k: y and its uncertainty, or the relative error against its reference case and
+    // the uncertainty of that difference (the two cases' errors in quadrature).
+    let y_of = |k: usize| -> Option<(f64, Option<f64>)> {
+        let (y, e) = (value(k, &spec.y)?, value(k, &error_name));
+        let Some(r) = reference_of(k) else { return Some((y, e)) };
+        if spec.error_against.contains(&k) {
+            return None;
+        }
+        let (y_ref, e_ref) = (value(r, &spec.y)?, value(r, &error_name));
+        let scale = y_ref.abs();
+        let error = match (e, e_ref) {
+            (Some(e), Some(e_ref)) => Some(e.hypot(e_ref) / scale),
+            _ => None,
+        };
+        Some(((y - y_ref).abs() / scale, error))
+    };
+    let drawable =
+        |x: f64, y: f64| x.is_finite() && y.is_finite() && (!spec.log_x || x > 0.0) && (!spec.log_y || y > 0.0);
     let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
-    let mut reference = None;
+    let mut level = None;
     for (k, case) in sweep.cases.iter().enumerate() {
-        let Some(y) = value(k, &spec.y) else { continue };
-        if case.values[x_axis].is_none() {
-            if reference.is_none() {
-                let label = match value(k, &error_name) {
+        let Some((y, e)) = y_of(k) else { continue };
+        if let Some(a) = x_axis
+            && case.values[a].is_none()
+        {
+            if level.is_none() && spec.error_against.is_empty() {
+                let label = match e {
                     Some(e) => format!("{}: {y:.4} ± {e:.4}", case.label),
                     None => format!("{}: {y:.4}", case.label),
                 };
-                reference = Some((label, y));
+                level = Some((label, y));
             }
             continue;
         }
-        if case.number(x_axis).is_none() {
+        if !x_of(k).is_some_and(|x| drawable(x, y)) {
             continue;
         }
         let group = match curve_axis {
@@ -312,15 +364,15 @@ fn chart(sweep: &FieldSweep, spec: &ChartSpec, value: &dyn Fn(usize, &str) -> Op
             None => groups.push((group, vec![k])),
         }
     }
+    let x = |k: usize| x_of(k).expect("drawable");
     let mut curves = Vec::new();
+    let mut all_points = Vec::new();
     for (label, mut members) in groups {
-        members.sort_by(|&a, &b| {
-            let x = |k: usize| sweep.cases[k].number(x_axis).unwrap_or(f64::NAN);
-            x(a).total_cmp(&x(b))
-        });
-        let x = |k: usize| sweep.cases[k].number(x_axis).expect("numeric");
-        let points = members.iter().map(|&k| (x(k), value(k, &spec.y).expect("has y"))).collect();
-        let errors: Option<Vec<f64>> = members.iter().map(|&k| value(k, &error_name)).collect();
+        members.sort_by(|&a, &b| x(a).total_cmp(&x(b)));
+        let drawn: Vec<(f64, (f64, Option<f64>))> = members.iter().map(|&k| (x(k), y_of(k).expect("has y"))).collect();
+        let points: Vec<(f64, f64)> = drawn.iter().map(|(x, (y, _))| (*x, *y)).collect();
+        all_points.extend(points.iter().copied());
+        let errors: Option<Vec<f64>> = drawn.iter().map(|(_, (_, e))| *e).collect();
         curves.push(Curve { label: label.clone(), points, errors });
         if let Some(compare) = &spec.compare {
             let points: Vec<(f64, f64)> =
@@ -333,13 +385,67 @@ fn chart(sweep: &FieldSweep, spec: &ChartSpec, value: &dyn Fn(usize, &str) -> Op
     if curves.is_empty() {
         return None;
     }
+    if spec.pareto {
+        curves.push(Curve {
+            label: "Pareto front (no case both cheaper and closer)".into(),
+            points: pareto_front(all_points),
+            errors: None,
+        });
+    }
+    let cases: Vec<String> = spec.error_against.iter().map(|r| format!("{r:03}")).collect();
+    let y_name = match cases.as_slice() {
+        [] => spec.y.clone(),
+        [r] => format!("|{y} - {y}[case {r}]| / |{y}[case {r}]|", y = spec.y),
+        _ => format!("|{y} - {y}_ref| / |{y}_ref| (ref: case {} of each curve)", cases.join(" or "), y = spec.y),
+    };
     Some(OwnedChart {
-        title: spec.title.clone().unwrap_or_else(|| format!("{} vs {}", spec.y, spec.x)),
+        title: spec.title.clone().unwrap_or_else(|| format!("{y_name} vs {}", spec.x)),
         x_label: spec.x_label.clone().unwrap_or_else(|| spec.x.clone()),
-        y_label: spec.y_label.clone().unwrap_or_else(|| spec.y.clone()),
+        y_label: spec.y_label.clone().unwrap_or(y_name),
         log_x: spec.log_x,
         log_y: spec.log_y,
         curves,
-        reference,
+        reference: level,
     })
+}
+
+/// The points of `points` that no other point beats in both coordinates (lower x and lower y), in
+/// increasing x: the cheapest way to each accuracy.
+pub fn pareto_front(mut points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    points.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut front: Vec<(f64, f64)> = Vec::new();
+    for p in points {
+        if front.last().is_none_or(|last| p.1 < last.1) {
+            front.push(p);
+        }
+    }
+    front
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn the_front_keeps_the_cheapest_point_of_each_accuracy() {
+        let points = vec![(1.0, 0.5), (2.0, 0.6), (2.0, 0.1), (3.0, 0.2), (4.0, 0.01), (0.5, 0.9)];
+        assert_eq!(pareto_front(points), vec![(0.5, 0.9), (1.0, 0.5), (2.0, 0.1), (4.0, 0.01)]);
+    }
+
+    proptest! {
+        /// No point of the front is beaten by any point in both coordinates, and every point left out is
+        /// beaten by (or equal to) a point of the front.
+        #[test]
+        fn the_front_is_exactly_the_undominated_points(points in prop::collection::vec((0.0..10.0_f64, 0.0..10.0_f64), 0..40)) {
+            let front = pareto_front(points.clone());
+            let beats = |a: &(f64, f64), b: &(f64, f64)| a.0 <= b.0 && a.1 <= b.1 && a != b;
+            for f in &front {
+                prop_assert!(!points.iter().any(|p| beats(p, f)), "{:?} is beaten", f);
+            }
+            for p in &points {
+                prop_assert!(front.iter().any(|f| beats(f, p) || f == p), "{:?} is neither on nor behind the front", p);
+            }
+        }
+    }
 }

@@ -144,3 +144,31 @@ fn paths_and_values_are_refused_at_their_line_and_column_before_any_work() {
         assert!(error.contains("bad.ron:") && error.contains(message), "{error}");
     }
 }
+
+#[test]
+fn an_accuracy_chart_draws_the_error_against_a_reference_case_over_cost_with_its_pareto_front() {
+    let root = scratch("accuracy");
+    let text = format!(
+        "Sweep((\n    base: {},\n    cases: [\n        Zip([(\"model\", [Rigid]), (\"time_step\", [Fixed(1.0e-7)])]),\n        Grid([(\"model\", \
+         [Rigid]), (\"sample_interval\", [1.0e-4]), (\"time_step\", [Fraction(0.9), Fraction(0.3), Fraction(0.1)])]),\n    ],\n    charts: [(file: \"cost\", \
+         y: \"cor\", error_against: 0, x: \"wall_s\", curves: \"model\", pareto: true, log_x: true, log_y: true)],\n))\n",
+        base(0.05)
+    );
+    let file = write(&root, "accuracy.ron", &text);
+    let out = root.join("out");
+    let output = dem(&[&"sweep", &file, &"--out", &out]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let svg = std::fs::read_to_string(out.join("cost.svg")).unwrap();
+    assert!(svg.contains("Pareto front"), "the front is drawn");
+    assert!(svg.contains("|cor - cor[case 000]| / |cor[case 000]|"), "the y axis says what is drawn");
+    // The coarser the step, the larger the error against the converged case: the error is a property of the
+    // step (the wall times only place the points).
+    let cor = column(&out, "cor");
+    let error = |k: usize| (cor[k].unwrap() - cor[0].unwrap()).abs();
+    assert!(error(1) > error(2) && error(2) > error(3), "{cor:?}");
+    // A reference that is not a case is refused at its position.
+    let bad = text.replace("error_against: 0", "error_against: 9");
+    let file = write(&root, "bad.ron", &bad);
+    let message = stderr(&dem(&[&"check", &file]));
+    assert!(message.contains("`error_against` lists case indices, 0 to 3, but has `9`"), "{message}");
+}

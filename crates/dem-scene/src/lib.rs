@@ -6,12 +6,14 @@
 //! fraction, dynamic angle of repose).
 //!
 //! The scene is plain serde data ([`GeneralScene`]); running it ([`run_general`]) is generic over the
-//! contact and bond laws, like the studies.
+//! contact and bond laws, like the studies. The stability map of a free vibrating rod
+//! ([`stability_map`]) is here too: a study the CLI only writes out.
 
 pub mod measure;
 pub mod placement;
 pub mod run;
 pub mod scene;
+pub mod stability_map;
 pub mod wall_spec;
 
 pub use measure::{angle_of_repose, packing_fraction};

@@ -19,7 +19,6 @@ pub mod shear_cell;
 pub mod shear_checkpoint;
 pub mod statistics;
 pub mod stress;
-pub mod vtk;
 
 pub use budget::{BudgetError, Cost, RunPlan};
 pub use collision::{
