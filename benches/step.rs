@@ -21,6 +21,7 @@ fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene
         contact: ContactMaterial::new(1e8, 0.3, 0.3, 0.03).unwrap(),
         contact_law: None,
         calibrate_cor: None,
+        bond_strength: None,
         solid_fraction: 0.1,
         box_edges: BoxEdges::Metres(0.039755, 0.039755, 0.039755),
         shear_rate: 100.0,

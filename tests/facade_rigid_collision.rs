@@ -14,6 +14,7 @@ fn undamped_rigid_rods_bounce_with_unit_restitution() {
         contact: ContactMaterial::new(1e8, 0.3, 0.0, 0.0).unwrap(),
         contact_law: None,
         calibrate_rigid_cor: None,
+        bond_strength: None,
         impact_speed: 1.0,
         gap: 0.05e-3,
         time_step: Default::default(),

@@ -52,6 +52,8 @@ emit('collision_contact_modulus_zero', sub(c, 'contact: (youngs_modulus: 1.0e8',
 emit('collision_contact_poisson_half', sub(c, 'poisson_ratio: 0.3, friction', 'poisson_ratio: 0.5, friction'), 'contact.poisson_ratio')
 emit('collision_friction_negative', sub(c, 'friction: 0.0', 'friction: -0.3'), 'contact.friction')
 emit('collision_contact_damping_negative', sub(c, 'friction: 0.0, damping_ratio: 0.0', 'friction: 0.0, damping_ratio: -1.0'), 'contact.damping_ratio')
+emit('collision_bond_strength_negative', sub(c, 'calibrate_rigid_cor: Some(0.95),', 'calibrate_rigid_cor: Some(0.95),\n    bond_strength: Some((tensile: -1.0e6, compressive: 1.0e7, shear: 1.0e6)),'), 'bond_strength.tensile')
+emit('collision_bond_strength_rigid', sub(sub(c, 'model: Flexible((youngs_modulus: 1.0e8, poisson_ratio: 0.3, damping_ratio: 0.676))', 'model: Rigid'), 'calibrate_rigid_cor: Some(0.95),', 'calibrate_rigid_cor: Some(0.95),\n    bond_strength: Some((tensile: 1.0e6, compressive: 1.0e7, shear: 1.0e6)),'), 'no bonds to break')
 emit('collision_calibration_target_above_one', sub(c, 'Some(0.95)', 'Some(1.5)'), 'calibrate_rigid_cor')
 emit('collision_impact_speed_zero', sub(c, 'impact_speed: 1.0', 'impact_speed: 0.0'), 'impact_speed')
 emit('collision_gap_negative', sub(c, 'gap: 0.05e-3', 'gap: -0.05e-3'), 'gap')

@@ -38,6 +38,16 @@ pub enum BondFailure {
 }
 
 impl BondStrength {
+    /// `Err((name, value))` for the first strength that is not a finite number > 0.
+    pub fn validate(&self) -> Result<(), (&'static str, f64)> {
+        for (name, value) in [("tensile", self.tensile), ("compressive", self.compressive), ("shear", self.shear)] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err((name, value));
+            }
+        }
+        Ok(())
+    }
+
     /// The failure, if any, of a bond of `properties` carrying elastic loads `normal_force` (`F_n`,
     /// positive in tension), `shear_force` (`|F_t|`), `twist_moment` (`|M_n|`), `bending_moment` (`|M_t|`).
     pub fn failure(

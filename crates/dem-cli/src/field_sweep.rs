@@ -65,6 +65,7 @@ impl BaseKind {
                 "stable_time_step_s",
                 "steps",
                 "max_sideways_velocity",
+                "broken_bonds",
             ],
             BaseKind::Shear => &[
                 "tau_star",
@@ -86,11 +87,12 @@ impl BaseKind {
                 "lun_temperature_star",
                 "contact_damping_ratio",
                 "rods",
+                "broken_bonds",
                 "time_step_s",
                 "stable_time_step_s",
                 "steps",
             ],
-            BaseKind::General => &["spheres", "bodies", "time_step_s", "stable_time_step_s", "steps"],
+            BaseKind::General => &["spheres", "bodies", "broken_bonds", "time_step_s", "stable_time_step_s", "steps"],
         }
     }
 }

@@ -56,18 +56,23 @@ pub fn energy_chart(path: &Path, title: &str, series: &[EnergySample]) -> Result
 }
 
 fn summary(result: &CollisionResult, wall_seconds: f64) -> String {
-    format!(
-        "COR (after the last contact episode): {:.5}\nCOR at the end of the first episode: {:.5}\ncontact episodes: {}\n\
+    let broken = match result.broken_bonds {
+        0 => String::new(),
+        n => format!("bonds broken: {n}\n"),
+    };
+    broken
+        + &format!(
+            "COR (after the last contact episode): {:.5}\nCOR at the end of the first episode: {:.5}\ncontact episodes: {}\n\
          contact damping ratio beta_c: {:.6}\ntime step: {:e} s (stable limit {:e} s)\nsteps: {}\nwall time: {:.3} s\n",
-        result.cor,
-        result.cor_first_episode,
-        result.episodes,
-        result.contact_damping_ratio,
-        result.time_step,
-        result.stable_time_step,
-        result.steps,
-        wall_seconds
-    )
+            result.cor,
+            result.cor_first_episode,
+            result.episodes,
+            result.contact_damping_ratio,
+            result.time_step,
+            result.stable_time_step,
+            result.steps,
+            wall_seconds
+        )
 }
 
 /// Writes a collision's `energy.csv`, `energy.svg` and `summary.txt` under `out`; returns the summary.

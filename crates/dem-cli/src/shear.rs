@@ -27,33 +27,38 @@ fn estimate(e: &Estimate) -> String {
 fn summary(result: &ShearCellResult, wall: f64) -> String {
     let a = &result.averages;
     let w = &result.work_balance;
-    format!(
-        "rods: {} in a {:.2} x {:.2} x {:.2} mm box\ntime step: {:e} s (stable limit {:e} s), {} steps\n\
+    let broken = match result.broken_bonds {
+        0 => String::new(),
+        n => format!("bonds broken: {n}\n"),
+    };
+    broken
+        + &format!(
+            "rods: {} in a {:.2} x {:.2} x {:.2} mm box\ntime step: {:e} s (stable limit {:e} s), {} steps\n\
          tau* = -P_xy / (rho d_v^2 gamma_dot^2) = {} (kinetic {}, collisional {})\n\
          -P_yx* = {} (symmetry check), per-sphere virial tau* = {}\n\
          P_xx* = {}, P_yy* = {}, P_zz* = {}\n\
          work balance over the averaging window: work {:.4e} ± {:.1e} J = dissipated {:.4e} J + energy change {:.4e} J\n\
          wall time: {wall:.1} s\n",
-        result.rods,
-        result.box_lengths.x * 1e3,
-        result.box_lengths.y * 1e3,
-        result.box_lengths.z * 1e3,
-        result.time_step,
-        result.stable_time_step,
-        result.steps,
-        estimate(&a.shear_stress),
-        estimate(&a.shear_stress_kinetic),
-        estimate(&a.shear_stress_collisional),
-        estimate(&a.shear_stress_yx),
-        estimate(&a.virial_shear_stress),
-        estimate(&a.normal_stress[0]),
-        estimate(&a.normal_stress[1]),
-        estimate(&a.normal_stress[2]),
-        w.work.mean,
-        w.work.error,
-        w.dissipated,
-        w.energy_change,
-    )
+            result.rods,
+            result.box_lengths.x * 1e3,
+            result.box_lengths.y * 1e3,
+            result.box_lengths.z * 1e3,
+            result.time_step,
+            result.stable_time_step,
+            result.steps,
+            estimate(&a.shear_stress),
+            estimate(&a.shear_stress_kinetic),
+            estimate(&a.shear_stress_collisional),
+            estimate(&a.shear_stress_yx),
+            estimate(&a.virial_shear_stress),
+            estimate(&a.normal_stress[0]),
+            estimate(&a.normal_stress[1]),
+            estimate(&a.normal_stress[2]),
+            w.work.mean,
+            w.work.error,
+            w.dissipated,
+            w.energy_change,
+        )
 }
 
 /// Runs one shear flow from `start` and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots

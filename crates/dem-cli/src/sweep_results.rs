@@ -94,6 +94,7 @@ fn collision_outputs(r: &CollisionResult) -> CaseOutputs {
         ("stable_time_step_s", r.stable_time_step),
         ("steps", r.steps as f64),
         ("max_sideways_velocity", r.max_sideways_velocity),
+        ("broken_bonds", r.broken_bonds as f64),
     ])
 }
 
@@ -125,6 +126,7 @@ fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     outputs.extend([
         ("contact_damping_ratio", r.contact_damping_ratio),
         ("rods", r.rods as f64),
+        ("broken_bonds", r.broken_bonds as f64),
         ("time_step_s", r.time_step),
         ("stable_time_step_s", r.stable_time_step),
         ("steps", r.steps as f64),
@@ -156,6 +158,7 @@ fn general_outputs(r: &GeneralResult) -> CaseOutputs {
     outputs.extend([
         ("spheres".to_string(), r.spheres as f64),
         ("bodies".to_string(), r.bodies as f64),
+        ("broken_bonds".to_string(), r.broken_bonds as f64),
         ("time_step_s".to_string(), r.time_step),
         ("stable_time_step_s".to_string(), r.stable_time_step),
         ("steps".to_string(), r.steps as f64),

@@ -172,3 +172,30 @@ fn an_accuracy_chart_draws_the_error_against_a_reference_case_over_cost_with_its
     let message = stderr(&dem(&[&"check", &file]));
     assert!(message.contains("`error_against` lists case indices, 0 to 3, but has `9`"), "{message}");
 }
+
+#[test]
+fn a_general_scene_named_as_a_file_is_swept_through_a_variant_and_its_measurements_are_outputs() {
+    let root = scratch("general");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_pour.ron");
+    // The base is a file; the path goes through the one-value variant `Mindlin(0.5)` to its friction.
+    let text = format!(
+        "Sweep((\n    base: {:?},\n    cases: [Zip([(\"contact_law.tangential.Mindlin\", [0.2, 0.5])])],\n    charts: [(file: \
+         \"packing\", y: \"packing_fraction\", x: \"contact_law.tangential.Mindlin\")],\n))\n",
+        scene.display().to_string()
+    );
+    let file = write(&root, "pour_sweep.ron", &text);
+    let out = root.join("out");
+    let output = dem(&[&"sweep", &file, &"--out", &out]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let friction = column(&out, "contact_law.tangential.Mindlin");
+    let packing = column(&out, "packing_fraction");
+    assert_eq!(friction, [Some(0.2), Some(0.5)]);
+    assert!(packing.iter().all(|p| p.is_some_and(|p| p > 0.0 && p < 0.75)), "{packing:?}");
+    assert!(out.join("cases/001/walls.csv").exists() && out.join("packing.svg").exists());
+    // The case with the base's own value is the base run alone: the same packing, to the last bit.
+    let alone = root.join("alone");
+    let output = dem(&[&"run", &scene, &"--out", &alone, &"--snapshot-every", &"0"]);
+    assert!(output.status.success(), "{}", stderr(&output));
+    let measured = |folder: &Path| std::fs::read(folder.join("measurements.csv")).unwrap();
+    assert_eq!(measured(&alone), measured(&out.join("cases/001")));
+}

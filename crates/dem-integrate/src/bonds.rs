@@ -4,7 +4,7 @@
 use crate::tasks::{Task, Tasks};
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
-use dem_bond::{BondKinematics, BondLaw, BondProperties};
+use dem_bond::{BondKinematics, BondLaw, BondProperties, BondStrength};
 use dem_contact::ContactLaw;
 use dem_core::{BodyKind, BondMaterial, ContactMaterial, Quat, Vec3};
 use dem_geometry::Space;
@@ -153,6 +153,29 @@ impl<B: BondLaw> Bonds<B> {
     /// True when there are no bonds.
     pub fn is_empty(&self) -> bool {
         self.pairs.is_empty()
+    }
+
+    /// Every bond breaks when its loads exceed `strength` (Potyondy & Cundall's stresses,
+    /// [`dem_bond::BondStrength::failure`]); a broken bond carries nothing from then on.
+    pub fn set_strength(&mut self, strength: BondStrength) {
+        for properties in &mut self.properties {
+            *properties = properties.with_strength(strength);
+        }
+    }
+
+    /// How many bonds have broken.
+    pub fn broken_count(&self) -> usize {
+        self.broken.iter().filter(|&&b| b).count()
+    }
+
+    /// The pairs of the bonds that hold (all of them, borrowed, while none has broken): what a snapshot draws.
+    pub fn intact_pairs(&self) -> std::borrow::Cow<'_, [(u32, u32)]> {
+        if self.broken.iter().any(|&b| b) {
+            let intact = self.pairs.iter().zip(&self.broken).filter(|(_, b)| !**b).map(|(p, _)| *p).collect();
+            std::borrow::Cow::Owned(intact)
+        } else {
+            std::borrow::Cow::Borrowed(&self.pairs)
+        }
     }
 
     /// Joins spheres `i` and `j` with an unstressed bond of `material`; its rest length is their present

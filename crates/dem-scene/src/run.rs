@@ -108,6 +108,8 @@ pub struct GeneralResult {
     pub steps: u64,
     /// Whether the run stopped because the packing came to rest.
     pub at_rest: bool,
+    /// Bonds broken by the end (with a kind's `bond_strength`).
+    pub broken_bonds: usize,
     /// The samples.
     pub samples: Vec<GeneralSample>,
     /// Each measurement summarised: the last value (packing fraction) or the block average from its start
@@ -193,6 +195,10 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
         if let RodModel::Flexible(material) = &scene.particles[kind].model {
             for i in body.first..body.first + body.count.saturating_sub(1) {
                 bonds.add(bond_law, &world, i, i + 1, material);
+                if let Some(strength) = scene.particles[kind].bond_strength {
+                    let last = bonds.properties.len() - 1;
+                    bonds.properties[last] = bonds.properties[last].with_strength(strength);
+                }
             }
         }
     }
@@ -328,13 +334,13 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw>(
     let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
     let total_steps = (scene.duration / dt).ceil() as u64;
     let mut samples = vec![sample_of(scene, &simulation)];
-    observe(&simulation.world.spheres, &simulation.bonds.pairs, simulation.world.time);
+    observe(&simulation.world.spheres, &simulation.bonds.intact_pairs(), simulation.world.time);
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
     while simulation.world.step < total_steps && !at_rest {
         simulation.step()?;
         if simulation.world.step.is_multiple_of(sample_every) {
             let sample = sample_of(scene, &simulation);
-            observe(&simulation.world.spheres, &simulation.bonds.pairs, simulation.world.time);
+            observe(&simulation.world.spheres, &simulation.bonds.intact_pairs(), simulation.world.time);
             most_kinetic = most_kinetic.max(sample.kinetic);
             if let Some(fraction) = scene.stop_when_at_rest {
                 quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
@@ -366,6 +372,7 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw>(
         stable_time_step: advice.stable.limit,
         steps: simulation.world.step,
         at_rest,
+        broken_bonds: simulation.bonds.broken_count(),
         samples,
         measured,
     })

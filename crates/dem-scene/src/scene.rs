@@ -4,6 +4,7 @@
 
 use crate::placement::Placement;
 use crate::wall_spec::WallSpec;
+use dem_bond::BondStrength;
 use dem_core::{ContactMaterial, Vec3};
 use dem_integrate::TimeStep;
 use dem_shear::budget::default_max_hours;
@@ -24,6 +25,9 @@ pub struct ParticleKind {
     /// Initial velocity of every copy, m/s.
     #[serde(default = "zero")]
     pub velocity: Vec3,
+    /// If set, the bonds of flexible copies break when their stresses exceed these strengths, Pa.
+    #[serde(default)]
+    pub bond_strength: Option<BondStrength>,
 }
 
 fn zero() -> Vec3 {
@@ -137,6 +141,7 @@ impl GeneralScene {
             if let RodModel::Flexible(bond) = &kind.model {
                 bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
             }
+            dem_shear::rod_model::check_bond_strength(kind.bond_strength.as_ref(), &kind.model)?;
             kind.placement.validate()?;
             if !kind.velocity.iter().all(|v| v.is_finite()) {
                 return Err(invalid("particles.velocity", f64::NAN, "a finite vector, m/s"));

@@ -57,6 +57,7 @@ fn rods_poured_into_a_box_rest_on_its_walls_with_their_weight() {
         model: RodModel::Rigid,
         placement: Placement::Random { count: 30, min: Vec3::new(0.0, 0.0, 0.001), max: Vec3::new(0.01, 0.01, 0.012) },
         velocity: Vec3::zeros(),
+        bond_strength: None,
     };
     let g = Vec3::new(0.0, 0.0, -9.81);
     let mut pour = scene(vec![kind], box_walls, g, 0.6);
@@ -118,6 +119,7 @@ fn a_turning_drum_drags_its_bed_up_the_rising_side() {
             axis: Vec3::x(),
         },
         velocity: Vec3::zeros(),
+        bond_strength: None,
     };
     let mut drum = scene(vec![spheres], walls, Vec3::new(0.0, -9.81, 0.0), 0.5);
     drum.measurements = vec![Measurement::AngleOfRepose { axis: Vec3::z(), from_time: 0.25 }];
@@ -132,7 +134,13 @@ fn lattice_and_file_placements_are_built_and_overlaps_refused() {
     let folder = std::env::temp_dir().join(format!("dem-scene-{}", std::process::id()));
     std::fs::create_dir_all(&folder).unwrap();
     std::fs::write(folder.join("rods.csv"), "x,y,z,ax,ay,az\n0,0,0,1,0,0\n0,0.002,0,0,0,1\n").unwrap();
-    let kind = |placement| ParticleKind { rod: ROD, model: RodModel::Rigid, placement, velocity: Vec3::zeros() };
+    let kind = |placement| ParticleKind {
+        rod: ROD,
+        model: RodModel::Rigid,
+        placement,
+        velocity: Vec3::zeros(),
+        bond_strength: None,
+    };
     let from_file = scene(vec![kind(Placement::File("rods.csv".into()))], vec![], Vec3::zeros(), 1e-2);
     let result =
         run_general(&from_file, &folder, &hertz_mindlin, &PotyondyCundall, f64::INFINITY, &mut |_, _, _| {}).unwrap();

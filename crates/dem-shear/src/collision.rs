@@ -8,37 +8,16 @@
 use crate::budget::{BudgetError, Cost, RunPlan, default_max_hours};
 use crate::law_choice::{ContactLawChoice, DampingChoice, check_contact_law, contact_advice};
 use crate::restitution::RestitutionMeter;
+use crate::rod_model::{BondLawChoice, Observer, RodModel};
 use crate::rods::{RodGeometry, push_rod};
 use crate::scene_error::SceneError;
-use dem_bond::BondLaw;
+use dem_bond::{BondLaw, BondStrength};
 use dem_contact::{Calibration, CalibrationError, ContactLaw, calibrate_damping};
-use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
+use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::OpenSpace;
-use dem_integrate::{Bonds, Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World};
+use dem_integrate::{Simulation, StepError, TimeStep, TimeStepAdvice, TimeStepError, World};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
-
-/// Called at every sample of a run with the world and the bond pairs (progress, snapshots).
-pub type Observer<'a, S> = dyn FnMut(&World<S>, &[(u32, u32)]) + 'a;
-
-/// How the rods are modelled.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum RodModel {
-    /// Rigid clumps: the limit of infinitely stiff bonds.
-    Rigid,
-    /// Spheres joined by bonds of this material.
-    Flexible(BondMaterial),
-}
-
-/// Which bond law joins the spheres of a flexible rod.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum BondLawChoice {
-    /// The paper's incremental bonded-particle model (Potyondy & Cundall 2004).
-    #[default]
-    PotyondyCundall,
-    /// The total formulation from stored reference orientations.
-    TotalRotation,
-}
 
 fn default_separation() -> f64 {
     0.5e-3
@@ -71,6 +50,9 @@ pub struct CollisionScene {
     /// If set, `beta_c` is calibrated so that two rigid rods of this scene collide with this COR.
     #[serde(default)]
     pub calibrate_rigid_cor: Option<f64>,
+    /// If set, a flexible rod's bonds break when their stresses exceed these strengths, Pa.
+    #[serde(default)]
+    pub bond_strength: Option<BondStrength>,
     /// Speed of rod A, m/s.
     pub impact_speed: f64,
     /// Gap between the surfaces at the start, m.
@@ -176,6 +158,9 @@ pub struct CollisionResult {
     pub steps: u64,
     /// Largest sideways speed of either centre of mass, relative to the impact speed (0 by symmetry).
     pub max_sideways_velocity: f64,
+    /// Bonds broken by the end (with `bond_strength`).
+    #[serde(default)]
+    pub broken_bonds: usize,
     /// The energy history.
     pub series: Vec<EnergySample>,
 }
@@ -194,6 +179,7 @@ impl CollisionScene {
             self.calibrate_rigid_cor,
             self.contact_law.as_ref(),
         )?;
+        crate::rod_model::check_bond_strength(self.bond_strength.as_ref(), &self.model)?;
         positive("impact_speed", self.impact_speed)?;
         positive("gap", self.gap)?;
         positive("separation_distance", self.separation_distance)?;
@@ -251,9 +237,9 @@ impl CollisionScene {
         crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
-    /// The same scene with rigid rods.
+    /// The same scene with rigid rods (which have no bonds to break).
     pub fn rigid(&self) -> Self {
-        Self { model: RodModel::Rigid, ..self.clone() }
+        Self { model: RodModel::Rigid, bond_strength: None, ..self.clone() }
     }
 }
 
@@ -269,10 +255,7 @@ pub fn collision_simulation<C: ContactLaw, B: BondLaw + Clone>(
 ) -> Result<(Simulation<OpenSpace, C, B>, TimeStepAdvice), CollisionError> {
     scene.validate()?;
     let world = build_collision(scene);
-    let bonds = match &scene.model {
-        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, &world, material),
-        RodModel::Rigid => Bonds::new(),
-    };
+    let bonds = crate::rod_model::rod_bonds(&scene.model, bond_law, &world, scene.bond_strength);
     let advice =
         contact_advice(scene.contact_law.as_ref(), &bonds, &world, &scene.contact, make_contact, scene.impact_speed);
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
@@ -350,7 +333,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         });
     };
     sample(&simulation, &mut series);
-    observe(&simulation.world, &simulation.bonds.pairs);
+    observe(&simulation.world, &simulation.bonds.intact_pairs());
     while !meter.finished() {
         if simulation.world.time > scene.max_time {
             return Err(CollisionError::Unfinished { max_time: scene.max_time, episodes: meter.episodes });
@@ -364,7 +347,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         meter.record(touching, velocity_b.x - velocity_a.x, dt);
         if simulation.world.step.is_multiple_of(sample_every) {
             sample(&simulation, &mut series);
-            observe(&simulation.world, &simulation.bonds.pairs);
+            observe(&simulation.world, &simulation.bonds.intact_pairs());
         }
     }
     sample(&simulation, &mut series);
@@ -377,6 +360,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         stable_time_step: advice.stable.limit,
         steps: simulation.world.step,
         max_sideways_velocity: max_sideways / scene.impact_speed,
+        broken_bonds: simulation.bonds.broken_count(),
         series,
     })
 }

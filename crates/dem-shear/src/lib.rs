@@ -11,32 +11,37 @@ pub mod law_choice;
 pub mod lees_edwards;
 pub mod placement;
 pub mod restitution;
+pub mod rod_model;
 pub mod rods;
 pub mod scene_error;
 pub mod shear_averages;
 pub mod shear_bench;
 pub mod shear_cell;
 pub mod shear_checkpoint;
+pub mod shear_scene;
+pub mod shear_state;
 pub mod statistics;
 pub mod stress;
 
 pub use budget::{BudgetError, Cost, RunPlan};
 pub use collision::{
-    BondLawChoice, CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, Observer, RodModel,
-    build_collision, calibrate_contact_damping, collision_simulation, run_collision,
+    CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, build_collision,
+    calibrate_contact_damping, collision_simulation, run_collision,
 };
 pub use kinetic_theory::{SimpleShearTheory, lun_simple_shear};
 pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialChoice};
 pub use lees_edwards::LeesEdwards;
 pub use restitution::RestitutionMeter;
+pub use rod_model::{BondLawChoice, Observer, RodModel};
 pub use rods::{RodGeometry, push_rod};
 pub use scene_error::SceneError;
 pub use shear_averages::{ShearAverages, ShearSample, WorkBalance};
 pub use shear_bench::{ShearBench, bench_shear_cell};
 pub use shear_cell::{
-    BoxEdges, ShearCellError, ShearCellResult, ShearCellScene, build_shear_cell, run_shear_cell,
-    run_shear_cell_with_checkpoints, shear_cell_simulation,
+    ShearCellResult, build_shear_cell, run_shear_cell, run_shear_cell_with_checkpoints, shear_cell_simulation,
 };
-pub use shear_checkpoint::{SaveCheckpoint, SaveError, ShearCheckpoint, check_shear_checkpoint, resume_shear_cell};
+pub use shear_checkpoint::{check_shear_checkpoint, resume_shear_cell};
+pub use shear_scene::{BoxEdges, SaveError, ShearCellError, ShearCellScene};
+pub use shear_state::{SaveCheckpoint, ShearCheckpoint};
 pub use statistics::Estimate;
 pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};

@@ -3,7 +3,8 @@
 //! sphere-steps per second, the stepper's phase breakdown plus the sampling ("analysis"), and a digest of
 //! the final state (so runs on different thread counts can be checked bit for bit).
 
-use crate::shear_cell::{ShearCellError, ShearCellScene, sample, shear_cell_simulation};
+use crate::shear_cell::{sample, shear_cell_simulation};
+use crate::shear_scene::{ShearCellError, ShearCellScene};
 use crate::stress::ShearFrame;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;

@@ -2,36 +2,16 @@
 //! a run of hours survives an interruption. Resuming gives the result the uninterrupted run gives, bit for
 //! bit (the laws are chosen again from the scene; a checkpoint stores data, not code).
 
-use crate::collision::Observer;
 use crate::lees_edwards::LeesEdwards;
-use crate::shear_averages::ShearSample;
-use crate::shear_cell::{ShearCellError, ShearCellResult, ShearCellScene, ShearRun};
+use crate::rod_model::Observer;
+use crate::shear_cell::{ShearCellResult, ShearRun};
+use crate::shear_scene::ShearCellError;
+use crate::shear_state::{SaveCheckpoint, ShearCheckpoint};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
 use dem_geometry::ShearedBox;
-use dem_integrate::{Checkpoint, CheckpointError, Simulation};
-use serde::{Deserialize, Serialize};
-
-/// Why the caller could not save a checkpoint (its own error, passed through).
-pub type SaveError = Box<dyn std::error::Error + Send + Sync>;
-
-/// What receives the checkpoints of a run (writes them to a file, typically atomically).
-pub type SaveCheckpoint<'a, H, B> = dyn FnMut(&ShearCheckpoint<H, B>) -> Result<(), SaveError> + 'a;
-
-/// A shear cell right after a sample: contact history `H`, bond state `B`.
-#[derive(Clone, Debug, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ShearCheckpoint<H, B> {
-    /// The scene being run.
-    pub scene: ShearCellScene,
-    /// The advisor's stable limit at the start, s (reported in the result).
-    pub stable_time_step: f64,
-    /// The simulation.
-    pub simulation: Checkpoint<ShearedBox, H, B>,
-    /// The samples so far, the last one taken at the checkpoint's state.
-    pub samples: Vec<ShearSample>,
-}
+use dem_integrate::{CheckpointError, Simulation};
 
 /// Continues the shear cell of `checkpoint` to its total strain with the laws its scene names (the caller
 /// makes them, as for [`crate::run_shear_cell`]); `observe` sees every later sample, and `save` every

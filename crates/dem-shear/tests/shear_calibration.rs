@@ -19,6 +19,7 @@ fn spheres(restitution: f64) -> ShearCellScene {
         contact: ContactMaterial::new(1e8, 0.3, 0.0, 0.0).unwrap(),
         contact_law: None,
         calibrate_cor: Some(restitution),
+        bond_strength: None,
         solid_fraction: 0.1,
         box_edges: BoxEdges::RodLengths(6.0, 6.0, 6.0),
         shear_rate: 100.0,
@@ -82,6 +83,7 @@ fn the_kinetic_theory_is_offered_only_for_smooth_spheres_with_a_stated_restituti
     assert!(smooth.kinetic_theory().is_some());
     let restitution_law = ShearCellScene {
         calibrate_cor: None,
+        bond_strength: None,
         contact_law: Some(ContactLawChoice {
             normal: NormalChoice::Hertz,
             damping: DampingChoice::Restitution(0.8),

@@ -19,6 +19,7 @@ fn scene(model: RodModel, friction: f64) -> ShearCellScene {
         contact: ContactMaterial::new(1e8, 0.3, friction, 0.010650).unwrap(),
         contact_law: None,
         calibrate_cor: None,
+        bond_strength: None,
         solid_fraction: 0.1,
         box_edges: BoxEdges::RodLengths(2.0, 2.0, 2.0),
         shear_rate: 100.0,

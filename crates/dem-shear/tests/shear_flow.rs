@@ -28,6 +28,7 @@ fn scene(model: RodModel, total_strain: f64, averaging_start_strain: f64) -> She
         contact: ContactMaterial::new(1e8, 0.3, 0.0, 0.010650).unwrap(),
         contact_law: None,
         calibrate_cor: None,
+        bond_strength: None,
         solid_fraction: 0.1,
         box_edges: BoxEdges::RodLengths(2.0, 2.0, 2.0),
         shear_rate: SHEAR_RATE,

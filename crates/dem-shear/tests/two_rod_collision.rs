@@ -13,6 +13,7 @@ fn scene(model: RodModel, contact_damping: f64) -> CollisionScene {
         contact: ContactMaterial::new(1e8, 0.3, 0.0, contact_damping).unwrap(),
         contact_law: None,
         calibrate_rigid_cor: None,
+        bond_strength: None,
         impact_speed: 1.0,
         gap: 0.05e-3,
         time_step: Default::default(),

@@ -1,0 +1,67 @@
+//! What every rod scene chooses, shared by the studies and the general scenes: the rod model (rigid clumps,
+//! or spheres joined by bonds of a material), the bond law, the bonds' optional strength (breakage,
+//! Potyondy & Cundall 2004), and the observer a run calls at its samples.
+
+use crate::scene_error::SceneError;
+use dem_bond::{BondLaw, BondStrength};
+use dem_core::BondMaterial;
+use dem_integrate::Bonds;
+use dem_integrate::World;
+use serde::{Deserialize, Serialize};
+
+/// Called at every sample of a run with the world and the bond pairs (progress, snapshots).
+pub type Observer<'a, S> = dyn FnMut(&World<S>, &[(u32, u32)]) + 'a;
+
+/// How the rods are modelled.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RodModel {
+    /// Rigid clumps: the limit of infinitely stiff bonds.
+    Rigid,
+    /// Spheres joined by bonds of this material.
+    Flexible(BondMaterial),
+}
+
+/// Which bond law joins the spheres of a flexible rod.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum BondLawChoice {
+    /// The paper's incremental bonded-particle model (Potyondy & Cundall 2004).
+    #[default]
+    PotyondyCundall,
+    /// The total formulation from stored reference orientations.
+    TotalRotation,
+}
+
+/// Checks a scene's `bond_strength`: each strength a finite number > 0, and flexible rods to break.
+pub fn check_bond_strength(strength: Option<&BondStrength>, model: &RodModel) -> Result<(), SceneError> {
+    let Some(strength) = strength else { return Ok(()) };
+    if let Err((name, value)) = strength.validate() {
+        let field = match name {
+            "tensile" => "bond_strength.tensile",
+            "compressive" => "bond_strength.compressive",
+            _ => "bond_strength.shear",
+        };
+        return Err(SceneError::Invalid { field, value, allowed: "a finite number > 0, Pa".into() });
+    }
+    if matches!(model, RodModel::Rigid) {
+        let allowed = "absent: rigid rods have no bonds to break (use `model: Flexible((…))`)".into();
+        return Err(SceneError::Invalid { field: "bond_strength", value: strength.tensile, allowed });
+    }
+    Ok(())
+}
+
+/// The bonds of `model` in `world` (none for rigid rods), breaking at `strength` if one is given.
+pub fn rod_bonds<S: dem_geometry::Space, B: BondLaw>(
+    model: &RodModel,
+    bond_law: &B,
+    world: &World<S>,
+    strength: Option<BondStrength>,
+) -> Bonds<B> {
+    let mut bonds = match model {
+        RodModel::Flexible(material) => Bonds::chain_flexible_bodies(bond_law, world, material),
+        RodModel::Rigid => Bonds::new(),
+    };
+    if let Some(strength) = strength {
+        bonds.set_strength(strength);
+    }
+    bonds
+}
