@@ -102,21 +102,23 @@ pub fn read_case<T: DeserializeOwned>(out: &Path, k: usize) -> Result<Option<Cas
 
 /// Runs the cases `selected` (indices into `cases`, each a label and an input) with `run`, side by side
 /// (or `one_at_a_time`), keeping each finished case in `out/cases/`; a case already kept there under the
-/// same label is read back instead of run again. The outcomes are in the order of `selected`.
+/// same label is read back instead of run again. The outcomes are in the order of `selected`. `run` may
+/// report a long case's progress through its second argument (shown beside the bar over cases).
 pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
     out: &Path,
     cases: &[(String, I)],
     selected: &[usize],
     one_at_a_time: bool,
-    run: impl Fn(&I) -> Result<T> + Sync,
+    run: impl Fn(&I, &(dyn Fn(String) + Sync)) -> Result<T> + Sync,
 ) -> Outcomes<T> {
     let kept = |k: usize, label: &str| -> Option<(T, f64)> {
         let record = read_case::<T>(out, k).ok()??;
         (record.label == label).then_some((record.result, record.wall_seconds))
     };
     let progress = ProgressBar::new(selected.len() as u64);
-    progress
-        .set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} cases, ETA {eta}").expect("a valid template"));
+    progress.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases, ETA {eta}  {msg}").expect("a valid template"),
+    );
     let plain_log = progress.is_hidden();
     let one = |&k: &usize| {
         let (label, input) = &cases[k];
@@ -128,7 +130,8 @@ pub fn run_cases<I: Sync, T: Serialize + DeserializeOwned + Send>(
             return (label.clone(), Ok(done));
         }
         let start = Instant::now();
-        let outcome = run(input).and_then(|result| {
+        let report = |message: String| progress.set_message(message);
+        let outcome = run(input, &report).and_then(|result| {
             let wall_seconds = start.elapsed().as_secs_f64();
             let record = CaseRecord { label: label.clone(), wall_seconds, result };
             let text = ron::ser::to_string(&record).context("cannot encode the case")?;

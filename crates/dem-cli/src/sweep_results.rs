@@ -30,7 +30,7 @@ pub fn case_folder(out: &Path, k: usize) -> PathBuf {
 pub fn run(sweep: &FieldSweep, out: &Path, part: Option<&Part>) -> Result<()> {
     let start = Instant::now();
     let cases: Vec<(String, usize)> = sweep.cases.iter().enumerate().map(|(k, c)| (c.label.clone(), k)).collect();
-    let run = |&k: &usize| run_case(sweep, k, out);
+    let run = |&k: &usize, report: &(dyn Fn(String) + Sync)| run_case(sweep, k, out, report);
     if let Some(part) = part {
         return part.report(&run_cases(out, &cases, &part.cases, sweep.one_case_at_a_time, run), out);
     }
@@ -40,7 +40,7 @@ pub fn run(sweep: &FieldSweep, out: &Path, part: Option<&Part>) -> Result<()> {
 }
 
 /// Runs case `k` and writes its own outputs into its folder.
-fn run_case(sweep: &FieldSweep, k: usize, out: &Path) -> Result<CaseOutputs> {
+fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) + Sync)) -> Result<CaseOutputs> {
     let folder = case_folder(out, k);
     std::fs::create_dir_all(&folder).with_context(|| format!("cannot create {}", folder.display()))?;
     let start = Instant::now();
@@ -58,6 +58,7 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path) -> Result<CaseOutputs> {
             let mut next_tenth = 1;
             let observe = &mut |world: &dem_integrate::World<dem_geometry::ShearedBox>, _: &[(u32, u32)]| {
                 let done = world.time * scene.shear_rate / scene.total_strain;
+                report(format!("case {k:03} at {:.0} % of its strain", 100.0 * done));
                 if plain_log && done >= 0.1 * f64::from(next_tenth) && next_tenth < 10 {
                     eprintln!(
                         "case {k:03}: {:.0} % of its strain, {:.1} s so far",
