@@ -122,6 +122,8 @@ emit('scene_sample_interval_longer_than_run', sub(g, 'sample_interval: 0.003', '
 emit('scene_gravity_nan', sub(g, 'gravity: (0.0, 0.0, -9.81)', 'gravity: (0.0, NaN, -9.81)'), 'gravity')
 emit('scene_stop_when_at_rest_two', sub(g, 'stop_when_at_rest: 1.0e-3', 'stop_when_at_rest: 2.0'), 'stop_when_at_rest')
 emit('scene_contact_law_restitution_zero', sub(g, 'Restitution(0.5)', 'Restitution(0.0)'), 'contact_law.damping')
+emit('scene_lees_edwards_with_walls', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: LeesEdwards(lengths: (0.01, 0.01, 0.01), shear_rate: 100.0),'), 'images slide past a wall', located=True)
+emit('scene_lees_edwards_negative_rate', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: LeesEdwards(lengths: (0.01, 0.01, 0.01), shear_rate: -100.0),'), 'boundaries.shear_rate', located=True)
 emit('scene_periodic_zero', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: Periodic(0.0, 0.01, 0.01),'), 'boundaries.x', located=True)
 emit('scene_placement_count_huge', sub(g, 'Random(count: 12', 'Random(count: 18446744073709551615'), 'memory', located=True)
 emit('scene_duration_1e300', sub(g, 'duration: 0.3', 'duration: 1.0e300'), 'max_estimated_hours', located=False)

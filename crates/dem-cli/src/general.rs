@@ -110,7 +110,10 @@ pub fn run_in(
         result.steps,
         if result.at_rest { " (stopped: at rest)" } else { "" }
     );
-    if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {
+    let driven = matches!(scene.boundaries, dem_scene::Boundaries::LeesEdwards { .. });
+    if driven {
+        text += "energy balance: not closed (the Lees-Edwards images do work on the spheres that is not booked)\n";
+    } else if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {
         let drift = (last.total() - first.total()) / first.total().abs().max(last.kinetic.abs()).max(f64::MIN_POSITIVE);
         text += &format!(
             "energy balance (kinetic + bond + contact + dissipated + gravity - wall work): drift {drift:.2e}\n"

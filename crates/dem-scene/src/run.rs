@@ -12,10 +12,12 @@ use crate::scene::{Boundaries, GeneralScene, Measurement};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
-use dem_geometry::{GeometryError, OpenSpace, PeriodicBox, Space};
-use dem_integrate::{Bonds, Guard, Simulation, StepError, TimeStepAdvice, TimeStepError, WallSet, World};
+use dem_geometry::{GeometryError, OpenSpace, PeriodicBox, ShearedBox, Space};
+use dem_integrate::{
+    Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
+};
 use dem_shear::budget::{BudgetError, Cost, RunPlan};
-use dem_shear::{Estimate, RodModel, SceneError, push_rod};
+use dem_shear::{Estimate, LeesEdwards, RodModel, SceneError, push_rod};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -152,7 +154,8 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
             RodModel::Flexible(_) => BodyKind::Flexible,
         };
         for (centre, axis, rod) in &placed.rods()[from..to] {
-            push_rod(&mut spheres, &mut bodies, rod, body_kind, *centre, *axis, kind.velocity);
+            let velocity = kind.velocity + mean_flow(scene, centre);
+            push_rod(&mut spheres, &mut bodies, rod, body_kind, *centre, *axis, velocity);
             body_kinds.push(k);
         }
     }
@@ -167,28 +170,49 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
     let initial = scene.particles.iter().map(|k| k.velocity.norm()).fold(0.0, f64::max);
     let reach = (hi - lo).norm() + spheres.position.iter().map(|x| x.norm()).fold(0.0, f64::max);
     let walls = scene.walls.iter().map(|w| w.surface_speed(reach)).fold(0.0, f64::max);
-    let impact_speed = scene.impact_speed.unwrap_or((fall + initial + walls).max(0.1));
+    // Sheared: rods meet with the mean-flow difference across the longest rod plus fluctuations of the same
+    // size (the shear cell's `2 gamma_dot n d_s`).
+    let sheared = match scene.boundaries {
+        Boundaries::LeesEdwards { shear_rate, .. } => {
+            2.0 * shear_rate * scene.particles.iter().map(|k| k.rod.length()).fold(0.0, f64::max)
+        }
+        _ => 0.0,
+    };
+    let impact_speed = scene.impact_speed.unwrap_or((fall + initial + walls + sheared).max(0.1));
     Ok(Built { spheres, bodies, kinds: body_kinds, impact_speed })
 }
 
+/// The mean flow of a Lees–Edwards scene at `centre`, `u_x = gamma_dot (y - L_y/2)` (zero otherwise).
+fn mean_flow(scene: &GeneralScene, centre: &Vec3) -> Vec3 {
+    match scene.boundaries {
+        Boundaries::LeesEdwards { lengths, shear_rate } => Vec3::x() * shear_rate * (centre.y - 0.5 * lengths.y),
+        _ => Vec3::zeros(),
+    }
+}
+
 /// A general scene ready to step: the simulation, the advisor's answer and the plan.
-pub type Prepared<S, C, B> = (Simulation<S, C, B>, TimeStepAdvice, RunPlan);
+pub type Prepared<S, C, B, H> = (Simulation<S, C, B, H>, TimeStepAdvice, RunPlan);
 
 /// The simulation of a general scene at time zero, ready to step, with the advisor's answer and its plan.
 /// `make_contact` makes the particles' law and each wall's (from the wall's own material).
-pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: BondLaw + Clone, H: StepHook<S>>(
     scene: &GeneralScene,
     folder: &Path,
-    space: S,
+    (space, hook): (S, H),
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
     memory_limit_bytes: f64,
-) -> Result<Prepared<S, C, B>, GeneralError> {
+) -> Result<Prepared<S, C, B, H>, GeneralError> {
     scene.validate()?;
     let known: f64 = scene.particles.iter().map(|k| k.placement.count().unwrap_or(0.0) * k.rod.spheres as f64).sum();
     Cost::of(known, 0.0).check_memory(memory_limit_bytes)?;
     let Built { spheres, bodies, kinds, impact_speed } = build(scene, folder)?;
     let mut world = World::new(spheres, bodies, space);
+    // A sphere placed outside a periodic box re-enters it (in a sheared box, with its velocity jump).
+    for k in 0..world.spheres.len() {
+        let (position, velocity) = (&mut world.spheres.position[k], &mut world.spheres.velocity[k]);
+        world.space.wrap(position, velocity);
+    }
     world.gravity = (scene.gravity.norm() > 0.0).then_some(scene.gravity);
     let mut bonds = Bonds::new();
     for (body, &kind) in world.bodies.list.clone().iter().zip(&kinds) {
@@ -226,7 +250,8 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     cost.check_time(scene.max_estimated_hours)?;
     let (bodies, bond_count) = (world.bodies.len(), bonds.len());
     let contact = make_contact(&scene.contact);
-    let mut simulation = Simulation::new(world, contact, bond_law.clone(), bonds, dt).with_guard(Guard::driven());
+    let mut simulation =
+        Simulation::with_hook(world, contact, bond_law.clone(), bonds, dt, hook).with_guard(Guard::driven());
     if !walls.is_empty() {
         simulation = simulation.with_walls(walls);
     }
@@ -250,9 +275,9 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     Ok((simulation, advice, plan))
 }
 
-fn sample_of<S: Space, C: ContactLaw, B: BondLaw>(
+fn sample_of<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     scene: &GeneralScene,
-    simulation: &Simulation<S, C, B>,
+    simulation: &Simulation<S, C, B, H>,
 ) -> GeneralSample {
     let world = &simulation.world;
     let energy = simulation.energy();
@@ -291,17 +316,32 @@ pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
 ) -> Result<GeneralResult, GeneralError> {
     match scene.boundaries {
         Boundaries::Open => {
+            let space = (OpenSpace, NoHook);
             let (simulation, advice, _) =
-                general_simulation(scene, folder, OpenSpace, make_contact, bond_law, memory_limit_bytes)?;
+                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
             finish(scene, simulation, &advice, observe)
         }
         Boundaries::Periodic(x, y, z) => {
-            let space = PeriodicBox::new(Vec3::new(x, y, z))?;
+            let space = (PeriodicBox::new(Vec3::new(x, y, z))?, NoHook);
+            let (simulation, advice, _) =
+                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
+            finish(scene, simulation, &advice, observe)
+        }
+        Boundaries::LeesEdwards { lengths, shear_rate } => {
+            let space = sheared_space(lengths, shear_rate)?;
             let (simulation, advice, _) =
                 general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
             finish(scene, simulation, &advice, observe)
         }
     }
+}
+
+/// A sheared box of `lengths` at strain 0 and its Lees–Edwards driver.
+fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
+    let mut space = ShearedBox::new(lengths)?;
+    let driver = LeesEdwards { shear_rate };
+    driver.apply(&mut space, 0.0);
+    Ok((space, driver))
 }
 
 /// The plan of a general scene (every check before the first step), with the laws given.
@@ -312,20 +352,25 @@ pub fn plan_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
     bond_law: &B,
     memory_limit_bytes: f64,
 ) -> Result<RunPlan, GeneralError> {
+    let memory = memory_limit_bytes;
     match scene.boundaries {
         Boundaries::Open => {
-            general_simulation(scene, folder, OpenSpace, make_contact, bond_law, memory_limit_bytes).map(|r| r.2)
+            general_simulation(scene, folder, (OpenSpace, NoHook), make_contact, bond_law, memory).map(|r| r.2)
         }
         Boundaries::Periodic(x, y, z) => {
-            let space = PeriodicBox::new(Vec3::new(x, y, z))?;
-            general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes).map(|r| r.2)
+            let space = (PeriodicBox::new(Vec3::new(x, y, z))?, NoHook);
+            general_simulation(scene, folder, space, make_contact, bond_law, memory).map(|r| r.2)
+        }
+        Boundaries::LeesEdwards { lengths, shear_rate } => {
+            let space = sheared_space(lengths, shear_rate)?;
+            general_simulation(scene, folder, space, make_contact, bond_law, memory).map(|r| r.2)
         }
     }
 }
 
-fn finish<S: Space, C: ContactLaw, B: BondLaw>(
+fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     scene: &GeneralScene,
-    mut simulation: Simulation<S, C, B>,
+    mut simulation: Simulation<S, C, B, H>,
     advice: &TimeStepAdvice,
     observe: &mut SphereObserver<'_>,
 ) -> Result<GeneralResult, GeneralError> {

@@ -42,6 +42,15 @@ pub enum Boundaries {
     Open,
     /// Periodic on every axis, a box `[0, L_x) x [0, L_y) x [0, L_z)`, m.
     Periodic(f64, f64, f64),
+    /// Periodic on every axis with Lees–Edwards images: the box `[0, L)` shears at `shear_rate` (flow along
+    /// x, gradient along y, the images above and below sliding at `shear_rate L_y`); every rod starts with
+    /// the mean flow at its centre, `u_x = shear_rate (y - L_y/2)`, added to its kind's velocity.
+    LeesEdwards {
+        /// `(L_x, L_y, L_z)`, m.
+        lengths: Vec3,
+        /// `gamma_dot`, 1/s.
+        shear_rate: f64,
+    },
 }
 
 /// What is measured and reported in `summary.txt` (and `measurements.csv` over time).
@@ -151,6 +160,17 @@ impl GeneralScene {
         if let Boundaries::Periodic(x, y, z) = self.boundaries {
             for (field, l) in [("boundaries.x", x), ("boundaries.y", y), ("boundaries.z", z)] {
                 SceneError::positive(field, l)?;
+            }
+        }
+        if let Boundaries::LeesEdwards { lengths, shear_rate } = self.boundaries {
+            let fields = ["boundaries.lengths.x", "boundaries.lengths.y", "boundaries.lengths.z"];
+            for (field, l) in fields.into_iter().zip(lengths.iter()) {
+                SceneError::positive(field, *l)?;
+            }
+            SceneError::positive("boundaries.shear_rate", shear_rate)?;
+            if !self.walls.is_empty() {
+                let allowed = "none with `LeesEdwards` boundaries: the images slide past a wall (use `Open`)";
+                return Err(invalid("walls", self.walls.len() as f64, allowed));
             }
         }
         for wall in &self.walls {

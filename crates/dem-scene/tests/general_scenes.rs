@@ -164,3 +164,42 @@ fn lattice_and_file_placements_are_built_and_overlaps_refused() {
     assert!(error.to_string().contains("bad.csv:1:"), "{error}");
     std::fs::remove_dir_all(&folder).unwrap();
 }
+
+#[test]
+fn a_lees_edwards_scene_keeps_its_linear_mean_flow_and_refuses_walls() {
+    // 300 frictionless spheres sheared at 100 1/s in a 10 mm Lees-Edwards box from the linear profile: the
+    // images keep driving the profile, so after 10 strains the mean flow's slope, sum v_x (y - L/2) /
+    // sum (y - L/2)^2 over the spheres, is still gamma_dot. Its scatter is that of the fluctuations
+    // (~0.3 m/s) over sqrt(N) spheres spread over L/sqrt(12): ~6 1/s, so 25 1/s is four of it.
+    let lengths = Vec3::repeat(0.01);
+    let spheres = ParticleKind {
+        rod: RodGeometry { spheres: 1, sphere_diameter: 1e-3, density: 2500.0 },
+        model: RodModel::Rigid,
+        placement: Placement::Random { count: 300, min: Vec3::zeros(), max: lengths },
+        velocity: Vec3::zeros(),
+        bond_strength: None,
+    };
+    let mut sheared = scene(vec![spheres], Vec::new(), Vec3::zeros(), 0.1);
+    sheared.contact = ContactMaterial::new(1e8, 0.3, 0.0, 0.0307).unwrap();
+    sheared.boundaries = Boundaries::LeesEdwards { lengths, shear_rate: 100.0 };
+    let slope = |s: &dem_core::Spheres| {
+        let (mut vy, mut yy) = (0.0, 0.0);
+        for (x, v) in s.position.iter().zip(&s.velocity) {
+            let y = x.y - 0.5 * lengths.y;
+            vy += v.x * y;
+            yy += y * y;
+        }
+        vy / yy
+    };
+    let mut slopes = Vec::new();
+    run_general(&sheared, Path::new("."), &hertz_mindlin, &PotyondyCundall, f64::INFINITY, &mut |s, _, _| {
+        slopes.push(slope(s))
+    })
+    .unwrap();
+    assert!((slopes[0] - 100.0).abs() < 1e-9, "the rods start on the profile: {}", slopes[0]);
+    let last = *slopes.last().unwrap();
+    assert!((last - 100.0).abs() < 25.0, "mean-flow slope {last} 1/s after 10 strains");
+    let with_wall = GeneralScene { walls: vec![plane(Vec3::zeros(), Vec3::z())], ..sheared };
+    let error = with_wall.validate().unwrap_err();
+    assert_eq!(error.field(), "walls", "{error}");
+}
