@@ -146,7 +146,7 @@ emit('sweep_chart_output_unknown', sub(f3, 'y: "cor"', 'y: "restitution"'), 'not
 emit('sweep_chart_axis_unknown', sub(f3, 'x: "model.Flexible.youngs_modulus"', 'x: "gap"'), 'no block sets')
 emit('sweep_chart_file_path', sub(f3, 'file: "fig3_cor"', 'file: "../fig3_cor"'), 'letters, digits')
 emit('sweep_base_gap', sub(f3, 'gap: 0.05e-3', 'gap: 0.0'), 'gap')
-emit('sweep_base_fixed_step_too_large', sub(f3, 'time_step: Auto', 'time_step: Fixed(1.0e-5)'), 'stable limit')
+emit('sweep_base_fixed_step_too_large', sub(f3, 'time_step: Auto', 'time_step: Fixed(1.0)'), 'stable limit')
 emit('sweep_base_missing_file', re.sub(r'base: TwoRodCollision\(\(.*?\n    \)\),', 'base: "no_such_scene.ron",', f3, flags=re.S), 'cannot read the base scene')
 emit('sweep_base_is_a_sweep', re.sub(r'base: TwoRodCollision\(\(.*?\n    \)\),', 'base: Sweep((cases: [])),', f3, flags=re.S), 'the base is one scene')
 emit('sweep_unclosed', f3.rstrip().rstrip(')'), 'expected')
@@ -154,7 +154,9 @@ emit('sweep_legacy_grid', 'CollisionSweep((\n    base: (rod: (spheres: 6, sphere
 f5 = FIG5
 emit('sweep_shear_infinite_modulus', sub(f5, '1.0e9, 1.0e10]', '1.0e9, inf]'), 'youngs_modulus')
 emit('sweep_shear_base_solid_fraction', sub(f5, 'solid_fraction: 0.1', 'solid_fraction: 0.9'), 'solid_fraction')
-emit('sweep_shear_stiff_case_step', sub(f5, 'time_step: Auto', 'time_step: Fixed(1.0e-6)'), 'stable limit')
+# A step too large for every case refuses the sweep; one too large for some cases only is their failure
+# (crates/dem-cli/tests/field_sweeps.rs).
+emit('sweep_shear_step_too_large_for_every_case', sub(f5, 'time_step: Auto', 'time_step: Fixed(1.0)'), 'stable limit')
 emit('sweep_shear_calibration_with_restitution', sub(f5, 'averaging_blocks: 10,', 'averaging_blocks: 10,\n        calibrate_cor: Some(0.9),\n        contact_law: (normal: Hertz, damping: Restitution(0.9), tangential: None),'), 'calibrate_cor')
 # --- checkpoints (named checkpoint_*.ron: resumed by the test in a folder of a real run)
 def fnv(b):

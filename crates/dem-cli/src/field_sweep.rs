@@ -1,8 +1,10 @@
 //! Sweep files over any field of any scene (`Sweep((…))`): a base scene, blocks of cases that set values
 //! at paths into it (combined as a grid or zipped), and the charts to draw. Every case is built and read
-//! by the scene's own parser, validated and planned before any work; a misspelt path, a value of the wrong
-//! type or out of range, and a combination that does not make a scene are refused with the file, line and
-//! column of what is wrong.
+//! by the scene's own parser, validated and planned before any work; a misspelt path or a value of the
+//! wrong type or out of range refuses the sweep with the file, line and column of what is wrong. A
+//! combination of valid values that does not make a runnable scene (a grid cannot leave it out) is that
+//! case's failure, with its block's position: `dem check` refuses the file for it, `dem sweep` runs the
+//! other cases and reports it with them.
 //!
 //! ```ron
 //! Sweep((
@@ -104,8 +106,8 @@ pub struct SweepCase {
     pub label: String,
     /// Per axis (in [`FieldSweep::axes`] order), the value this case sets, as RON.
     pub values: Vec<Option<String>>,
-    /// The scene.
-    pub scene: Box<SceneFile>,
+    /// The scene, or why the values of this case do not make one (each value alone does).
+    pub scene: Result<Box<SceneFile>, String>,
     /// The scene as RON text (what its plan's errors refer to).
     pub text: String,
     /// Where the case's block is in the sweep file, `file:line:column`.
@@ -242,8 +244,11 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
             let scene_text = scene.to_string();
             let (line, column) = block.span.line_column(text);
             let case_at = format!("{origin}:{line}:{column}");
+            // Each value was valid on its own (checked above); a combination that is not is this case's
+            // failure, reported with the others' results (a grid cannot leave a combination out).
             let parsed = parse_case(&scene_text)
-                .map_err(|e| anyhow!("{case_at}: case {:03} ({label}) is not a valid scene: {e}", cases.len()))?;
+                .map(Box::new)
+                .map_err(|e| format!("{case_at}: case {:03} ({label}) is not a valid scene: {e}", cases.len()));
             cases.push((label, values, parsed, scene_text, case_at));
         }
     }
@@ -254,7 +259,7 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
             for (axis, value) in set {
                 values[axis] = Some(value);
             }
-            SweepCase { label, values, scene: Box::new(scene), text, at }
+            SweepCase { label, values, scene, text, at }
         })
         .collect();
     let charts = match field("charts") {

@@ -239,7 +239,8 @@ fn check(files: &[PathBuf]) -> anyhow::Result<()> {
             if checkpoint::is_checkpoint(&text) {
                 laws::check_checkpoint(&text, &origin).map(|()| "a checkpoint that can be resumed".to_string())
             } else {
-                scene::load_planned(file).map(|(_, plan)| plan.to_string())
+                // Each case that cannot run is named with its file, line and column.
+                scene::load_planned(file).and_then(|(_, plan)| plan.runnable().map(|()| plan.to_string()))
             }
         });
         match checked {

@@ -24,8 +24,10 @@ pub fn merge(path: &Path, folders: &[PathBuf], out: &Path) -> Result<()> {
         check_folder(folder, &input_digest, &origin)?;
     }
     let provenance = Provenance::Merged(folders.len());
+    // A case that cannot run (its values do not make a runnable scene) is kept nowhere: it is a failure.
+    let plan = crate::plan::plan(&file, &text, &origin)?;
     let SceneFile::Sweep(sweep) = file else { unreachable!("refused above") };
-    let cases: Vec<(String, ())> = sweep.cases.iter().map(|c| (c.label.clone(), ())).collect();
+    let cases: Vec<(String, Option<String>)> = plan.cases.into_iter().map(|(label, p)| (label, p.err())).collect();
     let outcomes = gather(folders, &cases, &origin)?;
     let output = OutputFolder::open(out, "sweep merge", &origin, &text, Reuse::Continue, false)?;
     output.declare(&["cases"])?;
@@ -90,12 +92,21 @@ fn check_folder(folder: &Path, input_digest: &str, origin: &str) -> Result<()> {
     Ok(())
 }
 
-/// Every case of `cases` as kept in the first of `folders` that holds it: refused if a kept case has another
-/// label than the sweep's (a case of another sweep) or if cases are in none of the folders (named).
-fn gather<I, T: DeserializeOwned>(folders: &[PathBuf], cases: &[(String, I)], origin: &str) -> Result<Outcomes<T>> {
+/// Every case of `cases` (label, and why it cannot run if it cannot) as kept in the first of `folders` that
+/// holds it, a case that cannot run as its failure: refused if a kept case has another label than the
+/// sweep's (a case of another sweep) or if cases that can run are in none of the folders (named).
+fn gather<T: DeserializeOwned>(
+    folders: &[PathBuf],
+    cases: &[(String, Option<String>)],
+    origin: &str,
+) -> Result<Outcomes<T>> {
     let mut found = Vec::new();
     let mut missing = Vec::new();
-    for (k, (label, _)) in cases.iter().enumerate() {
+    for (k, (label, refused)) in cases.iter().enumerate() {
+        if let Some(why) = refused {
+            found.push((label.clone(), Err(anyhow::anyhow!("{why}"))));
+            continue;
+        }
         let mut record = None;
         for folder in folders {
             if let Some(kept) = read_case::<T>(folder, k)? {

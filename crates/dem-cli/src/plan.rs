@@ -12,8 +12,30 @@ use dem_shear::{CollisionScene, Cost, RunPlan, ShearCellScene};
 
 /// The plan of a whole file: one line per case and the total.
 pub struct FilePlan {
-    /// `(case, plan)` per case, in the order of their indices (`OUT/cases/NNN.ron`).
-    pub cases: Vec<(String, RunPlan)>,
+    /// `(case, plan)` per case, in the order of their indices (`OUT/cases/NNN.ron`); a sweep's case whose
+    /// values do not make a runnable scene has why instead.
+    pub cases: Vec<(String, Result<RunPlan, String>)>,
+}
+
+impl FilePlan {
+    /// The cases that cannot run, with why.
+    pub fn refused(&self) -> impl Iterator<Item = (usize, &str)> {
+        self.cases.iter().enumerate().filter_map(|(k, (_, p))| p.as_ref().err().map(|e| (k, e.as_str())))
+    }
+
+    /// The estimated seconds of each case (0 for one that cannot run).
+    pub fn seconds(&self) -> Vec<f64> {
+        self.cases.iter().map(|(_, p)| p.as_ref().map_or(0.0, |p| p.cost.seconds)).collect()
+    }
+
+    /// `Err` naming every case that cannot run (for `dem check`).
+    pub fn runnable(&self) -> Result<()> {
+        let refused: Vec<&str> = self.refused().map(|(_, e)| e).collect();
+        if refused.is_empty() {
+            return Ok(());
+        }
+        anyhow::bail!("{} of {} cases cannot run:\n  {}", refused.len(), self.cases.len(), refused.join("\n  "))
+    }
 }
 
 impl FilePlan {
@@ -30,12 +52,19 @@ impl FilePlan {
                 format!("{origin}, shard {shard}: {} of {} cases\n", selected.len(), self.cases.len())
             }
         };
-        let line = |plan: &RunPlan| format!("dt {:.3e} s, {}", plan.time_step, plan.cost);
+        let line = |plan: &Result<RunPlan, String>| match plan {
+            Ok(plan) => format!("dt {:.3e} s, {}", plan.time_step, plan.cost),
+            Err(why) => format!("CANNOT RUN: {why}"),
+        };
         for &k in &selected {
             let (case, plan) = &self.cases[k];
             text.push_str(&format!("  {k:03} {case}: {}\n", line(plan)));
         }
-        let total = selected.iter().map(|&k| self.cases[k].1.cost).reduce(Cost::then).unwrap_or(Cost::of(0.0, 0.0));
+        let total = selected
+            .iter()
+            .filter_map(|&k| self.cases[k].1.as_ref().ok().map(|p| p.cost))
+            .reduce(Cost::then)
+            .unwrap_or(Cost::of(0.0, 0.0));
         match shard {
             None => text.push_str(&format!("in all: {total}")),
             Some(shard) => text.push_str(&format!("shard {shard}, in all: {total}")),
@@ -43,19 +72,26 @@ impl FilePlan {
         text
     }
 
-    /// The cost of all cases, one after the other.
+    /// The cost of all cases that can run, one after the other.
     pub fn total(&self) -> Cost {
-        self.cases.iter().map(|(_, p)| p.cost).reduce(Cost::then).unwrap_or(Cost::of(0.0, 0.0))
+        self.cases
+            .iter()
+            .filter_map(|(_, p)| p.as_ref().ok().map(|p| p.cost))
+            .reduce(Cost::then)
+            .unwrap_or(Cost::of(0.0, 0.0))
     }
 }
 
 impl std::fmt::Display for FilePlan {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        if let [(_, plan)] = self.cases.as_slice() {
+        if let [(_, Ok(plan))] = self.cases.as_slice() {
             return write!(f, "{plan}");
         }
         for (case, plan) in &self.cases {
-            writeln!(f, "  {case}: dt {:.3e} s, {}", plan.time_step, plan.cost)?;
+            match plan {
+                Ok(plan) => writeln!(f, "  {case}: dt {:.3e} s, {}", plan.time_step, plan.cost)?,
+                Err(why) => writeln!(f, "  {case}: CANNOT RUN: {why}")?,
+            }
         }
         write!(f, "{} cases, in all: {}", self.cases.len(), self.total())
     }
@@ -90,20 +126,23 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
         with_laws(&scene.contact_law(), scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
     };
     let cases = match file {
-        SceneFile::TwoRodCollision(scene) => vec![("collision".into(), collision(scene)?)],
-        SceneFile::ShearFlow(scene) => vec![("shear flow".into(), shear(scene)?)],
+        SceneFile::TwoRodCollision(scene) => vec![("collision".into(), Ok(collision(scene)?))],
+        SceneFile::ShearFlow(scene) => vec![("shear flow".into(), Ok(shear(scene)?))],
         SceneFile::Scene(scene) => {
             let plan = crate::general::plan(scene, origin, memory).map_err(|e| locate(text, origin, e.field(), &e))?;
-            vec![("scene".into(), plan)]
+            vec![("scene".into(), Ok(plan))]
         }
         SceneFile::Sweep(sweep) => {
             let mut cases = Vec::new();
             for (k, case) in sweep.cases.iter().enumerate() {
-                // A general scene's files are read relative to the base's file.
-                let origin = if matches!(*case.scene, SceneFile::Scene(_)) { &sweep.base_origin } else { "case" };
-                let planned = plan_within(&case.scene, &case.text, origin, memory)
-                    .map_err(|e| crate::field_sweep::case_error(case, k, &e))?;
-                cases.push((case.label.clone(), planned.cases.into_iter().next().expect("one scene").1));
+                let planned = case.scene.clone().and_then(|scene| {
+                    // A general scene's files are read relative to the base's file.
+                    let origin = if matches!(*scene, SceneFile::Scene(_)) { &sweep.base_origin } else { "case" };
+                    let planned = plan_within(&scene, &case.text, origin, memory)
+                        .map_err(|e| crate::field_sweep::case_error(case, k, &e).to_string())?;
+                    planned.cases.into_iter().next().expect("one scene").1
+                });
+                cases.push((case.label.clone(), planned));
             }
             cases
         }

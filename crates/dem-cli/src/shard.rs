@@ -50,7 +50,7 @@ pub struct Part {
 impl Part {
     /// The cases of `shard` of the sweep planned in `plan`.
     pub fn of(shard: Shard, plan: &FilePlan) -> Self {
-        let costs: Vec<f64> = plan.cases.iter().map(|(_, p)| p.cost.seconds).collect();
+        let costs = plan.seconds();
         Self { shard, cases: shard.cases(&costs) }
     }
 

@@ -117,10 +117,11 @@ fn checked<'a>(option: &str, value: &'a str, allowed: impl Fn(char) -> bool) -> 
 
 /// Three times the estimate of the costliest shard, and ten minutes.
 fn default_time(plan: &crate::plan::FilePlan, shards: usize) -> String {
+    let seconds = plan.seconds();
     let largest = (1..=shards)
         .map(|index| {
             let part = crate::shard::Part::of(Shard { index, count: shards }, plan);
-            part.cases.iter().map(|&k| plan.cases[k].1.cost.seconds).sum::<f64>()
+            part.cases.iter().map(|&k| seconds[k]).sum::<f64>()
         })
         .fold(0.0, f64::max);
     let seconds = (3.0 * largest + 600.0).min(1.0e8).ceil() as u64;

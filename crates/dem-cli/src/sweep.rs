@@ -18,6 +18,14 @@ pub fn sweep(path: &Path, out: &Path, force: bool, shard: Option<crate::shard::S
     let file = SceneFile::Sweep(sweep);
     let plan = crate::plan::plan(&file, &text, &origin)?;
     eprintln!("{plan}");
+    // A sweep none of whose cases can run is refused before any work.
+    if plan.refused().count() == plan.cases.len() {
+        plan.runnable()?;
+    }
+    let refused: Vec<Option<String>> = plan.cases.iter().map(|(_, p)| p.as_ref().err().cloned()).collect();
+    if let n @ 1.. = plan.refused().count() {
+        eprintln!("{n} of {} cases cannot run: they are reported as failed with the others' results", plan.cases.len());
+    }
     let SceneFile::Sweep(sweep) = file else { unreachable!("a sweep") };
     let part = shard.map(|shard| Part::of(shard, &plan));
     let output = match &part {
@@ -30,6 +38,6 @@ pub fn sweep(path: &Path, out: &Path, force: bool, shard: Option<crate::shard::S
             output
         }
     };
-    crate::sweep_results::run(&sweep, out, part.as_ref())?;
+    crate::sweep_results::run(&sweep, &refused, out, part.as_ref())?;
     output.complete()
 }

@@ -26,11 +26,15 @@ pub fn case_folder(out: &Path, k: usize) -> PathBuf {
     out.join("cases").join(format!("{k:03}"))
 }
 
-/// Runs the sweep (or `part` of it) into `out`.
-pub fn run(sweep: &FieldSweep, out: &Path, part: Option<&Part>) -> Result<()> {
+/// Runs the sweep (or `part` of it) into `out`; a case with a reason in `refused` (its plan's) is not run
+/// but reported as failed with it.
+pub fn run(sweep: &FieldSweep, refused: &[Option<String>], out: &Path, part: Option<&Part>) -> Result<()> {
     let start = Instant::now();
     let cases: Vec<(String, usize)> = sweep.cases.iter().enumerate().map(|(k, c)| (c.label.clone(), k)).collect();
-    let run = |&k: &usize, report: &(dyn Fn(String) + Sync)| run_case(sweep, k, out, report);
+    let run = |&k: &usize, report: &(dyn Fn(String) + Sync)| match &refused[k] {
+        Some(why) => Err(anyhow::anyhow!("{why}")),
+        None => run_case(sweep, k, out, report),
+    };
     if let Some(part) = part {
         return part.report(&run_cases(out, &cases, &part.cases, sweep.one_case_at_a_time, run), out);
     }
@@ -44,7 +48,8 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) +
     let folder = case_folder(out, k);
     std::fs::create_dir_all(&folder).with_context(|| format!("cannot create {}", folder.display()))?;
     let start = Instant::now();
-    match &*sweep.cases[k].scene {
+    let scene = sweep.cases[k].scene.as_ref().map_err(|why| anyhow::anyhow!("{why}"))?;
+    match &**scene {
         SceneFile::TwoRodCollision(scene) => {
             let result = collide(scene, &mut |_, _| {})?;
             let title = format!("Energy history, {} (COR {:.3})", sweep.cases[k].label, result.cor);

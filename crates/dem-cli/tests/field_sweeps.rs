@@ -199,3 +199,62 @@ fn a_general_scene_named_as_a_file_is_swept_through_a_variant_and_its_measuremen
     let measured = |folder: &Path| std::fs::read(folder.join("measurements.csv")).unwrap();
     assert_eq!(measured(&alone), measured(&out.join("cases/001")));
 }
+
+#[test]
+fn a_combination_that_makes_no_scene_fails_alone_and_the_other_cases_run() {
+    // Rigid rods are valid, a bond strength is valid, rigid rods with a bond strength are not (they have no
+    // bonds): a grid cannot leave that case out, so it is that case's failure, not the sweep's.
+    let root = scratch("combination");
+    let text = format!(
+        "Sweep((\n    base: {},\n    cases: [Grid([\n        (\"model\", [Flexible((youngs_modulus: 1.0e8, poisson_ratio: 0.3, \
+         damping_ratio: 0.0)), Rigid]),\n        (\"bond_strength\", [None, Some((tensile: 1.0e9, compressive: 1.0e9, shear: \
+         1.0e9))]),\n    ])],\n))\n",
+        base(0.05)
+    );
+    let file = write(&root, "combination.ron", &text);
+    let block_line = text.lines().position(|l| l.contains("Grid([")).unwrap() + 1;
+    // `dem check` refuses the file, naming the case and its block's position.
+    let output = dem(&[&"check", &file]);
+    let error = stderr(&output);
+    assert!(!output.status.success());
+    assert!(error.contains("1 of 4 cases cannot run"), "{error}");
+    assert!(error.contains(&format!("combination.ron:{block_line}:")), "{error}");
+    assert!(error.contains("case 003 (model = Rigid, bond_strength = Some("), "{error}");
+    assert!(error.contains("rigid rods have no bonds to break"), "{error}");
+    // `dem sweep` runs the three others, writes their results and fails at the end naming the fourth.
+    let out = root.join("out");
+    let output = dem(&[&"sweep", &file, &"--out", &out]);
+    let error = stderr(&output);
+    assert!(!output.status.success(), "{error}");
+    assert!(error.contains("1 of 4 cases failed"), "{error}");
+    let status: Vec<String> = common::results_without_wall_times(&out)
+        .iter()
+        .skip(1)
+        .map(|l| l.rsplit(',').next().unwrap().to_string())
+        .collect();
+    assert_eq!(status, ["done", "done", "done", "failed"]);
+}
+
+#[test]
+fn a_case_whose_plan_fails_is_reported_and_the_others_run() {
+    // A fixed step of 1e-6 s is stable for bonds of 1e6 Pa (limit 1.7e-5 s) and not for 1e10 Pa (4.1e-7 s):
+    // the stiff case is refused by its plan before any work, reported with its values, the soft one runs.
+    let root = scratch("plan-fails");
+    let text = format!(
+        "Sweep((\n    base: {},\n    cases: [Zip([(\"time_step\", [Fixed(1.0e-6), Fixed(1.0e-6)]), \
+         (\"model.Flexible.youngs_modulus\", [1.0e6, 1.0e10])])],\n))\n",
+        base(0.05)
+    );
+    let file = write(&root, "steps.ron", &text);
+    let out = root.join("out");
+    let output = dem(&[&"sweep", &file, &"--out", &out]);
+    let error = stderr(&output);
+    assert!(!output.status.success(), "{error}");
+    assert!(error.contains("1 of 2 cases cannot run"), "{error}");
+    assert!(
+        error.contains("model.Flexible.youngs_modulus = 1.0e10): time step 1e-6 s is above the stable limit"),
+        "{error}"
+    );
+    assert!(column(&out, "cor")[0].is_some() && column(&out, "cor")[1].is_none());
+    assert!(!out.join("cases/001.ron").exists(), "the refused case was not run");
+}
