@@ -182,6 +182,16 @@ fn sweep_fields(root: &Node) -> Option<&[(String, Node)]> {
     }
 }
 
+/// The boolean field `name` (`false` when absent), refused at its position unless `true` or `false`.
+fn flag(text: &str, origin: &str, name: &str, value: Option<&Node>) -> Result<bool> {
+    match value.map(|v| (v, v.ident())) {
+        None => Ok(false),
+        Some((_, Some("true"))) => Ok(true),
+        Some((_, Some("false"))) => Ok(false),
+        Some((v, _)) => Err(at(text, origin, v.span, format!("`{name}` is `true` or `false`"))),
+    }
+}
+
 /// The scene struct inside a base `Kind((…))`, where paths start.
 fn scene_struct(base: &mut Node) -> &mut Node {
     if !matches!(&base.kind, Kind::Tuple(_, items) if items.len() == 1) {
@@ -266,14 +276,7 @@ pub fn parse(text: &str, origin: &str, root: &Node) -> Result<FieldSweep> {
         None => Vec::new(),
         Some(node) => charts(text, origin, node, &axes, kind, cases.len())?,
     };
-    let one_case_at_a_time = match field("one_case_at_a_time") {
-        None => false,
-        Some(value) => match value.ident() {
-            Some("true") => true,
-            Some("false") => false,
-            _ => return Err(at(text, origin, value.span, "`one_case_at_a_time` is `true` or `false`")),
-        },
-    };
+    let one_case_at_a_time = flag(text, origin, "one_case_at_a_time", field("one_case_at_a_time"))?;
     Ok(FieldSweep { base_origin, kind, axes, cases, charts, one_case_at_a_time })
 }
 
@@ -447,16 +450,7 @@ fn charts(
                 None => Err(at(text, origin, value.span, format!("`{name}` is a string"))),
             }
         };
-        let flag = |name: &str| -> Result<bool> {
-            match get(name) {
-                None => Ok(false),
-                Some(value) => match value.ident() {
-                    Some("true") => Ok(true),
-                    Some("false") => Ok(false),
-                    _ => Err(at(text, origin, value.span, format!("`{name}` is `true` or `false`"))),
-                },
-            }
-        };
+        let flag = |name: &str| flag(text, origin, name, get(name));
         let required = |name: &str| -> Result<String> {
             string(name)?.ok_or_else(|| at(text, origin, item.span, format!("a chart needs `{name}`")))
         };

@@ -155,10 +155,11 @@ impl<B: BondLaw> Bonds<B> {
         self.pairs.is_empty()
     }
 
-    /// Every bond breaks when its loads exceed `strength` (Potyondy & Cundall's stresses,
-    /// [`dem_bond::BondStrength::failure`]); a broken bond carries nothing from then on.
-    pub fn set_strength(&mut self, strength: BondStrength) {
-        for properties in &mut self.properties {
+    /// The bonds `range` (indices in the order they were added) break when their loads exceed `strength`
+    /// (Potyondy & Cundall's stresses, [`dem_bond::BondStrength::failure`]); a broken bond carries nothing
+    /// from then on.
+    pub fn set_strength(&mut self, range: std::ops::Range<usize>, strength: BondStrength) {
+        for properties in &mut self.properties[range] {
             *properties = properties.with_strength(strength);
         }
     }

@@ -217,12 +217,12 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     let mut bonds = Bonds::new();
     for (body, &kind) in world.bodies.list.clone().iter().zip(&kinds) {
         if let RodModel::Flexible(material) = &scene.particles[kind].model {
+            let first = bonds.len();
             for i in body.first..body.first + body.count.saturating_sub(1) {
                 bonds.add(bond_law, &world, i, i + 1, material);
-                if let Some(strength) = scene.particles[kind].bond_strength {
-                    let last = bonds.properties.len() - 1;
-                    bonds.properties[last] = bonds.properties[last].with_strength(strength);
-                }
+            }
+            if let Some(strength) = scene.particles[kind].bond_strength {
+                bonds.set_strength(first..bonds.len(), strength);
             }
         }
     }

@@ -203,3 +203,36 @@ fn a_lees_edwards_scene_keeps_its_linear_mean_flow_and_refuses_walls() {
     let error = with_wall.validate().unwrap_err();
     assert_eq!(error.field(), "walls", "{error}");
 }
+
+#[test]
+fn a_bond_strength_applies_to_the_bonds_of_its_own_kind_only() {
+    // Two flexible kinds on lattices, the second with a strength: only the second kind's bonds may break.
+    let flexible = RodModel::Flexible(dem_core::BondMaterial::new(1e8, 0.3, 0.1).unwrap());
+    let lattice = |z: f64| Placement::Lattice {
+        origin: Vec3::new(0.0, 0.0, z),
+        spacing: Vec3::new(5e-3, 5e-3, 1.0),
+        counts: (2, 1, 1),
+        axis: Vec3::x(),
+    };
+    let strength = dem_bond::BondStrength { tensile: 1e6, compressive: 1e7, shear: 1e6 };
+    let kind = |z, bond_strength| ParticleKind {
+        rod: ROD,
+        model: flexible,
+        placement: lattice(z),
+        velocity: Vec3::zeros(),
+        bond_strength,
+    };
+    let two = scene(vec![kind(0.0, None), kind(0.01, Some(strength))], Vec::new(), Vec3::zeros(), 0.01);
+    let (simulation, _, _) = dem_scene::general_simulation(
+        &two,
+        Path::new("."),
+        (dem_geometry::OpenSpace, dem_integrate::NoHook),
+        &hertz_mindlin,
+        &PotyondyCundall,
+        f64::INFINITY,
+    )
+    .unwrap();
+    // Two rods of 3 spheres per kind: 4 bonds each, added kind by kind.
+    let strengths: Vec<_> = simulation.bonds.properties.iter().map(|p| p.strength).collect();
+    assert_eq!(strengths, [None, None, None, None, Some(strength), Some(strength), Some(strength), Some(strength)]);
+}

@@ -61,7 +61,7 @@ pub fn rod_bonds<S: dem_geometry::Space, B: BondLaw>(
         RodModel::Rigid => Bonds::new(),
     };
     if let Some(strength) = strength {
-        bonds.set_strength(strength);
+        bonds.set_strength(0..bonds.len(), strength);
     }
     bonds
 }
