@@ -110,7 +110,7 @@ pub fn run_in(
         result.steps,
         if result.at_rest { " (stopped: at rest)" } else { "" }
     );
-    let driven = matches!(scene.boundaries, dem_scene::Boundaries::LeesEdwards { .. });
+    let driven = scene.boundaries.shear().is_some();
     if driven {
         text += "energy balance: not closed (the Lees-Edwards images do work on the spheres that is not booked)\n";
     } else if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {

@@ -439,9 +439,47 @@ fn set_in(node: &mut Node, segments: &[&str], walked: usize, value: Node) -> Res
     }
 }
 
+/// Where the value at `path` was written (the same segments as [`set`]; a file's outer `Kind((…))` is
+/// gone through without a segment), or `None` when the text does not write it.
+pub fn find(root: &Node, path: &str) -> Option<Span> {
+    let mut node = match &root.kind {
+        Kind::Tuple(Some(_), items) if items.len() == 1 => &items[0],
+        _ => root,
+    };
+    let segments: Vec<&str> = path.split('.').collect();
+    let mut walked = 0;
+    while let Some(&segment) = segments.get(walked) {
+        node = match (step(node, segment, false, "").ok()?, &node.kind) {
+            (Step::Field(i), Kind::Struct(_, fields)) => &fields[i].1,
+            (Step::Stay, _) => node,
+            (Step::Item(i), Kind::Tuple(_, items) | Kind::List(items)) => &items[i],
+            (Step::Inside, Kind::Tuple(_, items)) => {
+                node = &items[0];
+                continue;
+            }
+            _ => return None,
+        };
+        walked += 1;
+    }
+    Some(node.span)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn find_gives_where_a_path_was_written() {
+        let text = "Scene((\n  walls: [\n    (shape: A),\n    (shape: B(x: 1), motion: Some(C)),\n  ],\n))";
+        let root = parse(text).unwrap();
+        let at = |path| find(&root, path).map(|span| span.line_column(text));
+        assert_eq!(at("walls.1.shape"), Some((4, 13)));
+        assert_eq!(at("walls.1.shape.B.x"), Some((4, 18)));
+        assert_eq!(at("walls.1.motion"), Some((4, 30)));
+        assert_eq!(at("walls.0.shape"), Some((3, 13)));
+        assert_eq!(at("walls.2.shape"), None);
+        assert_eq!(at("floor"), None);
+    }
 
     const SCENE: &str = "#![enable(implicit_some)]\n// a comment\nShearFlow((\n    rod: (spheres: 6, d: 1.0e-3),\n    \
                          model: Flexible((youngs_modulus: 1e8, damping_ratio: 0.0)), /* here */\n    law: Some(Viscous(0.1)),\n    \

@@ -125,10 +125,15 @@ pub fn load_planned(path: &Path) -> Result<(SceneFile, crate::plan::FilePlan)> {
 
 /// Adds the file, line and column of the offending `field` (or, where the file does not spell it out, of
 /// its nearest enclosing field: `box_edges` for `box_edges.x`) to a validation error.
+/// A path with an item's index (`walls.2.shape`) is found in the parsed tree, so that it points at that item.
 pub fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
+    let in_tree = |field: &str| {
+        let root = crate::ron_tree::parse(text).ok()?;
+        crate::ron_tree::find(&root, field).map(|span| span.line_column(text))
+    };
     let position = field.as_deref().and_then(|field| {
         let parts: Vec<&str> = field.split('.').collect();
-        (1..=parts.len()).rev().find_map(|n| find_field(text, &parts[..n].join(".")))
+        in_tree(field).or_else(|| (1..=parts.len()).rev().find_map(|n| find_field(text, &parts[..n].join("."))))
     });
     match position {
         Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),
@@ -172,6 +177,21 @@ mod tests {
         }
         assert!(count >= 2, "found {count} configs");
         parse(DEFAULT_SCENE, "embedded").unwrap();
+    }
+
+    #[test]
+    fn every_config_file_passes_dem_check() {
+        // `dem check` is load + plan: the placements, the advisor, every sweep case's plan, the cost.
+        let folder = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
+        for entry in std::fs::read_dir(folder).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "ron") {
+                let (_, plan) = load_planned(&path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                if let Some((case, Err(error))) = plan.cases.iter().find(|(_, p)| p.is_err()) {
+                    panic!("{}: case {case}: {error}", path.display());
+                }
+            }
+        }
     }
 
     #[test]

@@ -6,7 +6,7 @@
 //! the x and z wraps; the relative velocity loses `k U e_x`. A sphere leaving through the top re-enters at
 //! the bottom with `x -= s`, `v_x -= U`, and the reverse through the bottom.
 
-use crate::space::{GeometryError, PairImage, Space, check_length, round_to_integer, wrap_coordinate};
+use crate::space::{GeometryError, PairImage, SlidingImages, Space, check_length, round_to_integer, wrap_coordinate};
 use dem_core::Vec3;
 
 /// Periodic box whose y-images slide in x. Serde keeps the shift and the velocity jump, so a checkpoint
@@ -132,5 +132,19 @@ impl Space for ShearedBox {
 
     fn image_sliding(&self) -> f64 {
         self.sliding
+    }
+}
+
+impl SlidingImages for ShearedBox {
+    fn height(&self) -> f64 {
+        self.lengths().y
+    }
+
+    fn set_shift(&mut self, shift: f64) {
+        ShearedBox::set_shift(self, shift);
+    }
+
+    fn set_jump_velocity(&mut self, jump_velocity: f64) {
+        ShearedBox::set_jump_velocity(self, jump_velocity);
     }
 }

@@ -41,6 +41,9 @@ pub enum GeometryError {
         /// The value given.
         length: f64,
     },
+    /// Sliding (Lees–Edwards) images across y in a box not periodic in x and y.
+    #[error("sliding images across y need periodic x and y axes (the images slide along x)")]
+    SlidingNeedsPeriodic,
     /// A non-finite position handed to the neighbour search.
     #[error("sphere {sphere} has a non-finite position: the state has blown up")]
     NonFinitePosition {
@@ -97,6 +100,17 @@ pub trait Space: Send + Sync {
         }
         Ok(())
     }
+}
+
+/// A space whose y-images slide along x (Lees–Edwards): a driver sets the shift `s` of the image above and
+/// its velocity `U` relative to the primary cell.
+pub trait SlidingImages {
+    /// The edge `L_y` across which the images slide, m.
+    fn height(&self) -> f64;
+    /// Sets the x-offset `s` of the image above, m.
+    fn set_shift(&mut self, shift: f64);
+    /// Sets the x-velocity `U` of the image above relative to the primary cell, m/s.
+    fn set_jump_velocity(&mut self, jump_velocity: f64);
 }
 
 /// Wraps `x` into `[0, length)`, robust to round-off at the upper edge.

@@ -1,5 +1,5 @@
-//! Measurements of a general scene: the packing fraction in a box, and the angle of repose of a bed in a
-//! drum.
+//! Measurements of a general scene: the packing fraction in a box, the angle of repose of a bed in a
+//! drum, and the stress of a periodic box.
 //!
 //! - Packing fraction: `phi = sum V_s / V_box` over the spheres whose centres lie in the box (the box should
 //!   lie a few diameters inside the bed, where cutting spheres at its faces averages out).
@@ -7,8 +7,50 @@
 //!   principal axis `e` of their second-moment tensor there lies along the bed's free surface (a bed
 //!   filling up to half the drum is a circular segment, elongated along its chord); the angle is
 //!   `asin(|e . g^|)`, `g^` the unit gravity, in degrees.
+//! - Stress: `dem_shear::rod_stress` (physics.md §6) over the box; reported as the pressure
+//!   `p = tr P / 3`, the shear stress `tau = -P_xy` and `P_xx, P_yy, P_zz`, each total, kinetic and
+//!   collisional ([`STRESS_COLUMNS`]).
 
 use dem_core::{Mat3, Spheres, Vec3};
+use dem_shear::StressTensor;
+
+/// The columns of a stress measurement, in the order of [`stress_values`].
+pub const STRESS_COLUMNS: [&str; 12] = [
+    "pressure (Pa)",
+    "pressure kinetic (Pa)",
+    "pressure collisional (Pa)",
+    "shear stress (Pa)",
+    "shear stress kinetic (Pa)",
+    "shear stress collisional (Pa)",
+    "P_xx (Pa)",
+    "P_yy (Pa)",
+    "P_zz (Pa)",
+    "P_xx collisional (Pa)",
+    "P_yy collisional (Pa)",
+    "P_zz collisional (Pa)",
+];
+
+/// The values of [`STRESS_COLUMNS`] for a stress tensor: `tr P / 3`, `-P_xy` (total, kinetic,
+/// collisional), the total normal stresses and their collisional parts, Pa.
+pub fn stress_values(stress: &StressTensor) -> [f64; 12] {
+    let (total, kinetic, collisional) = (stress.total(), stress.kinetic, stress.collisional);
+    let pressure = |p: &Mat3| p.trace() / 3.0;
+    let shear = |p: &Mat3| -0.5 * (p[(0, 1)] + p[(1, 0)]);
+    [
+        pressure(&total),
+        pressure(&kinetic),
+        pressure(&collisional),
+        shear(&total),
+        shear(&kinetic),
+        shear(&collisional),
+        total[(0, 0)],
+        total[(1, 1)],
+        total[(2, 2)],
+        collisional[(0, 0)],
+        collisional[(1, 1)],
+        collisional[(2, 2)],
+    ]
+}
 
 /// Solid fraction of the spheres whose centres lie in `[min, max]`.
 pub fn packing_fraction(spheres: &Spheres, min: &Vec3, max: &Vec3) -> f64 {

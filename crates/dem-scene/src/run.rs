@@ -6,18 +6,18 @@
 //! The energy books close with gravity and moving walls: `E_kin + E_bond + E_contact + W_dissipated
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
-use crate::measure::{angle_of_repose, packing_fraction};
+use crate::measure::{angle_of_repose, packing_fraction, stress_values};
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
-use dem_geometry::{GeometryError, OpenSpace, PeriodicBox, ShearedBox, Space};
+use dem_geometry::{AxisBox, GeometryError, OpenSpace, PeriodicBox, ShearedBox, Space};
 use dem_integrate::{
     Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
 };
 use dem_shear::budget::{BudgetError, Cost, RunPlan};
-use dem_shear::{Estimate, LeesEdwards, RodModel, SceneError, push_rod};
+use dem_shear::{Estimate, LeesEdwards, RodModel, SceneError, ShearFrame, push_rod, rod_stress};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -83,7 +83,7 @@ pub struct GeneralSample {
     pub wall_work: f64,
     /// Force on each wall, N.
     pub wall_forces: Vec<Vec3>,
-    /// Each measurement of the scene, now.
+    /// Each measurement's columns ([`Measurement::columns`]), now.
     pub measurements: Vec<f64>,
 }
 
@@ -114,8 +114,8 @@ pub struct GeneralResult {
     pub broken_bonds: usize,
     /// The samples.
     pub samples: Vec<GeneralSample>,
-    /// Each measurement summarised: the last value (packing fraction) or the block average from its start
-    /// time (angle of repose), with its error (0 for a last value).
+    /// Each measurement's columns summarised: the last value (packing fraction) or the block average from
+    /// its start time (angle of repose, stress), with its error (0 for a last value).
     pub measured: Vec<(String, Estimate)>,
 }
 
@@ -154,7 +154,7 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
             RodModel::Flexible(_) => BodyKind::Flexible,
         };
         for (centre, axis, rod) in &placed.rods()[from..to] {
-            let velocity = kind.velocity + mean_flow(scene, centre);
+            let velocity = kind.velocity + scene.boundaries.mean_flow(centre);
             push_rod(&mut spheres, &mut bodies, rod, body_kind, *centre, *axis, velocity);
             body_kinds.push(k);
         }
@@ -172,22 +172,18 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
     let walls = scene.walls.iter().map(|w| w.surface_speed(reach)).fold(0.0, f64::max);
     // Sheared: rods meet with the mean-flow difference across the longest rod plus fluctuations of the same
     // size (the shear cell's `2 gamma_dot n d_s`).
-    let sheared = match scene.boundaries {
-        Boundaries::LeesEdwards { shear_rate, .. } => {
-            2.0 * shear_rate * scene.particles.iter().map(|k| k.rod.length()).fold(0.0, f64::max)
-        }
-        _ => 0.0,
-    };
+    let longest_rod = scene.particles.iter().map(|k| k.rod.length()).fold(0.0, f64::max);
+    let sheared = scene.boundaries.shear().map_or(0.0, |(shear_rate, _)| 2.0 * shear_rate * longest_rod);
     let impact_speed = scene.impact_speed.unwrap_or((fall + initial + walls + sheared).max(0.1));
     Ok(Built { spheres, bodies, kinds: body_kinds, impact_speed })
 }
 
-/// The mean flow of a Lees–Edwards scene at `centre`, `u_x = gamma_dot (y - L_y/2)` (zero otherwise).
-fn mean_flow(scene: &GeneralScene, centre: &Vec3) -> Vec3 {
-    match scene.boundaries {
-        Boundaries::LeesEdwards { lengths, shear_rate } => Vec3::x() * shear_rate * (centre.y - 0.5 * lengths.y),
-        _ => Vec3::zeros(),
-    }
+/// The frame a periodic box's stress is measured in: its volume, and the mean shear flow where the y-images
+/// slide (zero at mid-height, as the rods start). Only asked of boxes periodic on every axis (validated).
+fn stress_frame(boundaries: &Boundaries) -> ShearFrame {
+    let volume = boundaries.periodic_lengths().iter().map(|l| l.unwrap_or(f64::NAN)).product();
+    let (shear_rate, height) = boundaries.shear().unwrap_or((0.0, 0.0));
+    ShearFrame { shear_rate, zero_flow_height: 0.5 * height, volume }
 }
 
 /// A general scene ready to step: the simulation, the advisor's answer and the plan.
@@ -283,14 +279,16 @@ fn sample_of<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     let energy = simulation.energy();
     let s = &world.spheres;
     let gravity_potential = -s.position.iter().zip(&s.mass).map(|(x, m)| m * scene.gravity.dot(x)).sum::<f64>();
-    let measurements = scene
-        .measurements
-        .iter()
-        .map(|m| match m {
-            Measurement::PackingFraction { min, max } => packing_fraction(s, min, max),
-            Measurement::AngleOfRepose { axis, .. } => angle_of_repose(s, axis, &scene.gravity),
-        })
-        .collect();
+    let mut measurements = Vec::with_capacity(scene.measurements.iter().map(|m| m.columns().len()).sum());
+    for m in &scene.measurements {
+        match m {
+            Measurement::PackingFraction { min, max } => measurements.push(packing_fraction(s, min, max)),
+            Measurement::AngleOfRepose { axis, .. } => measurements.push(angle_of_repose(s, axis, &scene.gravity)),
+            Measurement::Stress { .. } => {
+                measurements.extend(stress_values(&rod_stress(simulation, &stress_frame(&scene.boundaries))));
+            }
+        }
+    }
     GeneralSample {
         time: world.time,
         kinetic: energy.kinetic(),
@@ -333,6 +331,12 @@ pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
                 general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
             finish(scene, simulation, &advice, observe)
         }
+        Boundaries::Axes { .. } => {
+            let space = axis_space(&scene.boundaries)?;
+            let (simulation, advice, _) =
+                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
+            finish(scene, simulation, &advice, observe)
+        }
     }
 }
 
@@ -340,6 +344,16 @@ pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
 fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
     let mut space = ShearedBox::new(lengths)?;
     let driver = LeesEdwards { shear_rate };
+    driver.apply(&mut space, 0.0);
+    Ok((space, driver))
+}
+
+/// The box of per-axis boundaries at strain 0 and its Lees–Edwards driver (at shear rate 0, which moves
+/// nothing, when the y-images do not slide).
+fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), GeneralError> {
+    let shear = boundaries.shear();
+    let mut space = AxisBox::new(boundaries.periodic_lengths(), shear.is_some())?;
+    let driver = LeesEdwards { shear_rate: shear.map_or(0.0, |(rate, _)| rate) };
     driver.apply(&mut space, 0.0);
     Ok((space, driver))
 }
@@ -363,6 +377,10 @@ pub fn plan_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
         }
         Boundaries::LeesEdwards { lengths, shear_rate } => {
             let space = sheared_space(lengths, shear_rate)?;
+            general_simulation(scene, folder, space, make_contact, bond_law, memory).map(|r| r.2)
+        }
+        Boundaries::Axes { .. } => {
+            let space = axis_space(&scene.boundaries)?;
             general_simulation(scene, folder, space, make_contact, bond_law, memory).map(|r| r.2)
         }
     }
@@ -394,22 +412,23 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
             samples.push(sample);
         }
     }
-    let measured = scene
-        .measurements
-        .iter()
-        .enumerate()
-        .map(|(k, m)| match m {
-            Measurement::PackingFraction { .. } => {
-                let last = samples.last().map_or(f64::NAN, |s| s.measurements[k]);
-                ("packing fraction".to_string(), Estimate { mean: last, error: 0.0 })
-            }
-            Measurement::AngleOfRepose { from_time, .. } => {
-                let values: Vec<f64> =
-                    samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
-                ("dynamic angle of repose (degrees)".to_string(), Estimate::block_average(&values, 5))
-            }
-        })
-        .collect();
+    let mut measured = Vec::new();
+    for m in &scene.measurements {
+        for name in m.columns() {
+            let k = measured.len();
+            let estimate = match m {
+                Measurement::PackingFraction { .. } => {
+                    Estimate { mean: samples.last().map_or(f64::NAN, |s| s.measurements[k]), error: 0.0 }
+                }
+                Measurement::AngleOfRepose { from_time, .. } | Measurement::Stress { from_time } => {
+                    let values: Vec<f64> =
+                        samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
+                    Estimate::block_average(&values, 5)
+                }
+            };
+            measured.push((name.to_string(), estimate));
+        }
+    }
     Ok(GeneralResult {
         spheres: simulation.world.spheres.len(),
         bodies: simulation.world.bodies.len(),

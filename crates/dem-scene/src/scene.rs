@@ -51,6 +51,112 @@ pub enum Boundaries {
         /// `gamma_dot`, 1/s.
         shear_rate: f64,
     },
+    /// Chosen per axis: `Axes(x: Periodic(0.02), y: Open, z: Periodic(0.01))` (a chute's bed periodic along
+    /// the flow and across it, open above its base), or `y: LeesEdwards(length: …, shear_rate: …)` with a
+    /// periodic x (a sheared layer, open in z between walls). Walls must be ones the periodic images leave
+    /// unchanged (see [`crate::wall_spec::WallSpec::check_periodic`]).
+    Axes {
+        /// Along x.
+        x: AxisBoundary,
+        /// Along y (the only axis that may carry Lees–Edwards images).
+        y: AxisBoundary,
+        /// Along z.
+        z: AxisBoundary,
+    },
+}
+
+/// One axis of [`Boundaries::Axes`].
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum AxisBoundary {
+    /// Unbounded along this axis (walls may confine it).
+    Open,
+    /// Periodic, `[0, L)`, m.
+    Periodic(f64),
+    /// Periodic `[0, L)` with images sliding along x at `shear_rate L` (y only; x must be periodic); rods
+    /// start with the mean flow `u_x = shear_rate (y - L/2)`.
+    LeesEdwards {
+        /// `L_y`, m.
+        length: f64,
+        /// `gamma_dot`, 1/s.
+        shear_rate: f64,
+    },
+}
+
+impl AxisBoundary {
+    fn length(&self) -> Option<f64> {
+        match *self {
+            AxisBoundary::Open => None,
+            AxisBoundary::Periodic(length) | AxisBoundary::LeesEdwards { length, .. } => Some(length),
+        }
+    }
+}
+
+impl Boundaries {
+    /// The edge of each periodic axis (`None` where open), m.
+    pub fn periodic_lengths(&self) -> [Option<f64>; 3] {
+        match *self {
+            Boundaries::Open => [None; 3],
+            Boundaries::Periodic(x, y, z) => [Some(x), Some(y), Some(z)],
+            Boundaries::LeesEdwards { lengths, .. } => [Some(lengths.x), Some(lengths.y), Some(lengths.z)],
+            Boundaries::Axes { x, y, z } => [x.length(), y.length(), z.length()],
+        }
+    }
+
+    /// The shear rate and the height `L_y` when the y-images slide (Lees–Edwards), 1/s and m.
+    pub fn shear(&self) -> Option<(f64, f64)> {
+        match *self {
+            Boundaries::LeesEdwards { lengths, shear_rate } => Some((shear_rate, lengths.y)),
+            Boundaries::Axes { y: AxisBoundary::LeesEdwards { length, shear_rate }, .. } => Some((shear_rate, length)),
+            _ => None,
+        }
+    }
+
+    /// The mean flow at `position`, `u_x = gamma_dot (y - L_y/2)` where the images slide (zero otherwise),
+    /// m/s.
+    pub fn mean_flow(&self, position: &Vec3) -> Vec3 {
+        self.shear().map_or(Vec3::zeros(), |(rate, height)| Vec3::x() * rate * (position.y - 0.5 * height))
+    }
+
+    fn validate(&self) -> Result<(), SceneError> {
+        match *self {
+            Boundaries::Open => {}
+            Boundaries::Periodic(x, y, z) => {
+                for (field, l) in [("boundaries.x", x), ("boundaries.y", y), ("boundaries.z", z)] {
+                    SceneError::positive(field, l)?;
+                }
+            }
+            Boundaries::LeesEdwards { lengths, shear_rate } => {
+                let fields = ["boundaries.lengths.x", "boundaries.lengths.y", "boundaries.lengths.z"];
+                for (field, l) in fields.into_iter().zip(lengths.iter()) {
+                    SceneError::positive(field, *l)?;
+                }
+                SceneError::positive("boundaries.shear_rate", shear_rate)?;
+            }
+            Boundaries::Axes { x, y, z } => {
+                for (field, axis) in [("boundaries.x", x), ("boundaries.y", y), ("boundaries.z", z)] {
+                    match axis {
+                        AxisBoundary::Open => {}
+                        AxisBoundary::Periodic(length) => SceneError::positive(field, length)?,
+                        AxisBoundary::LeesEdwards { length, shear_rate } => {
+                            if field != "boundaries.y" {
+                                let message = "must be `Open` or `Periodic(L)`: Lees–Edwards images slide across y \
+                                               only (flow along x, gradient along y)";
+                                return Err(SceneError::Conflict { field, message: message.into() });
+                            }
+                            SceneError::positive("boundaries.y.length", length)?;
+                            SceneError::positive("boundaries.y.shear_rate", shear_rate)?;
+                            if x.length().is_none() {
+                                let message = "must be `Periodic(L_x)` when y carries Lees–Edwards images: they \
+                                               slide along x";
+                                return Err(SceneError::Conflict { field: "boundaries.x", message: message.into() });
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
 }
 
 /// What is measured and reported in `summary.txt` (and `measurements.csv` over time).
@@ -73,6 +179,26 @@ pub enum Measurement {
         /// Start of the average, s.
         from_time: f64,
     },
+    /// The stress of the particles in a box periodic on every axis, per rod (kinetic
+    /// `(1/V) sum m v' (x) v'` with `v'` a rod's velocity apart from the mean shear flow, collisional
+    /// `(1/V) sum r_pq (x) F_pq` over the contacts between rods, compressive positive; `V` the box), block
+    /// averaged over the samples from `from_time` on, with errors: the pressure `tr P / 3`, the shear stress
+    /// `-P_xy` and the normal stresses `P_xx, P_yy, P_zz`, each with its kinetic and collisional parts.
+    Stress {
+        /// Start of the average, s.
+        from_time: f64,
+    },
+}
+
+impl Measurement {
+    /// The names of what the measurement reports, one per column of `measurements.csv`.
+    pub fn columns(&self) -> &'static [&'static str] {
+        match self {
+            Measurement::PackingFraction { .. } => &["packing fraction"],
+            Measurement::AngleOfRepose { .. } => &["dynamic angle of repose (degrees)"],
+            Measurement::Stress { .. } => &crate::measure::STRESS_COLUMNS,
+        }
+    }
 }
 
 /// A general scene.
@@ -157,24 +283,10 @@ impl GeneralScene {
             }
         }
         dem_shear::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
-        if let Boundaries::Periodic(x, y, z) = self.boundaries {
-            for (field, l) in [("boundaries.x", x), ("boundaries.y", y), ("boundaries.z", z)] {
-                SceneError::positive(field, l)?;
-            }
-        }
-        if let Boundaries::LeesEdwards { lengths, shear_rate } = self.boundaries {
-            let fields = ["boundaries.lengths.x", "boundaries.lengths.y", "boundaries.lengths.z"];
-            for (field, l) in fields.into_iter().zip(lengths.iter()) {
-                SceneError::positive(field, *l)?;
-            }
-            SceneError::positive("boundaries.shear_rate", shear_rate)?;
-            if !self.walls.is_empty() {
-                let allowed = "none with `LeesEdwards` boundaries: the images slide past a wall (use `Open`)";
-                return Err(invalid("walls", self.walls.len() as f64, allowed));
-            }
-        }
-        for wall in &self.walls {
+        self.boundaries.validate()?;
+        for (index, wall) in self.walls.iter().enumerate() {
             wall.validate()?;
+            wall.check_periodic(index, &self.boundaries.periodic_lengths())?;
         }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(invalid("gravity", f64::NAN, "a finite vector, m/s²"));
@@ -203,15 +315,42 @@ impl GeneralScene {
                     if !(axis.iter().all(|v| v.is_finite()) && axis.norm() > 0.0) {
                         return Err(invalid("measurements.axis", axis.norm(), "a non-zero finite vector"));
                     }
-                    if !(from_time.is_finite() && *from_time >= 0.0 && *from_time < self.duration) {
-                        return Err(invalid("measurements.from_time", *from_time, "in [0, duration)"));
-                    }
+                    self.check_from_time(*from_time)?;
                     if self.gravity.norm() == 0.0 {
                         return Err(invalid("gravity", 0.0, "non-zero for an angle of repose"));
+                    }
+                }
+                Measurement::Stress { from_time } => {
+                    self.check_from_time(*from_time)?;
+                    let open: Vec<&str> = ["x", "y", "z"]
+                        .into_iter()
+                        .zip(self.boundaries.periodic_lengths())
+                        .filter_map(|(axis, l)| l.is_none().then_some(axis))
+                        .collect();
+                    if !open.is_empty() {
+                        let message = format!(
+                            "a `Stress` measurement is averaged over the box, so it needs boundaries periodic on \
+                             every axis (`Periodic`, `LeesEdwards`, or `Axes` of periodic axes), but {} open",
+                            if open.len() == 1 {
+                                format!("{} is", open[0])
+                            } else {
+                                format!("{} are", open.join(", "))
+                            }
+                        );
+                        return Err(SceneError::Conflict { field: "measurements", message });
                     }
                 }
             }
         }
         SceneError::positive("max_estimated_hours", self.max_estimated_hours)
+    }
+
+    fn check_from_time(&self, from_time: f64) -> Result<(), SceneError> {
+        if from_time.is_finite() && from_time >= 0.0 && from_time < self.duration {
+            Ok(())
+        } else {
+            let allowed = "in [0, duration)".into();
+            Err(SceneError::Invalid { field: "measurements.from_time", value: from_time, allowed })
+        }
     }
 }

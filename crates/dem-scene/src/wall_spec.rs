@@ -132,6 +132,68 @@ impl WallSpec {
         Ok(wall.with_motion(self.motion))
     }
 
+    /// Checks that the periodic images of a box with periodic edges `lengths` (`None` where open) leave the
+    /// wall unchanged, so that a sphere and each of its images feel the same wall: along each periodic
+    /// axis `a` (edge `L`), a plane's normal has no `a` component; a drum, cylinder or box lies along `a`
+    /// and covers `[0, L]`; a mesh is refused. Its motion must keep that: a rotation about `a` only (or, for
+    /// a plane, about its normal), and a translation without an `a` component except for a plane.
+    /// `index` is the wall's place in `walls`, for the message.
+    pub fn check_periodic(&self, index: usize, lengths: &[Option<f64>; 3]) -> Result<(), SceneError> {
+        // Directions are compared to round-off of unit vectors.
+        const PARALLEL: f64 = 1e-12;
+        let unit = |v: &Vec3| v / v.norm();
+        let along = |v: &Vec3, a: usize| (unit(v)[a].abs() - 1.0).abs() <= PARALLEL;
+        let fail = |field, message: String| Err(SceneError::Item { list: "walls", index, field, message });
+        for (a, length) in lengths.iter().enumerate() {
+            let Some(length) = *length else { continue };
+            let name = ['x', 'y', 'z'][a];
+            let covers = |centre: f64, half: f64| centre - half <= 0.0 && centre + half >= length;
+            let (shape_ok, plane_normal) = match &self.shape {
+                WallShapeSpec::Plane { normal, .. } => (unit(normal)[a].abs() <= PARALLEL, Some(*normal)),
+                WallShapeSpec::Cuboid { centre, half_extents } => (covers(centre[a], half_extents[a]), None),
+                WallShapeSpec::Cylinder { centre, axis, half_length, .. }
+                | WallShapeSpec::Drum { centre, axis, half_length, .. } => {
+                    (along(axis, a) && covers(centre[a], *half_length), None)
+                }
+                WallShapeSpec::Mesh { .. } => {
+                    let message = format!(
+                        "a mesh cannot be used with a periodic {name} axis (its images would not meet the mesh's \
+                         own images); give the boundaries an open {name} axis, or build the wall from planes, \
+                         boxes or cylinders along {name}"
+                    );
+                    return fail("shape", message);
+                }
+            };
+            if !shape_ok {
+                let message = format!(
+                    "the {name} axis is periodic (boundaries), so the wall must look the same from every periodic \
+                     image: a plane whose normal has no {name} component, or a drum, cylinder or box along {name} \
+                     that covers [0, {length}] m"
+                );
+                return fail("shape", message);
+            }
+            let motion_ok = match &self.motion {
+                WallMotion::Fixed => true,
+                WallMotion::Translating { velocity } => plane_normal.is_some() || velocity[a] == 0.0,
+                WallMotion::Rotating { angular_velocity, .. } => {
+                    *angular_velocity == Vec3::zeros()
+                        || along(angular_velocity, a)
+                        || plane_normal
+                            .is_some_and(|n| (unit(&n).dot(&unit(angular_velocity)).abs() - 1.0).abs() <= PARALLEL)
+                }
+            };
+            if !motion_ok {
+                let message = format!(
+                    "the {name} axis is periodic (boundaries), so the wall's motion must keep it the same from \
+                     every periodic image: a rotation about {name} (a plane may also turn about its normal), a \
+                     translation with no {name} component (a plane may slide along {name})"
+                );
+                return fail("motion", message);
+            }
+        }
+        Ok(())
+    }
+
     /// The fastest its surface moves within `reach` of its reference point, m/s.
     pub fn surface_speed(&self, reach: f64) -> f64 {
         match &self.motion {

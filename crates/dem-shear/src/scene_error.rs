@@ -23,6 +23,26 @@ pub enum SceneError {
         /// What is wrong.
         message: String,
     },
+    /// One item of a list (`walls[2].shape`) is out of range or contradicts the rest of the scene.
+    #[error("`{list}[{index}].{field}`: {message}")]
+    Item {
+        /// The list's field (`walls`).
+        list: &'static str,
+        /// The item, from 0.
+        index: usize,
+        /// The item's field (`shape`).
+        field: &'static str,
+        /// What is wrong and what would be valid.
+        message: String,
+    },
+    /// A field contradicts another part of the scene (a boundary the walls or measurements cannot have).
+    #[error("`{field}`: {message}")]
+    Conflict {
+        /// The field, as a path in the scene file.
+        field: &'static str,
+        /// What contradicts what, and what would be valid.
+        message: String,
+    },
     /// A scene value is out of range.
     #[error("`{field}` is {}, but it must be {allowed}", number(*value))]
     Invalid {
@@ -46,11 +66,15 @@ pub fn number(value: f64) -> String {
 }
 
 impl SceneError {
-    /// The path of the offending field in the scene file (`contact.poisson_ratio`).
+    /// The path of the offending field in the scene file (`contact.poisson_ratio`; `walls.2.shape` for an
+    /// item of a list).
     pub fn field(&self) -> String {
         match self {
             SceneError::Material { section, source } => format!("{section}.{}", source.field),
-            SceneError::Invalid { field, .. } | SceneError::File { field, .. } => (*field).to_string(),
+            SceneError::Invalid { field, .. } | SceneError::File { field, .. } | SceneError::Conflict { field, .. } => {
+                (*field).to_string()
+            }
+            SceneError::Item { list, index, field, .. } => format!("{list}.{index}.{field}"),
         }
     }
 
