@@ -116,7 +116,7 @@ emit('scene_wall_zero_normal', sub(g, 'normal: (0.0, 0.0, 1.0)', 'normal: (0.0, 
 emit('scene_wall_cuboid_negative', sub(g, 'half_extents: (0.005, 0.01, 0.01)', 'half_extents: (-0.005, 0.01, 0.01)'), 'half_extents', located=True)
 emit('scene_wall_mesh_missing', sub(g, 'Cuboid(centre: (-0.005, 0.004, 0.005), half_extents: (0.005, 0.01, 0.01))', 'Mesh(file: "no_such_floor.stl", position: (0.0, 0.0, 0.0))'), 'no_such_floor.stl', located=True)
 emit('scene_wall_unknown_shape', sub(g, 'Cuboid(', 'Cone('), 'Cone')
-emit('scene_wall_material_bad', sub(g, 'poisson_ratio: 0.25', 'poisson_ratio: 0.75'), 'walls.material.poisson_ratio', located=True)
+emit('scene_wall_material_bad', sub(g, 'poisson_ratio: 0.25', 'poisson_ratio: 0.75'), 'walls[4].material.poisson_ratio', located=True)
 emit('scene_duration_zero', sub(g, 'duration: 0.3', 'duration: 0.0'), 'duration')
 emit('scene_sample_interval_longer_than_run', sub(g, 'sample_interval: 0.003', 'sample_interval: 3.0'), 'sample_interval')
 emit('scene_gravity_nan', sub(g, 'gravity: (0.0, 0.0, -9.81)', 'gravity: (0.0, NaN, -9.81)'), 'gravity')
@@ -129,6 +129,24 @@ emit('scene_axes_periodic_zero', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: A
 emit('scene_axes_wall_across_periodic', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: Axes(x: Periodic(0.01), y: Open, z: Open),'), 'walls[1].shape', located=True)
 emit('scene_axes_mesh_periodic', sub(sub(g, 'Cuboid(centre: (-0.005, 0.004, 0.005), half_extents: (0.005, 0.01, 0.01))', 'Mesh(file: "floor.stl", position: (0.0, 0.0, 0.0))'), 'seed: 2,', 'seed: 2,\n    boundaries: Axes(x: Open, y: Periodic(0.01), z: Open),'), 'a mesh cannot be used', located=True)
 emit('scene_stress_in_open_box', sub(g, 'measurements: [', 'measurements: [Stress(from_time: 0.0), '), 'Stress', located=True)
+emit('scene_placement_unknown_field', sub(g, 'Random(count: 12,', 'Random(count: 12, spacing: 3.0,'), 'spacing')
+emit('scene_wall_unknown_field', sub(g, 'normal: (0.0, 0.0, 1.0))', 'normal: (0.0, 0.0, 1.0), radius: 2.0)'), 'radius')
+emit('scene_second_kind_count_zero', sub(g, '    )],\n    contact:', '    ),\n    (\n        rod: (spheres: 2, sphere_diameter: 1.0e-3, density: 2500.0),\n        model: Rigid,\n        placement: Random(count: 0, min: (0.0, 0.0, 0.001), max: (0.008, 0.008, 0.008)),\n    )],\n    contact:'), 'particles[1].placement.count', located=True)
+emit('scene_wall_friction_frictionless', sub(g, 'tangential: Mindlin(0.5)', 'tangential: None'), 'walls[4].material.friction', located=True)
+P1 = """Scene((
+    particles: [(
+        rod: (spheres: 1, sphere_diameter: 1.0e-3, density: 2500.0),
+        model: Rigid,
+        placement: Lattice(origin: (0.0002, 0.005, 0.005), spacing: (0.0096, 1.0, 1.0), counts: (COUNT, 1, 1), axis: (1.0, 0.0, 0.0)),
+    )],
+    contact: (youngs_modulus: 1.0e7, poisson_ratio: 0.3, friction: 0.0, damping_ratio: 0.0),
+    boundaries: BOX,
+    duration: 0.01,
+    sample_interval: 0.001,
+))
+"""
+emit('scene_periodic_box_too_small', P1.replace('COUNT', '1').replace('BOX', 'Periodic(0.0015, 0.01, 0.01)'), 'twice the interaction range', located=True)
+emit('scene_lattice_overlap_through_periodic_face', P1.replace('COUNT', '2').replace('BOX', 'Periodic(0.01, 0.01, 0.01)'), 'through a periodic face', located=True)
 emit('scene_lees_edwards_negative_rate', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: LeesEdwards(lengths: (0.01, 0.01, 0.01), shear_rate: -100.0),'), 'boundaries.shear_rate', located=True)
 emit('scene_periodic_zero', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: Periodic(0.0, 0.01, 0.01),'), 'boundaries.x', located=True)
 emit('scene_placement_count_huge', sub(g, 'Random(count: 12', 'Random(count: 18446744073709551615'), 'memory', located=True)

@@ -439,8 +439,9 @@ fn set_in(node: &mut Node, segments: &[&str], walked: usize, value: Node) -> Res
     }
 }
 
-/// Where the value at `path` was written (the same segments as [`set`]; a file's outer `Kind((…))` is
-/// gone through without a segment), or `None` when the text does not write it.
+/// Where the value at `path` was written (the same segments as [`set`]; a file's outer `Kind((…))` and a
+/// variant holding one value, `Flexible((…))`, are gone through without a segment), or `None` when the text
+/// does not write it.
 pub fn find(root: &Node, path: &str) -> Option<Span> {
     let mut node = match &root.kind {
         Kind::Tuple(Some(_), items) if items.len() == 1 => &items[0],
@@ -449,7 +450,17 @@ pub fn find(root: &Node, path: &str) -> Option<Span> {
     let segments: Vec<&str> = path.split('.').collect();
     let mut walked = 0;
     while let Some(&segment) = segments.get(walked) {
-        node = match (step(node, segment, false, "").ok()?, &node.kind) {
+        let Ok(next) = step(node, segment, false, "") else {
+            // A variant holding one value (`Flexible((…))`) is gone through without naming it.
+            match &node.kind {
+                Kind::Tuple(Some(_), items) if items.len() == 1 => {
+                    node = &items[0];
+                    continue;
+                }
+                _ => return None,
+            }
+        };
+        node = match (next, &node.kind) {
             (Step::Field(i), Kind::Struct(_, fields)) => &fields[i].1,
             (Step::Stay, _) => node,
             (Step::Item(i), Kind::Tuple(_, items) | Kind::List(items)) => &items[i],
@@ -479,6 +490,9 @@ mod tests {
         assert_eq!(at("walls.0.shape"), Some((3, 13)));
         assert_eq!(at("walls.2.shape"), None);
         assert_eq!(at("floor"), None);
+        let text = "Scene((model: Flexible((youngs_modulus: 1e8))))";
+        let root = parse(text).unwrap();
+        assert_eq!(find(&root, "model.youngs_modulus").map(|s| s.line_column(text)), Some((1, 41)));
     }
 
     const SCENE: &str = "#![enable(implicit_some)]\n// a comment\nShearFlow((\n    rod: (spheres: 6, d: 1.0e-3),\n    \

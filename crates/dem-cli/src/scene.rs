@@ -127,13 +127,17 @@ pub fn load_planned(path: &Path) -> Result<(SceneFile, crate::plan::FilePlan)> {
 /// its nearest enclosing field: `box_edges` for `box_edges.x`) to a validation error.
 /// A path with an item's index (`walls.2.shape`) is found in the parsed tree, so that it points at that item.
 pub fn locate(text: &str, origin: &str, field: Option<String>, error: &dyn std::fmt::Display) -> anyhow::Error {
-    let in_tree = |field: &str| {
-        let root = crate::ron_tree::parse(text).ok()?;
-        crate::ron_tree::find(&root, field).map(|span| span.line_column(text))
+    let root = crate::ron_tree::parse(text).ok();
+    let in_tree = |path: &str| {
+        let span = crate::ron_tree::find(root.as_ref()?, path)?;
+        Some(span.line_column(text))
     };
+    // The longest part of the path the tree holds (the field, else the item or section it is in); a path
+    // the tree does not hold at all (a field named apart from its section) by the text.
     let position = field.as_deref().and_then(|field| {
         let parts: Vec<&str> = field.split('.').collect();
-        in_tree(field).or_else(|| (1..=parts.len()).rev().find_map(|n| find_field(text, &parts[..n].join("."))))
+        let prefixes = || (1..=parts.len()).rev().map(|n| parts[..n].join("."));
+        prefixes().find_map(|p| in_tree(&p)).or_else(|| prefixes().find_map(|p| find_field(text, &p)))
     });
     match position {
         Some((line, column)) => anyhow::anyhow!("{origin}:{line}:{column}: {error}"),

@@ -106,6 +106,11 @@ impl VerletList {
         self.skin_used(space, positions) >= self.skin
     }
 
+    /// The pair search range for spheres of `radii`: the largest pair's contact distance plus the skin, m.
+    pub fn range(&self, radii: &[f64]) -> f64 {
+        2.0 * radii.iter().copied().fold(0.0, f64::max) + self.skin
+    }
+
     /// Builds the list from scratch. `may_touch(i, j)` excludes pairs (same rod, bonded, …).
     pub fn build<S: Space>(
         &mut self,
@@ -114,7 +119,7 @@ impl VerletList {
         radii: &[f64],
         may_touch: impl Fn(usize, usize) -> bool + Sync,
     ) -> Result<(), GeometryError> {
-        let range = 2.0 * radii.iter().copied().fold(0.0, f64::max) + self.skin;
+        let range = self.range(radii);
         self.grid.build(space, positions, radii, range)?;
         self.grid.pairs_within(space, positions, radii, self.skin, may_touch, &mut self.pairs);
         self.reference_positions.clear();

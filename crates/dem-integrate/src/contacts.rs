@@ -137,6 +137,11 @@ impl<C: ContactLaw> Contacts<C> {
         self.rebuild(world, bonds)
     }
 
+    /// The pair search range of the neighbour list for spheres of `radii`, m.
+    pub(crate) fn search_range(&self, radii: &[f64]) -> f64 {
+        self.list.range(radii)
+    }
+
     /// Builds the list from scratch and carries the history of `old_pairs` (sorted) to the new slots.
     fn rebuild<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
         let spheres = &world.spheres;

@@ -178,6 +178,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self
     }
 
+    /// Checks, before any step, that every periodic edge of the space holds twice the pair search range
+    /// (the largest contact distance plus the Verlet skin), so that each pair has one nearest image: the
+    /// check the first neighbour build makes, for a plan to make up front.
+    pub fn check_space(&self) -> Result<(), dem_geometry::GeometryError> {
+        self.world.space.check_cutoff(self.contacts.search_range(&self.world.spheres.radius))
+    }
+
     /// The time step, s.
     pub fn time_step(&self) -> f64 {
         self.time_step

@@ -14,6 +14,7 @@ pub const ATTEMPTS_PER_ROD: usize = 10_000;
 
 /// How the copies of a kind are placed.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Placement {
     /// `count` rods at random positions and orientations, wholly inside the box `[min, max]`, overlapping
     /// no rod placed before (of any kind).
@@ -154,6 +155,11 @@ impl Placed {
     /// The first placed rod (in the order of the neighbouring cells) that a rod at `centre` along unit `axis`
     /// overlaps.
     fn first_overlapping(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> Option<usize> {
+        self.first_overlapping_other(centre, axis, rod, usize::MAX)
+    }
+
+    /// [`Placed::first_overlapping`] apart from placed rod `except` (a rod's own image is not a neighbour).
+    fn first_overlapping_other(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry, except: usize) -> Option<usize> {
         let c = self.cell(centre);
         for dx in -1..=1 {
             for dy in -1..=1 {
@@ -161,7 +167,7 @@ impl Placed {
                     // Saturating: a centre far out (1e300 m) has cell i64::MAX, whose neighbour must not overflow.
                     let neighbour = [c[0].saturating_add(dx), c[1].saturating_add(dy), c[2].saturating_add(dz)];
                     let Some(list) = self.cells.get(&neighbour) else { continue };
-                    for &k in list {
+                    for &k in list.iter().filter(|&&k| k != except) {
                         let (other_centre, other_axis, other) = &self.rods[k];
                         if rods_overlap(centre, axis, rod, other_centre, other_axis, other) {
                             return Some(k);
@@ -273,14 +279,45 @@ pub fn place_kind(
 }
 
 /// Whether any two of `placed` overlap (for lattices and files, which are not placed by this module's
-/// overlap test): `Some((a, b))` names the first pair.
-pub fn first_overlap(placed: &Placed) -> Option<(usize, usize)> {
+/// overlap test), in a space periodic with edge `L` where `periodic` holds `Some(L)`: there a rod also meets
+/// the images of the others (centres wrapped into `[0, L)`, then every rod within reach of a periodic face
+/// tried again shifted by `±L` across it; the images of a Lees–Edwards box have not slid yet at time zero).
+/// `Some((a, b))` names the first pair.
+pub fn first_overlap(placed: &Placed, periodic: &[Option<f64>; 3]) -> Option<(usize, usize)> {
+    let wrap = |x: &Vec3| Vec3::from_fn(|a, _| periodic[a].map_or(x[a], |l| x[a].rem_euclid(l)));
     let mut check = Placed::new(placed.width);
     for (k, (centre, axis, rod)) in placed.rods().iter().enumerate() {
-        if let Some(j) = check.first_overlapping(centre, axis, rod) {
+        let centre = wrap(centre);
+        if let Some(j) = check.first_overlapping(&centre, axis, rod) {
             return Some((j, k));
         }
-        check.push(*centre, *axis, *rod);
+        check.push(centre, *axis, *rod);
+    }
+    if periodic.iter().all(Option::is_none) {
+        return None;
+    }
+    // The widest reach of a rod pair: the cell width (the longest rod plus a diameter).
+    let reach = placed.width;
+    for (k, &(centre, axis, rod)) in check.rods.iter().enumerate() {
+        let shifts = |a: usize| -> Vec<f64> {
+            match periodic[a] {
+                Some(l) if centre[a] < reach || centre[a] > l - reach => vec![-l, 0.0, l],
+                _ => vec![0.0],
+            }
+        };
+        for sx in shifts(0) {
+            for sy in shifts(1) {
+                for sz in shifts(2) {
+                    if (sx, sy, sz) == (0.0, 0.0, 0.0) {
+                        continue;
+                    }
+                    let image = centre + Vec3::new(sx, sy, sz);
+                    if let Some(j) = check.first_overlapping_other(&image, &axis, &rod, k) {
+                        return Some((j.min(k), j.max(k)));
+                    }
+                }
+            }
+        }
     }
     None
 }
@@ -302,6 +339,29 @@ mod tests {
             placed.push(centre, axis, rod);
             assert!(placed.overlaps(&centre, &axis, &rod), "a rod overlaps itself placed again");
         }
-        assert_eq!(first_overlap(&placed), None);
+        assert_eq!(first_overlap(&placed, &[None; 3]), None);
+    }
+
+    #[test]
+    fn rods_overlapping_through_a_periodic_face_are_found() {
+        // Two rods of 2 spheres along y at x = 0.2 mm and x = 9.6 mm of a 10 mm periodic x: 0.6 mm apart
+        // through the face (< d = 1 mm), 9.4 mm apart in open space. A third rod near the y face but 2 mm
+        // from the others touches nothing.
+        let rod = RodGeometry { spheres: 2, sphere_diameter: 1e-3, density: 2500.0 };
+        let mut placed = Placed::new(3e-3);
+        for centre in
+            [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0096, 0.005, 0.005), Vec3::new(0.005, 0.0002, 0.005)]
+        {
+            placed.push(centre, Vec3::y(), rod);
+        }
+        assert_eq!(first_overlap(&placed, &[None; 3]), None);
+        assert_eq!(first_overlap(&placed, &[Some(0.01), None, None]), Some((0, 1)));
+        assert_eq!(first_overlap(&placed, &[None, Some(0.01), Some(0.01)]), None);
+        // A centre placed outside the box is wrapped into it first: x = 10.4 mm is x = 0.4 mm, on rod 0.
+        let mut outside = Placed::new(3e-3);
+        for centre in [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0104, 0.005, 0.005)] {
+            outside.push(centre, Vec3::y(), rod);
+        }
+        assert_eq!(first_overlap(&outside, &[Some(0.01), None, None]), Some((0, 1)));
     }
 }

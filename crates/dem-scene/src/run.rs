@@ -29,11 +29,19 @@ pub enum GeneralError {
     /// A scene value is out of range.
     #[error(transparent)]
     Scene(#[from] SceneError),
-    /// The rods could not be placed.
-    #[error(transparent)]
-    Placement(#[from] PlacementError),
+    /// The rods of a kind could not be placed.
+    #[error("`particles[{kind}].placement`: {source}")]
+    Placement {
+        /// The particle kind, from 0.
+        kind: usize,
+        /// Why.
+        source: PlacementError,
+    },
     /// Two rods of a lattice or a file overlap.
-    #[error("rods {0} and {1} overlap (a lattice spacing or the file's positions are too close)")]
+    #[error(
+        "rods {0} and {1} overlap, directly or through a periodic face (a lattice spacing or the file's positions \
+         are too close, or a placement box reaches past a periodic box)"
+    )]
     Overlap(usize, usize),
     /// The periodic box cannot be made.
     #[error("boundaries: {0}")]
@@ -54,7 +62,8 @@ impl GeneralError {
     pub fn field(&self) -> Option<String> {
         match self {
             GeneralError::Scene(scene) => Some(scene.field()),
-            GeneralError::Placement(_) | GeneralError::Overlap(..) => Some("placement".into()),
+            GeneralError::Placement { kind, .. } => Some(format!("particles.{kind}.placement")),
+            GeneralError::Overlap(..) => Some("particles".into()),
             GeneralError::Geometry(_) => Some("boundaries".into()),
             GeneralError::TimeStep(_) => Some("time_step".into()),
             GeneralError::Budget(BudgetError::Memory { .. }) => Some("particles".into()),
@@ -136,12 +145,13 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
     let mut placed = Placed::new(longest);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(scene.seed);
     let mut kinds = Vec::new();
-    for kind in &scene.particles {
+    for (k, kind) in scene.particles.iter().enumerate() {
         let before = placed.rods().len();
-        place_kind(&kind.rod, &kind.placement, &mut placed, &mut rng, folder)?;
+        place_kind(&kind.rod, &kind.placement, &mut placed, &mut rng, folder)
+            .map_err(|source| GeneralError::Placement { kind: k, source })?;
         kinds.push((before, placed.rods().len()));
     }
-    if let Some((a, b)) = first_overlap(&placed) {
+    if let Some((a, b)) = first_overlap(&placed, &scene.boundaries.periodic_lengths()) {
         return Err(GeneralError::Overlap(a, b));
     }
     let spheres_wanted: usize = placed.rods().iter().map(|(_, _, rod)| rod.spheres).sum();
@@ -251,6 +261,7 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     if !walls.is_empty() {
         simulation = simulation.with_walls(walls);
     }
+    simulation.check_space()?;
     let rods = scene
         .particles
         .iter()
@@ -413,7 +424,10 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
         }
     }
     let mut measured = Vec::new();
-    for m in &scene.measurements {
+    for (index, m) in scene.measurements.iter().enumerate() {
+        // A second measurement of a kind gets names of its own (`packing fraction 2`).
+        let same_kind = |other: &Measurement| std::mem::discriminant(other) == std::mem::discriminant(m);
+        let ordinal = scene.measurements[..index].iter().filter(|o| same_kind(o)).count();
         for name in m.columns() {
             let k = measured.len();
             let estimate = match m {
@@ -426,7 +440,8 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
                     Estimate::block_average(&values, 5)
                 }
             };
-            measured.push((name.to_string(), estimate));
+            let name = if ordinal == 0 { name.to_string() } else { format!("{name} {}", ordinal + 1) };
+            measured.push((name, estimate));
         }
     }
     Ok(GeneralResult {

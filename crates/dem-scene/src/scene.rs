@@ -8,7 +8,7 @@ use dem_bond::BondStrength;
 use dem_core::{ContactMaterial, Vec3};
 use dem_integrate::TimeStep;
 use dem_shear::budget::default_max_hours;
-use dem_shear::{BondLawChoice, ContactLawChoice, RodGeometry, RodModel, SceneError};
+use dem_shear::{BondLawChoice, ContactLawChoice, RodGeometry, RodModel, SceneError, TangentialChoice};
 use serde::{Deserialize, Serialize};
 
 /// One kind of particle: a rod of `n` spheres (`n = 1`: a sphere), rigid or flexible, and where its
@@ -30,12 +30,30 @@ pub struct ParticleKind {
     pub bond_strength: Option<BondStrength>,
 }
 
+impl ParticleKind {
+    /// Checks the kind's values (fields named inside the kind: `placement.count`).
+    pub fn validate(&self) -> Result<(), SceneError> {
+        self.rod.validate()?;
+        if let RodModel::Flexible(bond) = &self.model {
+            bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
+        }
+        dem_shear::rod_model::check_bond_strength(self.bond_strength.as_ref(), &self.model)?;
+        self.placement.validate()?;
+        if !self.velocity.iter().all(|v| v.is_finite()) {
+            let allowed = "a finite vector, m/s".into();
+            return Err(SceneError::Invalid { field: "velocity", value: f64::NAN, allowed });
+        }
+        Ok(())
+    }
+}
+
 fn zero() -> Vec3 {
     Vec3::zeros()
 }
 
 /// The space the particles live in.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Boundaries {
     /// Unbounded (walls confine the particles).
     #[default]
@@ -67,6 +85,7 @@ pub enum Boundaries {
 
 /// One axis of [`Boundaries::Axes`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum AxisBoundary {
     /// Unbounded along this axis (walls may confine it).
     Open,
@@ -161,6 +180,7 @@ impl Boundaries {
 
 /// What is measured and reported in `summary.txt` (and `measurements.csv` over time).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum Measurement {
     /// Solid fraction of the spheres whose centres lie in the box `[min, max]` (sphere volumes over the box
     /// volume; take the box inside the bed, a few diameters from walls and free surface).
@@ -271,22 +291,24 @@ impl GeneralScene {
         if self.particles.is_empty() {
             return Err(invalid("particles", 0.0, "at least one particle kind"));
         }
-        for kind in &self.particles {
-            kind.rod.validate()?;
-            if let RodModel::Flexible(bond) = &kind.model {
-                bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
-            }
-            dem_shear::rod_model::check_bond_strength(kind.bond_strength.as_ref(), &kind.model)?;
-            kind.placement.validate()?;
-            if !kind.velocity.iter().all(|v| v.is_finite()) {
-                return Err(invalid("particles.velocity", f64::NAN, "a finite vector, m/s"));
-            }
+        for (index, kind) in self.particles.iter().enumerate() {
+            kind.validate().map_err(|e| e.in_item("particles", index))?;
         }
         dem_shear::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         self.boundaries.validate()?;
+        let periodic = self.boundaries.periodic_lengths();
+        let frictionless = self.contact_law().tangential == TangentialChoice::None;
         for (index, wall) in self.walls.iter().enumerate() {
-            wall.validate()?;
-            wall.check_periodic(index, &self.boundaries.periodic_lengths())?;
+            wall.validate().and_then(|()| wall.check_periodic(&periodic)).map_err(|e| e.in_item("walls", index))?;
+            // One law runs for every pair (monomorphised): without a tangential part no wall can have friction.
+            if frictionless && wall.material.is_some_and(|m| m.friction > 0.0) {
+                let message = "is more than 0, but the scene's contact law has no tangential part (`tangential: \
+                               None`, or the short form with `contact.friction: 0`), so no contact has friction: \
+                               give the scene a tangential law (`contact_law: (…, tangential: Mindlin(mu))`) or \
+                               the wall friction 0"
+                    .into();
+                return Err(SceneError::Conflict { field: "material.friction", message }.in_item("walls", index));
+            }
         }
         if !self.gravity.iter().all(|g| g.is_finite()) {
             return Err(invalid("gravity", f64::NAN, "a finite vector, m/s²"));
@@ -304,45 +326,48 @@ impl GeneralScene {
         {
             return Err(invalid("stop_when_at_rest", fraction, "in (0, 1)"));
         }
-        for m in &self.measurements {
-            match m {
-                Measurement::PackingFraction { min, max } => {
-                    if !(min.iter().chain(max.iter()).all(|v| v.is_finite()) && (max - min).iter().all(|d| *d > 0.0)) {
-                        return Err(invalid("measurements.min", min.x, "a box with max > min on every axis"));
-                    }
+        for (index, m) in self.measurements.iter().enumerate() {
+            if matches!(m, Measurement::AngleOfRepose { .. }) && self.gravity.norm() == 0.0 {
+                return Err(invalid("gravity", 0.0, "non-zero for an angle of repose"));
+            }
+            self.check_measurement(m).map_err(|e| e.in_item("measurements", index))?;
+        }
+        SceneError::positive("max_estimated_hours", self.max_estimated_hours)
+    }
+
+    /// Checks one measurement (fields named inside it).
+    fn check_measurement(&self, measurement: &Measurement) -> Result<(), SceneError> {
+        let invalid = |field, value, allowed: &str| SceneError::Invalid { field, value, allowed: allowed.into() };
+        match measurement {
+            Measurement::PackingFraction { min, max } => {
+                if !(min.iter().chain(max.iter()).all(|v| v.is_finite()) && (max - min).iter().all(|d| *d > 0.0)) {
+                    return Err(invalid("min", min.x, "a box with max > min on every axis"));
                 }
-                Measurement::AngleOfRepose { axis, from_time } => {
-                    if !(axis.iter().all(|v| v.is_finite()) && axis.norm() > 0.0) {
-                        return Err(invalid("measurements.axis", axis.norm(), "a non-zero finite vector"));
-                    }
-                    self.check_from_time(*from_time)?;
-                    if self.gravity.norm() == 0.0 {
-                        return Err(invalid("gravity", 0.0, "non-zero for an angle of repose"));
-                    }
+            }
+            Measurement::AngleOfRepose { axis, from_time } => {
+                if !(axis.iter().all(|v| v.is_finite()) && axis.norm() > 0.0) {
+                    return Err(invalid("axis", axis.norm(), "a non-zero finite vector"));
                 }
-                Measurement::Stress { from_time } => {
-                    self.check_from_time(*from_time)?;
-                    let open: Vec<&str> = ["x", "y", "z"]
-                        .into_iter()
-                        .zip(self.boundaries.periodic_lengths())
-                        .filter_map(|(axis, l)| l.is_none().then_some(axis))
-                        .collect();
-                    if !open.is_empty() {
-                        let message = format!(
-                            "a `Stress` measurement is averaged over the box, so it needs boundaries periodic on \
-                             every axis (`Periodic`, `LeesEdwards`, or `Axes` of periodic axes), but {} open",
-                            if open.len() == 1 {
-                                format!("{} is", open[0])
-                            } else {
-                                format!("{} are", open.join(", "))
-                            }
-                        );
-                        return Err(SceneError::Conflict { field: "measurements", message });
-                    }
+                self.check_from_time(*from_time)?;
+            }
+            Measurement::Stress { from_time } => {
+                self.check_from_time(*from_time)?;
+                let open: Vec<&str> = ["x", "y", "z"]
+                    .into_iter()
+                    .zip(self.boundaries.periodic_lengths())
+                    .filter_map(|(axis, l)| l.is_none().then_some(axis))
+                    .collect();
+                if !open.is_empty() {
+                    let message = format!(
+                        "a `Stress` measurement is averaged over the box, so it needs boundaries periodic on \
+                         every axis (`Periodic`, `LeesEdwards`, or `Axes` of periodic axes), but {} open",
+                        if open.len() == 1 { format!("{} is", open[0]) } else { format!("{} are", open.join(", ")) }
+                    );
+                    return Err(SceneError::Conflict { field: "Stress", message });
                 }
             }
         }
-        SceneError::positive("max_estimated_hours", self.max_estimated_hours)
+        Ok(())
     }
 
     fn check_from_time(&self, from_time: f64) -> Result<(), SceneError> {
@@ -350,7 +375,7 @@ impl GeneralScene {
             Ok(())
         } else {
             let allowed = "in [0, duration)".into();
-            Err(SceneError::Invalid { field: "measurements.from_time", value: from_time, allowed })
+            Err(SceneError::Invalid { field: "from_time", value: from_time, allowed })
         }
     }
 }

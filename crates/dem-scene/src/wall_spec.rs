@@ -10,6 +10,7 @@ use std::path::Path;
 
 /// The shape of a wall.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub enum WallShapeSpec {
     /// The solid half-space behind the plane through `point`; `normal` points into the domain.
     Plane {
@@ -70,25 +71,40 @@ pub struct WallSpec {
     pub material: Option<ContactMaterial>,
 }
 
+/// A field of a wall's shape as the scene file writes it (`shape.radius`).
+fn shape_field(field: &'static str) -> &'static str {
+    match field {
+        "normal" => "shape.normal",
+        "axis" => "shape.axis",
+        "radius" => "shape.radius",
+        "half_length" => "shape.half_length",
+        "half_extents.x" => "shape.half_extents.x",
+        "half_extents.y" => "shape.half_extents.y",
+        "half_extents.z" => "shape.half_extents.z",
+        other => other,
+    }
+}
+
 fn scene_error(error: WallError) -> SceneError {
     match error {
         WallError::NotPositive { field, value } => {
-            SceneError::Invalid { field, value, allowed: "a finite number > 0".into() }
+            SceneError::Invalid { field: shape_field(field), value, allowed: "a finite number > 0".into() }
         }
         WallError::NoDirection { field, value } => SceneError::Invalid {
-            field,
+            field: shape_field(field),
             value: Vec3::from(value).norm(),
             allowed: "a finite vector of non-zero length".into(),
         },
-        WallError::Mesh(e) => SceneError::File { field: "walls.shape.file", message: e.to_string() },
+        WallError::Mesh(e) => SceneError::File { field: "shape.file", message: e.to_string() },
     }
 }
 
 impl WallSpec {
-    /// Checks the values that need no file (the shape's lengths and directions, the motion, the material).
+    /// Checks the values that need no file (the shape's lengths and directions, the motion, the material);
+    /// fields are named inside the wall (`shape.file`), the scene adds which wall.
     pub fn validate(&self) -> Result<(), SceneError> {
         if let Some(material) = &self.material {
-            material.validate().map_err(|source| SceneError::Material { section: "walls.material", source })?;
+            material.validate().map_err(|source| SceneError::Material { section: "material", source })?;
         }
         let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
         let moving = match &self.motion {
@@ -98,13 +114,13 @@ impl WallSpec {
         };
         if !moving {
             let allowed = "finite vectors".into();
-            return Err(SceneError::Invalid { field: "walls.motion", value: f64::NAN, allowed });
+            return Err(SceneError::Invalid { field: "motion", value: f64::NAN, allowed });
         }
         match &self.shape {
             WallShapeSpec::Mesh { file, position } => {
                 if file.is_empty() || !finite(position) {
                     let allowed = "a file name and a finite position".into();
-                    return Err(SceneError::Invalid { field: "walls.shape.file", value: f64::NAN, allowed });
+                    return Err(SceneError::Invalid { field: "shape.file", value: f64::NAN, allowed });
                 }
                 Ok(())
             }
@@ -137,13 +153,13 @@ impl WallSpec {
     /// axis `a` (edge `L`), a plane's normal has no `a` component; a drum, cylinder or box lies along `a`
     /// and covers `[0, L]`; a mesh is refused. Its motion must keep that: a rotation about `a` only (or, for
     /// a plane, about its normal), and a translation without an `a` component except for a plane.
-    /// `index` is the wall's place in `walls`, for the message.
-    pub fn check_periodic(&self, index: usize, lengths: &[Option<f64>; 3]) -> Result<(), SceneError> {
+    /// Fields are named inside the wall (`shape`, `motion`); the scene adds which wall.
+    pub fn check_periodic(&self, lengths: &[Option<f64>; 3]) -> Result<(), SceneError> {
         // Directions are compared to round-off of unit vectors.
         const PARALLEL: f64 = 1e-12;
         let unit = |v: &Vec3| v / v.norm();
         let along = |v: &Vec3, a: usize| (unit(v)[a].abs() - 1.0).abs() <= PARALLEL;
-        let fail = |field, message: String| Err(SceneError::Item { list: "walls", index, field, message });
+        let fail = |field, message: String| Err(SceneError::Conflict { field, message });
         for (a, length) in lengths.iter().enumerate() {
             let Some(length) = *length else { continue };
             let name = ['x', 'y', 'z'][a];

@@ -275,6 +275,9 @@ fn a_bed_periodic_across_its_base_carries_its_weight_and_wraps() {
     bed.boundaries =
         Boundaries::Axes { x: AxisBoundary::Periodic(0.01), y: AxisBoundary::Periodic(0.01), z: AxisBoundary::Open };
     bed.stop_when_at_rest = Some(1e-6);
+    let layer =
+        |z0: f64| Measurement::PackingFraction { min: Vec3::new(0.0, 0.0, z0), max: Vec3::new(0.01, 0.01, z0 + 0.001) };
+    bed.measurements = vec![layer(0.0), layer(0.001)];
     let mut across = 0;
     let result = run_general(&bed, Path::new("."), &hertz_mindlin, &PotyondyCundall, f64::INFINITY, &mut |s, _, _| {
         for (k, x) in s.position.iter().enumerate() {
@@ -291,6 +294,9 @@ fn a_bed_periodic_across_its_base_carries_its_weight_and_wraps() {
     let on_base = result.samples.last().unwrap().wall_forces[0];
     assert!((on_base - weight).norm() < 1e-3 * weight.norm(), "the base carries {on_base:?}, weight {weight:?}");
     assert!(across > 0, "no rod lies across a periodic face");
+    // Two measurements of a kind report under names of their own.
+    let names: Vec<&str> = result.measured.iter().map(|(name, _)| name.as_str()).collect();
+    assert_eq!(names, ["packing fraction", "packing fraction 2"]);
     // Walls the periodic images would not leave alone are refused at the wall: a side plane, a box that
     // does not cover the periodic axes, a base box sliding along x; a base box covering them may stand.
     let with = |walls: Vec<WallSpec>| GeneralScene { walls, ..bed.clone() };
@@ -391,7 +397,7 @@ fn the_stress_of_two_spheres_meeting_across_a_periodic_face_is_hertz_s() {
         },
         ..pair
     };
-    assert_eq!(open.validate().unwrap_err().field(), "measurements");
+    assert_eq!(open.validate().unwrap_err().field(), "measurements.0.Stress");
 }
 
 #[test]

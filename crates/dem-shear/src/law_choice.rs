@@ -75,16 +75,13 @@ impl ContactLawChoice {
         Self { normal: NormalChoice::Hertz, damping: DampingChoice::Viscous(material.damping_ratio), tangential }
     }
 
-    /// Checks every parameter (`section` is the field of the scene holding the choice).
-    pub fn validate(&self, section: &'static str) -> Result<(), SceneError> {
+    /// Checks every parameter (fields under the scene's `contact_law`).
+    pub fn validate(&self) -> Result<(), SceneError> {
         let field = |name: &'static str| -> &'static str {
-            match (section, name) {
-                ("contact_law", "normal") => "contact_law.normal",
-                ("contact_law", "damping") => "contact_law.damping",
-                ("contact_law", _) => "contact_law.tangential",
-                (_, "normal") => "wall_law.normal",
-                (_, "damping") => "wall_law.damping",
-                _ => "wall_law.tangential",
+            match name {
+                "normal" => "contact_law.normal",
+                "damping" => "contact_law.damping",
+                _ => "contact_law.tangential",
             }
         };
         let invalid =
@@ -200,7 +197,7 @@ pub fn contact_advice<S: dem_geometry::Space, C: dem_contact::ContactLaw, B: dem
 /// [`ContactLawChoice::apply_to`] makes them; the CLI does so on reading).
 pub fn check_contact_law(choice: Option<&ContactLawChoice>, material: &ContactMaterial) -> Result<(), SceneError> {
     if let Some(law) = choice {
-        law.validate("contact_law")?;
+        law.validate()?;
     }
     material.validate().map_err(|source| SceneError::Material { section: "contact", source })?;
     let Some(law) = choice else { return Ok(()) };
@@ -267,14 +264,14 @@ mod tests {
             damping: DampingChoice::None,
             tangential: TangentialChoice::None,
         };
-        assert_eq!(bad.validate("contact_law").unwrap_err().field(), "contact_law.normal");
+        assert_eq!(bad.validate().unwrap_err().field(), "contact_law.normal");
         let bad = ContactLawChoice { normal: NormalChoice::Hertz, damping: DampingChoice::Restitution(1.5), ..bad };
-        assert_eq!(bad.validate("contact_law").unwrap_err().field(), "contact_law.damping");
+        assert_eq!(bad.validate().unwrap_err().field(), "contact_law.damping");
         let bad = ContactLawChoice {
             damping: DampingChoice::Viscous(0.1),
             tangential: TangentialChoice::Mindlin(f64::NAN),
             ..bad
         };
-        assert_eq!(bad.validate("contact_law").unwrap_err().field(), "contact_law.tangential");
+        assert_eq!(bad.validate().unwrap_err().field(), "contact_law.tangential");
     }
 }

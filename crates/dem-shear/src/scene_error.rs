@@ -23,17 +23,16 @@ pub enum SceneError {
         /// What is wrong.
         message: String,
     },
-    /// One item of a list (`walls[2].shape`) is out of range or contradicts the rest of the scene.
-    #[error("`{list}[{index}].{field}`: {message}")]
-    Item {
+    /// An error of one item of a list (a particle kind, a wall, a measurement): the item's own error, its
+    /// field read inside the item (`walls[2].shape`).
+    #[error("{}", in_item(list, *index, source))]
+    InItem {
         /// The list's field (`walls`).
         list: &'static str,
         /// The item, from 0.
         index: usize,
-        /// The item's field (`shape`).
-        field: &'static str,
-        /// What is wrong and what would be valid.
-        message: String,
+        /// The item's error, its field relative to the item.
+        source: Box<SceneError>,
     },
     /// A field contradicts another part of the scene (a boundary the walls or measurements cannot have).
     #[error("`{field}`: {message}")]
@@ -65,6 +64,12 @@ pub fn number(value: f64) -> String {
     }
 }
 
+/// The item's message with its field read inside the list: `` `walls[2].shape`: … ``.
+fn in_item(list: &str, index: usize, source: &SceneError) -> String {
+    let field = source.field();
+    source.to_string().replacen(&format!("`{field}`"), &format!("`{list}[{index}].{field}`"), 1)
+}
+
 impl SceneError {
     /// The path of the offending field in the scene file (`contact.poisson_ratio`; `walls.2.shape` for an
     /// item of a list).
@@ -74,8 +79,13 @@ impl SceneError {
             SceneError::Invalid { field, .. } | SceneError::File { field, .. } | SceneError::Conflict { field, .. } => {
                 (*field).to_string()
             }
-            SceneError::Item { list, index, field, .. } => format!("{list}.{index}.{field}"),
+            SceneError::InItem { list, index, source } => format!("{list}.{index}.{}", source.field()),
         }
+    }
+
+    /// This error as one of item `index` of the list `list`.
+    pub fn in_item(self, list: &'static str, index: usize) -> Self {
+        SceneError::InItem { list, index, source: Box::new(self) }
     }
 
     /// `Err(Invalid)` unless `value` is a finite number > 0.

@@ -198,8 +198,9 @@ impl ShearCellScene {
         crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
-    /// The rigid head-on collision `calibrate_cor` is calibrated on (none without it): two of the scene's
-    /// rods, end to end along x, approaching at `impact_speed() / 2` from a gap of a tenth of a sphere.
+    /// The rigid collision `calibrate_cor` is calibrated on (none without it): the two-rod collision of the
+    /// scene's rods made rigid (crossed: A along y, B along z, centres on x — head-on for spheres, `n = 1`),
+    /// at `impact_speed() / 2` from a gap of a tenth of a sphere.
     pub fn calibration_collision(&self) -> Option<CollisionScene> {
         self.calibrate_cor.map(|_| CollisionScene {
             rod: self.rod,
