@@ -11,7 +11,7 @@ use dem::bond::{BondLaw, PotyondyCundall};
 use dem::contact::{ContactLaw, hertz_mindlin};
 use dem::core::{BondMaterial, ContactMaterial};
 use dem::integrate::TimeStep;
-use dem::shear::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
+use dem::scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
 
 fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene {
     ShearCellScene {

@@ -3,7 +3,7 @@
 use dem::bond::PotyondyCundall;
 use dem::contact::frictionless_hertz;
 use dem::core::ContactMaterial;
-use dem::shear::{CollisionScene, RodGeometry, RodModel, run_collision};
+use dem::scene::{CollisionScene, RodGeometry, RodModel, run_collision};
 
 #[test]
 fn undamped_rigid_rods_bounce_with_unit_restitution() {

@@ -9,7 +9,7 @@ use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
 use dem_integrate::Phase;
-use dem_shear::{ShearBench, ShearCellError, ShearCellScene, bench_shear_cell};
+use dem_scene::{ShearBench, ShearCellError, ShearCellScene, bench_shear_cell};
 use std::path::PathBuf;
 
 /// The benchmark scenes shipped in `configs/`.
@@ -78,7 +78,7 @@ pub fn bench(options: &BenchOptions) -> Result<()> {
         };
         let mut scene = scene.clone();
         let lengths = scene.box_lengths() * options.scale.cbrt();
-        scene.box_edges = dem_shear::BoxEdges::Metres(lengths.x, lengths.y, lengths.z);
+        scene.box_edges = dem_scene::BoxEdges::Metres(lengths.x, lengths.y, lengths.z);
         scene.validate().with_context(|| format!("{name} scaled by {}", options.scale))?;
         let scene = &scene;
         let mut digests = Vec::new();

@@ -6,7 +6,8 @@
 
 use crate::output::write_atomically;
 use anyhow::{Result, bail};
-use dem_shear::{SaveError, ShearCellScene, ShearCheckpoint, ShearSample};
+use dem_scene::{SaveError, ShearCellScene, ShearCheckpoint};
+use dem_shear::ShearSample;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;

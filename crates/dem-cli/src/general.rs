@@ -10,9 +10,9 @@ use anyhow::Result;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
+use dem_scene::RunPlan;
 use dem_scene::run::{GeneralError, plan_general};
 use dem_scene::{GeneralResult, GeneralScene, run_general};
-use dem_shear::RunPlan;
 use std::path::Path;
 use std::time::Instant;
 

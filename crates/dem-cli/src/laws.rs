@@ -10,7 +10,7 @@ use dem_bond::{BondLaw, PotyondyCundall, TotalRotation};
 use dem_contact::{ContactLaw, ContactModel, Hertz, Hooke, Mindlin, NoTangential, ThorntonYin, ViscousDamping};
 use dem_core::ContactMaterial;
 use dem_geometry::{OpenSpace, ShearedBox};
-use dem_shear::{
+use dem_scene::{
     BondLawChoice, CollisionError, CollisionResult, CollisionScene, ContactLawChoice, NormalChoice, Observer,
     ShearCellError, ShearCellResult, ShearCellScene, TangentialChoice, resume_shear_cell, run_collision,
     run_shear_cell_with_checkpoints,
@@ -188,7 +188,7 @@ pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
         ) -> Self::Output {
             let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) =
                 crate::checkpoint::parse(self.text, self.origin)?;
-            dem_shear::check_shear_checkpoint(checkpoint, contact, bond)
+            dem_scene::check_shear_checkpoint(checkpoint, contact, bond)
                 .map_err(anyhow::Error::new)
                 .with_context(|| format!("cannot resume {}", self.origin))
         }

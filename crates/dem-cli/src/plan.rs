@@ -8,7 +8,7 @@ use anyhow::Result;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
-use dem_shear::{CollisionScene, Cost, RunPlan, ShearCellScene};
+use dem_scene::{CollisionScene, Cost, RunPlan, ShearCellScene};
 
 /// The plan of a whole file: one line per case and the total.
 pub struct FilePlan {
@@ -156,7 +156,7 @@ struct PlanCollision<'a> {
 }
 
 impl WithLaws for PlanCollision<'_> {
-    type Output = Result<RunPlan, dem_shear::CollisionError>;
+    type Output = Result<RunPlan, dem_scene::CollisionError>;
     fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         contact: &F,
@@ -172,7 +172,7 @@ struct PlanShear<'a> {
 }
 
 impl WithLaws for PlanShear<'_> {
-    type Output = Result<RunPlan, dem_shear::ShearCellError>;
+    type Output = Result<RunPlan, dem_scene::ShearCellError>;
     fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
         self,
         contact: &F,

@@ -8,7 +8,7 @@ use crate::output::{write_atomically, write_csv};
 use crate::scene::{DEFAULT_SCENE, SceneFile, parse, read};
 use crate::snapshots::Snapshots;
 use anyhow::{Context, Result, bail};
-use dem_shear::{CollisionResult, EnergySample};
+use dem_scene::{CollisionResult, EnergySample};
 use std::path::Path;
 use std::time::Instant;
 

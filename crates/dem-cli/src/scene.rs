@@ -2,7 +2,7 @@
 //! name the file, the line and column, and what would be valid.
 
 use anyhow::{Context, Result};
-use dem_shear::{CollisionScene, ShearCellScene};
+use dem_scene::{CollisionScene, ShearCellScene};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -1,7 +1,7 @@
 //! The state a simulation advances: spheres, bodies, the space, the clock and body forces.
 //!
 //! The caller owns it (the stepper holds it in the open, as `simulation.world`), builds it with the scene
-//! builders of `dem-shear` or by hand, and reads it for analysis at any time.
+//! builders of `dem-scene` or by hand, and reads it for analysis at any time.
 
 use dem_core::{Bodies, Body, Spheres, Vec3};
 use dem_geometry::Space;

@@ -2,8 +2,8 @@
 //! grid, linear in the number of rods), on a lattice, or as listed in a CSV file of centres and axes
 //! (`x,y,z,axis_x,axis_y,axis_z` per line, metres; a header line is skipped).
 
+use crate::{RodGeometry, SceneError};
 use dem_core::Vec3;
-use dem_shear::{RodGeometry, SceneError};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;

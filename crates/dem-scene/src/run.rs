@@ -6,9 +6,11 @@
 //! The energy books close with gravity and moving walls: `E_kin + E_bond + E_contact + W_dissipated
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
+use crate::budget::{BudgetError, Cost, RunPlan};
 use crate::measure::{angle_of_repose, packing_fraction, stress_values};
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
+use crate::{RodModel, SceneError, push_rod};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
@@ -16,8 +18,7 @@ use dem_geometry::{AxisBox, GeometryError, OpenSpace, PeriodicBox, ShearedBox, S
 use dem_integrate::{
     Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
 };
-use dem_shear::budget::{BudgetError, Cost, RunPlan};
-use dem_shear::{Estimate, LeesEdwards, RodModel, SceneError, ShearFrame, push_rod, rod_stress};
+use dem_shear::{Estimate, LeesEdwards, ShearFrame, rod_stress};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -237,7 +238,7 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
         let material = spec.material.unwrap_or(scene.contact);
         walls.push(spec.build(folder)?, make_contact(&material));
     }
-    let advice = dem_shear::law_choice::contact_advice(
+    let advice = crate::law_choice::contact_advice(
         scene.contact_law.as_ref(),
         &bonds,
         &world,

@@ -2,13 +2,13 @@
 //! the laws, the run length and what is written and measured. Every value is checked by
 //! [`GeneralScene::validate`] before anything is built.
 
+use crate::budget::default_max_hours;
 use crate::placement::Placement;
 use crate::wall_spec::WallSpec;
+use crate::{BondLawChoice, ContactLawChoice, RodGeometry, RodModel, SceneError, TangentialChoice};
 use dem_bond::BondStrength;
 use dem_core::{ContactMaterial, Vec3};
 use dem_integrate::TimeStep;
-use dem_shear::budget::default_max_hours;
-use dem_shear::{BondLawChoice, ContactLawChoice, RodGeometry, RodModel, SceneError, TangentialChoice};
 use serde::{Deserialize, Serialize};
 
 /// One kind of particle: a rod of `n` spheres (`n = 1`: a sphere), rigid or flexible, and where its
@@ -37,7 +37,7 @@ impl ParticleKind {
         if let RodModel::Flexible(bond) = &self.model {
             bond.validate().map_err(|source| SceneError::Material { section: "model", source })?;
         }
-        dem_shear::rod_model::check_bond_strength(self.bond_strength.as_ref(), &self.model)?;
+        crate::rod_model::check_bond_strength(self.bond_strength.as_ref(), &self.model)?;
         self.placement.validate()?;
         if !self.velocity.iter().all(|v| v.is_finite()) {
             let allowed = "a finite vector, m/s".into();
@@ -277,12 +277,12 @@ impl GeneralScene {
     /// The scene with its material's friction and damping set from its `contact_law` (if any).
     pub fn normalized(self) -> Self {
         // A wall's own material keeps its own friction and damping ratio.
-        Self { contact: dem_shear::law_choice::normalized(self.contact_law.as_ref(), &self.contact), ..self }
+        Self { contact: crate::law_choice::normalized(self.contact_law.as_ref(), &self.contact), ..self }
     }
 
     /// The contact law the scene runs.
     pub fn contact_law(&self) -> ContactLawChoice {
-        dem_shear::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
+        crate::law_choice::resolved(self.contact_law.as_ref(), &self.contact)
     }
 
     /// Checks every value of the scene.
@@ -294,7 +294,7 @@ impl GeneralScene {
         for (index, kind) in self.particles.iter().enumerate() {
             kind.validate().map_err(|e| e.in_item("particles", index))?;
         }
-        dem_shear::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
+        crate::law_choice::check_contact_law(self.contact_law.as_ref(), &self.contact)?;
         self.boundaries.validate()?;
         let periodic = self.boundaries.periodic_lengths();
         let frictionless = self.contact_law().tangential == TangentialChoice::None;

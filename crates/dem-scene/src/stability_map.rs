@@ -20,12 +20,12 @@
 //!   axial mode of 10 spheres, `1/cos(pi/20)`) and 1.000–1.004 times it with damping, where the branch of
 //!   the spheres turning against the bonds' shear sets it.
 
+use crate::{RodGeometry, push_rod};
 use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, Guard, Simulation, World};
-use dem_shear::{RodGeometry, push_rod};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 

@@ -2,9 +2,9 @@
 //! drum, a triangle mesh from an OBJ or STL file), a prescribed motion, and optionally a contact material
 //! of its own (otherwise the particles'). Built into [`dem_geometry::Wall`]s by [`WallSpec::build`].
 
+use crate::SceneError;
 use dem_core::{ContactMaterial, Quat, Vec3};
 use dem_geometry::{TriangleMesh, Wall, WallError, WallMotion, WallPose};
-use dem_shear::SceneError;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 

@@ -10,7 +10,7 @@ use dem_scene::{
     AxisBoundary, Boundaries, GeneralResult, GeneralScene, Measurement, ParticleKind, Placement, WallShapeSpec,
     WallSpec, run_general,
 };
-use dem_shear::{BondLawChoice, RodGeometry, RodModel};
+use dem_scene::{BondLawChoice, RodGeometry, RodModel};
 use std::path::Path;
 
 fn plane(point: Vec3, normal: Vec3) -> WallSpec {

@@ -81,7 +81,7 @@ pub struct WorkBalance {
     pub energy_change: f64,
 }
 
-pub(crate) fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
+pub fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
     let estimate = |f: &dyn Fn(&ShearSample) -> f64| {
         let values: Vec<f64> = window.iter().map(|s| f(s) / stress_scale).collect();
         Estimate::block_average(&values, blocks)
@@ -101,7 +101,7 @@ pub(crate) fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize)
     }
 }
 
-pub(crate) fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
+pub fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
     let (Some(first), Some(last)) = (window.first(), window.last()) else {
         return WorkBalance::default();
     };

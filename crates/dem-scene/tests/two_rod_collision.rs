@@ -3,7 +3,7 @@
 use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::{BondMaterial, ContactMaterial};
-use dem_shear::{CollisionResult, CollisionScene, RodGeometry, RodModel, calibrate_contact_damping, run_collision};
+use dem_scene::{CollisionResult, CollisionScene, RodGeometry, RodModel, calibrate_contact_damping, run_collision};
 
 fn scene(model: RodModel, contact_damping: f64) -> CollisionScene {
     CollisionScene {

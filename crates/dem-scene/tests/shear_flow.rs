@@ -10,10 +10,10 @@ use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::{Bonds, Clump, Simulation, TimeStep, World, rod_energy};
-use dem_shear::{
-    BoxEdges, LeesEdwards, RodGeometry, RodModel, ShearCellResult, ShearCellScene, ShearFrame, build_shear_cell,
-    push_rod, rod_stress, run_shear_cell,
+use dem_scene::{
+    BoxEdges, RodGeometry, RodModel, ShearCellResult, ShearCellScene, build_shear_cell, push_rod, run_shear_cell,
 };
+use dem_shear::{LeesEdwards, ShearFrame, rod_stress};
 use std::sync::OnceLock;
 
 const ROD: RodGeometry = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
@@ -39,7 +39,7 @@ fn scene(model: RodModel, total_strain: f64, averaging_start_strain: f64) -> She
         averaging_start_strain,
         sample_interval_strain: 0.01,
         averaging_blocks: 10,
-        max_estimated_hours: dem_shear::budget::DEFAULT_MAX_HOURS,
+        max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }
 

@@ -3,10 +3,9 @@
 //! theory it can be compared with. Why a cell could not be built or run ([`ShearCellError`]).
 
 use crate::budget::{BudgetError, default_max_hours};
+use crate::cell_placement::ATTEMPTS_PER_ROD;
 use crate::collision::{CollisionScene, calibrate_contact_damping};
-use crate::kinetic_theory::{SimpleShearTheory, lun_simple_shear};
 use crate::law_choice::{ContactLawChoice, DampingChoice, check_contact_law};
-use crate::placement::ATTEMPTS_PER_ROD;
 use crate::rod_model::{BondLawChoice, RodModel};
 use crate::rods::RodGeometry;
 use crate::scene_error::SceneError;
@@ -15,6 +14,7 @@ use dem_contact::ContactLaw;
 use dem_core::{ContactMaterial, Vec3};
 use dem_geometry::GeometryError;
 use dem_integrate::{CheckpointError, StepError, TimeStep, TimeStepError};
+use dem_shear::kinetic_theory::{SimpleShearTheory, lun_simple_shear};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -239,7 +239,7 @@ impl ShearCellScene {
         Ok(Self { contact, contact_law, calibrate_cor: None, ..self.clone() })
     }
 
-    /// The kinetic theory's prediction for this cell (Lun et al. 1984, [`crate::kinetic_theory`]) when it
+    /// The kinetic theory's prediction for this cell (Lun et al. 1984, [`dem_shear::kinetic_theory`]) when it
     /// applies: rods of one sphere, no tangential force, and a restitution the scene states
     /// (`calibrate_cor`, or a `Restitution(e)` damping); `None` otherwise.
     pub fn kinetic_theory(&self) -> Option<SimpleShearTheory> {

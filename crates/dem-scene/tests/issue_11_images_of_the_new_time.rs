@@ -8,7 +8,8 @@ use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::{Bonds, Simulation, World};
-use dem_shear::{LeesEdwards, RodGeometry, push_rod};
+use dem_scene::{RodGeometry, push_rod};
+use dem_shear::LeesEdwards;
 
 #[test]
 fn a_rod_crossing_the_sliding_face_keeps_its_bond_unstressed() {

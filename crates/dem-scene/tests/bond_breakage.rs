@@ -5,7 +5,7 @@
 use dem_bond::{BondStrength, PotyondyCundall};
 use dem_contact::frictionless_hertz;
 use dem_core::{BondMaterial, ContactMaterial};
-use dem_shear::{CollisionScene, RodGeometry, RodModel, run_collision};
+use dem_scene::{CollisionScene, RodGeometry, RodModel, run_collision};
 
 fn scene(strength: Option<BondStrength>) -> CollisionScene {
     CollisionScene {
@@ -53,7 +53,7 @@ fn weak_bonds_break_in_the_impact_and_are_no_longer_drawn() {
     let last = *drawn.last().unwrap();
     assert!(last < 10, "no bond broke at 3e5 Pa");
     assert!(drawn.windows(2).all(|w| w[1] <= w[0]), "a broken bond stays broken: {drawn:?}");
-    assert!(matches!(outcome, Err(dem_shear::CollisionError::Unfinished { .. })), "{outcome:?}");
+    assert!(matches!(outcome, Err(dem_scene::CollisionError::Unfinished { .. })), "{outcome:?}");
     let unbroken = run_collision(&scene(strength(6e5)), &frictionless_hertz, &PotyondyCundall, &mut |_, _| {}).unwrap();
     assert_eq!(unbroken.broken_bonds, 0);
     assert!((unbroken.cor - 0.75549).abs() < 1e-5, "{}", unbroken.cor);

@@ -5,11 +5,11 @@
 
 use crate::shear_cell::{sample, shear_cell_simulation};
 use crate::shear_scene::{ShearCellError, ShearCellScene};
-use crate::stress::ShearFrame;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
 use dem_integrate::PhaseTimes;
+use dem_shear::stress::ShearFrame;
 use std::time::{Duration, Instant};
 
 /// What a timed shear cell gave.

@@ -1,25 +1,25 @@
 //! Simple shear flow of rods in a Lees–Edwards cell (paper Figs. 4–5): rods placed at random, without
 //! overlaps, on the linear profile `u_x = gamma_dot (y - L_y/2)`, sheared at `gamma_dot` with the images
-//! sliding (physics.md §5). Measured: the stress tensor per rod ([`crate::stress`]), its steady-state
+//! sliding (physics.md §5). Measured: the stress tensor per rod ([`dem_shear::stress`]), its steady-state
 //! averages with block-averaged error bars, normalised as `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`, and
 //! the work balance of physics.md §6.
 
 use crate::budget::{Cost, RunPlan};
+use crate::cell_placement::place_rods;
 use crate::law_choice::contact_advice;
-use crate::lees_edwards::LeesEdwards;
-use crate::placement::place_rods;
 use crate::rod_model::{Observer, RodModel};
 use crate::rods::push_rod;
 use crate::scene_error::SceneError;
-use crate::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
 use crate::shear_scene::{ShearCellError, ShearCellScene};
 use crate::shear_state::{SaveCheckpoint, ShearCheckpoint};
-use crate::stress::{ShearFrame, rod_stress, sphere_virial};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::{Guard, Simulation, TimeStepAdvice, World, rod_energy};
+use dem_shear::lees_edwards::LeesEdwards;
+use dem_shear::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
+use dem_shear::stress::{ShearFrame, rod_stress, sphere_virial};
 use serde::{Deserialize, Serialize};
 
 /// What a shear cell gave.

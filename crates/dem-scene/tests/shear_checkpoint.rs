@@ -5,7 +5,7 @@ use dem_bond::PotyondyCundall;
 use dem_contact::{frictionless_hertz, hertz_mindlin};
 use dem_core::{BondMaterial, ContactMaterial};
 use dem_integrate::TimeStep;
-use dem_shear::{
+use dem_scene::{
     BoxEdges, RodGeometry, RodModel, ShearCellResult, ShearCellScene, ShearCheckpoint, resume_shear_cell,
     run_shear_cell, run_shear_cell_with_checkpoints,
 };
@@ -30,7 +30,7 @@ fn scene(model: RodModel, friction: f64) -> ShearCellScene {
         averaging_start_strain: 0.05,
         sample_interval_strain: 0.01,
         averaging_blocks: 5,
-        max_estimated_hours: dem_shear::budget::DEFAULT_MAX_HOURS,
+        max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }
 

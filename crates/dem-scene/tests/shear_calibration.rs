@@ -6,10 +6,11 @@ use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::ContactMaterial;
 use dem_integrate::TimeStep;
-use dem_shear::{
+use dem_scene::{
     BoxEdges, CollisionScene, ContactLawChoice, DampingChoice, NormalChoice, RodGeometry, RodModel, ShearCellScene,
-    TangentialChoice, lun_simple_shear, run_collision, run_shear_cell,
+    TangentialChoice, run_collision, run_shear_cell,
 };
+use dem_shear::lun_simple_shear;
 
 fn spheres(restitution: f64) -> ShearCellScene {
     ShearCellScene {
@@ -30,7 +31,7 @@ fn spheres(restitution: f64) -> ShearCellScene {
         averaging_start_strain: 0.1,
         sample_interval_strain: 0.01,
         averaging_blocks: 4,
-        max_estimated_hours: dem_shear::budget::DEFAULT_MAX_HOURS,
+        max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }
 

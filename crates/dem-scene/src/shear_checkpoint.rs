@@ -2,7 +2,6 @@
 //! a run of hours survives an interruption. Resuming gives the result the uninterrupted run gives, bit for
 //! bit (the laws are chosen again from the scene; a checkpoint stores data, not code).
 
-use crate::lees_edwards::LeesEdwards;
 use crate::rod_model::Observer;
 use crate::shear_cell::{ShearCellResult, ShearRun};
 use crate::shear_scene::ShearCellError;
@@ -12,6 +11,7 @@ use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
 use dem_geometry::ShearedBox;
 use dem_integrate::{CheckpointError, Simulation};
+use dem_shear::lees_edwards::LeesEdwards;
 
 /// Continues the shear cell of `checkpoint` to its total strain with the laws its scene names (the caller
 /// makes them, as for [`crate::run_shear_cell`]); `observe` sees every later sample, and `save` every

@@ -2,10 +2,10 @@
 //! samples so far ([`ShearCheckpoint`]), and the saver's signature. Written by a run
 //! ([`crate::run_shear_cell_with_checkpoints`]), read by a resume ([`crate::resume_shear_cell`]).
 
-use crate::shear_averages::ShearSample;
 use crate::shear_scene::{SaveError, ShearCellScene};
 use dem_geometry::ShearedBox;
 use dem_integrate::Checkpoint;
+use dem_shear::shear_averages::ShearSample;
 use serde::{Deserialize, Serialize};
 
 /// What receives the checkpoints of a run (writes them to a file, typically atomically).
