@@ -35,7 +35,8 @@ pub const STRESS_COLUMNS: [&str; 12] = [
 pub fn stress_values(stress: &StressTensor) -> [f64; 12] {
     let (total, kinetic, collisional) = (stress.total(), stress.kinetic, stress.collisional);
     let pressure = |p: &Mat3| p.trace() / 3.0;
-    let shear = |p: &Mat3| -0.5 * (p[(0, 1)] + p[(1, 0)]);
+    // -P_xy, as the shear-flow study reports it (-P_yx equals it on average: the study's symmetry check).
+    let shear = |p: &Mat3| -p[(0, 1)];
     [
         pressure(&total),
         pressure(&kinetic),

@@ -21,7 +21,8 @@ pub enum Placement {
     Random {
         /// Rods.
         count: usize,
-        /// Lower corner of the box the rods lie in, m.
+        /// Lower corner of the box the rods lie in (across a periodic axis it spans, the box is that axis's
+        /// `[0, L)` and rods may cross its faces), m.
         min: Vec3,
         /// Upper corner, m.
         max: Vec3,
@@ -118,18 +119,48 @@ pub enum PlacementError {
     },
 }
 
-/// Rods placed so far: centre, unit axis, sphere offsets along the axis and radius, binned by centre.
+/// Rods placed so far: centre, unit axis, sphere offsets along the axis and radius, binned by centre; in a
+/// space periodic with edge `L` where `periodic` holds `Some(L)`, centres lie in `[0, L)` there and a rod
+/// meets the others' periodic images too.
 #[derive(Default)]
 pub struct Placed {
     rods: Vec<(Vec3, Vec3, RodGeometry)>,
     cells: HashMap<[i64; 3], Vec<usize>>,
     width: f64,
+    periodic: [Option<f64>; 3],
 }
 
 impl Placed {
-    /// An empty set binned in cells of `width` (at least the longest rod's length plus a diameter).
-    pub fn new(width: f64) -> Self {
-        Self { rods: Vec::new(), cells: HashMap::new(), width }
+    /// An empty set binned in cells of `width` (at least the longest rod's length plus a diameter), in a
+    /// space with the periodic edges `periodic`.
+    pub fn new(width: f64, periodic: [Option<f64>; 3]) -> Self {
+        Self { rods: Vec::new(), cells: HashMap::new(), width, periodic }
+    }
+
+    /// `x` wrapped into `[0, L)` on each periodic axis.
+    fn wrap(&self, x: &Vec3) -> Vec3 {
+        Vec3::from_fn(|a, _| self.periodic[a].map_or(x[a], |l| x[a].rem_euclid(l)))
+    }
+
+    /// A wrapped centre and, within reach (the cell width) of a periodic face, its copies shifted by `±L`
+    /// across it: every image a placed rod could meet.
+    fn images(&self, centre: &Vec3) -> Vec<Vec3> {
+        let shifts = |a: usize| -> &'static [f64] {
+            match self.periodic[a] {
+                Some(l) if centre[a] < self.width || centre[a] > l - self.width => &[0.0, -1.0, 1.0],
+                _ => &[0.0],
+            }
+        };
+        let lengths = Vec3::from_fn(|a, _| self.periodic[a].unwrap_or(0.0));
+        let mut images = Vec::new();
+        for &i in shifts(0) {
+            for &j in shifts(1) {
+                for &k in shifts(2) {
+                    images.push(centre + Vec3::new(i, j, k).component_mul(&lengths));
+                }
+            }
+        }
+        images
     }
 
     /// The rods, in order.
@@ -142,24 +173,26 @@ impl Placed {
     }
 
     fn push(&mut self, centre: Vec3, axis: Vec3, rod: RodGeometry) {
+        let centre = self.wrap(&centre);
         let cell = self.cell(&centre);
         self.cells.entry(cell).or_default().push(self.rods.len());
         self.rods.push((centre, axis, rod));
     }
 
-    /// Whether a rod at `centre` along unit `axis` overlaps a placed one (sphere against sphere).
+    /// Whether a rod at `centre` along unit `axis` overlaps a placed one (sphere against sphere), directly
+    /// or through a periodic face.
     fn overlaps(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> bool {
         self.first_overlapping(centre, axis, rod).is_some()
     }
 
-    /// The first placed rod (in the order of the neighbouring cells) that a rod at `centre` along unit `axis`
-    /// overlaps.
+    /// The first placed rod that a rod at `centre` along unit `axis` overlaps, directly or through a
+    /// periodic face (in the order of the images, then of the neighbouring cells).
     fn first_overlapping(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> Option<usize> {
-        self.first_overlapping_other(centre, axis, rod, usize::MAX)
+        self.images(&self.wrap(centre)).iter().find_map(|image| self.first_overlapping_at(image, axis, rod))
     }
 
-    /// [`Placed::first_overlapping`] apart from placed rod `except` (a rod's own image is not a neighbour).
-    fn first_overlapping_other(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry, except: usize) -> Option<usize> {
+    /// The first placed rod that a rod at exactly `centre` overlaps.
+    fn first_overlapping_at(&self, centre: &Vec3, axis: &Vec3, rod: &RodGeometry) -> Option<usize> {
         let c = self.cell(centre);
         for dx in -1..=1 {
             for dy in -1..=1 {
@@ -167,7 +200,7 @@ impl Placed {
                     // Saturating: a centre far out (1e300 m) has cell i64::MAX, whose neighbour must not overflow.
                     let neighbour = [c[0].saturating_add(dx), c[1].saturating_add(dy), c[2].saturating_add(dz)];
                     let Some(list) = self.cells.get(&neighbour) else { continue };
-                    for &k in list.iter().filter(|&&k| k != except) {
+                    for &k in list {
                         let (other_centre, other_axis, other) = &self.rods[k];
                         if rods_overlap(centre, axis, rod, other_centre, other_axis, other) {
                             return Some(k);
@@ -206,9 +239,13 @@ pub fn place_kind(
 ) -> Result<(), PlacementError> {
     match placement {
         Placement::Random { count, min, max } => {
-            let half = 0.5 * rod.length();
-            let margin = Vec3::repeat(half + 0.5 * rod.sphere_diameter);
-            let (lo, hi) = (min + margin, max - margin);
+            // Each rod lies wholly inside the box, except across a periodic axis the box spans: there the
+            // centres fill it and rods may cross the periodic faces (the overlap test sees the images).
+            let reach = 0.5 * (rod.length() + rod.sphere_diameter);
+            let spans = |a: usize| placed.periodic[a].is_some_and(|l| min[a] <= 0.0 && max[a] >= l);
+            let margin = Vec3::from_fn(|a, _| if spans(a) { 0.0 } else { reach });
+            let lo = Vec3::from_fn(|a, _| if spans(a) { 0.0 } else { min[a] + margin[a] });
+            let hi = Vec3::from_fn(|a, _| placed.periodic[a].filter(|_| spans(a)).unwrap_or(max[a] - margin[a]));
             if (hi - lo).iter().any(|d| *d < 0.0) {
                 return Err(PlacementError::TooLong { length: rod.length() });
             }
@@ -279,45 +316,15 @@ pub fn place_kind(
 }
 
 /// Whether any two of `placed` overlap (for lattices and files, which are not placed by this module's
-/// overlap test), in a space periodic with edge `L` where `periodic` holds `Some(L)`: there a rod also meets
-/// the images of the others (centres wrapped into `[0, L)`, then every rod within reach of a periodic face
-/// tried again shifted by `±L` across it; the images of a Lees–Edwards box have not slid yet at time zero).
-/// `Some((a, b))` names the first pair.
-pub fn first_overlap(placed: &Placed, periodic: &[Option<f64>; 3]) -> Option<(usize, usize)> {
-    let wrap = |x: &Vec3| Vec3::from_fn(|a, _| periodic[a].map_or(x[a], |l| x[a].rem_euclid(l)));
-    let mut check = Placed::new(placed.width);
+/// overlap test), directly or through a periodic face of its space (the images of a Lees–Edwards box have
+/// not slid yet at time zero): `Some((a, b))` names the first pair.
+pub fn first_overlap(placed: &Placed) -> Option<(usize, usize)> {
+    let mut check = Placed::new(placed.width, placed.periodic);
     for (k, (centre, axis, rod)) in placed.rods().iter().enumerate() {
-        let centre = wrap(centre);
-        if let Some(j) = check.first_overlapping(&centre, axis, rod) {
+        if let Some(j) = check.first_overlapping(centre, axis, rod) {
             return Some((j, k));
         }
-        check.push(centre, *axis, *rod);
-    }
-    if periodic.iter().all(Option::is_none) {
-        return None;
-    }
-    // The widest reach of a rod pair: the cell width (the longest rod plus a diameter).
-    let reach = placed.width;
-    for (k, &(centre, axis, rod)) in check.rods.iter().enumerate() {
-        let shifts = |a: usize| -> Vec<f64> {
-            match periodic[a] {
-                Some(l) if centre[a] < reach || centre[a] > l - reach => vec![-l, 0.0, l],
-                _ => vec![0.0],
-            }
-        };
-        for sx in shifts(0) {
-            for sy in shifts(1) {
-                for sz in shifts(2) {
-                    if (sx, sy, sz) == (0.0, 0.0, 0.0) {
-                        continue;
-                    }
-                    let image = centre + Vec3::new(sx, sy, sz);
-                    if let Some(j) = check.first_overlapping_other(&image, &axis, &rod, k) {
-                        return Some((j.min(k), j.max(k)));
-                    }
-                }
-            }
-        }
+        check.push(*centre, *axis, *rod);
     }
     None
 }
@@ -331,7 +338,7 @@ mod tests {
         // Found by the parser fuzz: a lattice 1e300 m out put centres in cell i64::MAX, and its neighbour
         // overflowed (a panic in debug builds, a wrap to the far side in release).
         let rod = RodGeometry { spheres: 2, sphere_diameter: 1e-3, density: 2500.0 };
-        let mut placed = Placed::new(3e-3);
+        let mut placed = Placed::new(3e-3, [None; 3]);
         let axis = Vec3::x();
         for x in [1e300, -1e300, f64::MAX] {
             let centre = Vec3::new(x, x, 0.0);
@@ -339,7 +346,7 @@ mod tests {
             placed.push(centre, axis, rod);
             assert!(placed.overlaps(&centre, &axis, &rod), "a rod overlaps itself placed again");
         }
-        assert_eq!(first_overlap(&placed, &[None; 3]), None);
+        assert_eq!(first_overlap(&placed), None);
     }
 
     #[test]
@@ -348,20 +355,39 @@ mod tests {
         // through the face (< d = 1 mm), 9.4 mm apart in open space. A third rod near the y face but 2 mm
         // from the others touches nothing.
         let rod = RodGeometry { spheres: 2, sphere_diameter: 1e-3, density: 2500.0 };
-        let mut placed = Placed::new(3e-3);
-        for centre in
-            [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0096, 0.005, 0.005), Vec3::new(0.005, 0.0002, 0.005)]
-        {
-            placed.push(centre, Vec3::y(), rod);
-        }
-        assert_eq!(first_overlap(&placed, &[None; 3]), None);
-        assert_eq!(first_overlap(&placed, &[Some(0.01), None, None]), Some((0, 1)));
-        assert_eq!(first_overlap(&placed, &[None, Some(0.01), Some(0.01)]), None);
+        let placed = |periodic, centres: &[Vec3]| {
+            let mut placed = Placed::new(3e-3, periodic);
+            for centre in centres {
+                placed.push(*centre, Vec3::y(), rod);
+            }
+            placed
+        };
+        let three = [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0096, 0.005, 0.005), Vec3::new(0.005, 0.0002, 0.005)];
+        assert_eq!(first_overlap(&placed([None; 3], &three)), None);
+        assert_eq!(first_overlap(&placed([Some(0.01), None, None], &three)), Some((0, 1)));
+        assert_eq!(first_overlap(&placed([None, Some(0.01), Some(0.01)], &three)), None);
         // A centre placed outside the box is wrapped into it first: x = 10.4 mm is x = 0.4 mm, on rod 0.
-        let mut outside = Placed::new(3e-3);
-        for centre in [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0104, 0.005, 0.005)] {
-            outside.push(centre, Vec3::y(), rod);
-        }
-        assert_eq!(first_overlap(&outside, &[Some(0.01), None, None]), Some((0, 1)));
+        let outside = [Vec3::new(0.0002, 0.005, 0.005), Vec3::new(0.0104, 0.005, 0.005)];
+        assert_eq!(first_overlap(&placed([Some(0.01), None, None], &outside)), Some((0, 1)));
+        assert_eq!(first_overlap(&placed([None; 3], &outside)), None);
+        // The random generator sees the images too: a candidate across the face from rod 0 is refused.
+        let one = placed([Some(0.01), None, None], &three[..1]);
+        assert!(one.overlaps(&Vec3::new(0.0096, 0.005, 0.005), &Vec3::y(), &rod));
+        assert!(!one.overlaps(&Vec3::new(0.0080, 0.005, 0.005), &Vec3::y(), &rod));
+    }
+
+    #[test]
+    fn random_rods_fill_a_periodic_box_to_the_shear_cells_fraction() {
+        // 440 rods of 6 spheres at solid fraction 0.1 in a 24 mm periodic cube (the shear cell's reference):
+        // with the images seen, rods may cross the faces and the box takes them all, none overlapping another
+        // or its images, every centre in the box. (Kept wholly inside, as before, seed 1 stopped at 412.)
+        let rod = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
+        let placement = Placement::Random { count: 440, min: Vec3::zeros(), max: Vec3::repeat(0.024) };
+        let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+        let mut periodic = Placed::new(7e-3, [Some(0.024); 3]);
+        place_kind(&rod, &placement, &mut periodic, &mut rng, Path::new(".")).unwrap();
+        assert_eq!(first_overlap(&periodic), None);
+        assert!(periodic.rods().iter().all(|(c, _, _)| c.iter().all(|x| (0.0..0.024).contains(x))));
+        assert_eq!(periodic.rods().len(), 440);
     }
 }

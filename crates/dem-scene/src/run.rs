@@ -143,7 +143,7 @@ struct Built {
 
 fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
     let longest = scene.particles.iter().map(|k| k.rod.length() + k.rod.sphere_diameter).fold(0.0, f64::max);
-    let mut placed = Placed::new(longest);
+    let mut placed = Placed::new(longest, scene.boundaries.periodic_lengths());
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(scene.seed);
     let mut kinds = Vec::new();
     for (k, kind) in scene.particles.iter().enumerate() {
@@ -152,7 +152,7 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
             .map_err(|source| GeneralError::Placement { kind: k, source })?;
         kinds.push((before, placed.rods().len()));
     }
-    if let Some((a, b)) = first_overlap(&placed, &scene.boundaries.periodic_lengths()) {
+    if let Some((a, b)) = first_overlap(&placed) {
         return Err(GeneralError::Overlap(a, b));
     }
     let spheres_wanted: usize = placed.rods().iter().map(|(_, _, rod)| rod.spheres).sum();

@@ -262,3 +262,57 @@ fn soft_bonds_lower_the_shear_stress_below_that_of_rigid_rods() {
     let bound = 3.0 * (rigid.error.powi(2) + flexible.error.powi(2)).sqrt();
     assert!(rigid.mean - flexible.mean > bound, "rigid {rigid:?}, flexible {flexible:?}");
 }
+
+#[test]
+fn the_shear_flow_study_is_a_general_scene_to_the_last_bit() {
+    // The study's cell written as a general scene (the same rods placed by the general generator from the
+    // same seed over the periodic box, Lees-Edwards boundaries, the same fixed step and sampling, a `Stress`
+    // measurement): every sample's per-rod stress is the study's, bit for bit, over 2 strains. The two are
+    // one physics behind two file kinds.
+    let flexible = RodModel::Flexible(BondMaterial::new(1e8, 0.3, 0.676).unwrap());
+    // 1 µs: below the bonds' limit (1.25 µs), 100 steps per sample.
+    let study = ShearCellScene { time_step: TimeStep::Fixed(1e-6), ..scene(flexible, 2.0, 1.0) };
+    let result = run(&study);
+    let lengths = result.box_lengths;
+    let general = dem_scene::GeneralScene {
+        particles: vec![dem_scene::ParticleKind {
+            rod: ROD,
+            model: flexible,
+            placement: dem_scene::Placement::Random { count: result.rods, min: Vec3::zeros(), max: lengths },
+            velocity: Vec3::zeros(),
+            bond_strength: None,
+        }],
+        contact: study.contact,
+        contact_law: None,
+        bond_law: Default::default(),
+        boundaries: dem_scene::Boundaries::LeesEdwards { lengths, shear_rate: SHEAR_RATE },
+        walls: Vec::new(),
+        gravity: Vec3::zeros(),
+        seed: study.seed,
+        time_step: study.time_step,
+        allow_unstable_time_step: false,
+        impact_speed: None,
+        duration: study.total_strain / SHEAR_RATE,
+        sample_interval: study.sample_interval_strain / SHEAR_RATE,
+        stop_when_at_rest: None,
+        measurements: vec![dem_scene::Measurement::Stress { from_time: 0.0 }],
+        max_estimated_hours: 1.0,
+    };
+    let measured = dem_scene::run_general(
+        &general,
+        std::path::Path::new("."),
+        &frictionless_hertz,
+        &PotyondyCundall,
+        f64::INFINITY,
+        &mut |_, _, _| {},
+    )
+    .unwrap();
+    let column = |name: &str| dem_scene::measure::STRESS_COLUMNS.iter().position(|c| *c == name).unwrap();
+    assert_eq!(measured.samples.len(), result.samples.len());
+    for (general, study) in measured.samples.iter().zip(&result.samples) {
+        assert_eq!(general.time, study.time);
+        let total = study.stress.total();
+        assert_eq!(general.measurements[column("shear stress (Pa)")], -total[(0, 1)], "t = {}", study.time);
+        assert_eq!(general.measurements[column("P_yy (Pa)")], total[(1, 1)], "t = {}", study.time);
+    }
+}
