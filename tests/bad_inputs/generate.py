@@ -129,6 +129,7 @@ emit('scene_axes_periodic_zero', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: A
 emit('scene_axes_wall_across_periodic', sub(g, 'seed: 2,', 'seed: 2,\n    boundaries: Axes(x: Periodic(0.01), y: Open, z: Open),'), 'walls[1].shape', located=True)
 emit('scene_axes_mesh_periodic', sub(sub(g, 'Cuboid(centre: (-0.005, 0.004, 0.005), half_extents: (0.005, 0.01, 0.01))', 'Mesh(file: "floor.stl", position: (0.0, 0.0, 0.0))'), 'seed: 2,', 'seed: 2,\n    boundaries: Axes(x: Open, y: Periodic(0.01), z: Open),'), 'a mesh cannot be used', located=True)
 emit('scene_stress_in_open_box', sub(g, 'measurements: [', 'measurements: [Stress(from_time: 0.0), '), 'Stress', located=True)
+emit('scene_wall_overlaps_packing', sub(g, 'shape: Plane(point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 1.0))', 'shape: Plane(point: (0.0, 0.0, 0.004), normal: (0.0, 0.0, 1.0))'), 'overlaps the initial packing', located=True)
 emit('scene_placement_unknown_field', sub(g, 'Random(count: 12,', 'Random(count: 12, spacing: 3.0,'), 'spacing')
 emit('scene_wall_unknown_field', sub(g, 'normal: (0.0, 0.0, 1.0))', 'normal: (0.0, 0.0, 1.0), radius: 2.0)'), 'radius')
 emit('scene_second_kind_count_zero', sub(g, '    )],\n    contact:', '    ),\n    (\n        rod: (spheres: 2, sphere_diameter: 1.0e-3, density: 2500.0),\n        model: Rigid,\n        placement: Random(count: 0, min: (0.0, 0.0, 0.001), max: (0.008, 0.008, 0.008)),\n    )],\n    contact:'), 'particles[1].placement.count', located=True)

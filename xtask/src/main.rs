@@ -1,8 +1,8 @@
 //! `cargo xtask <task>`: project chores that chain several commands.
 //!
-//! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the kinetic-theory validation, the stability map and the
-//!   speed–accuracy sweeps in release mode and
-//!   copies their CSV and charts to `figures/`;
+//! - `figures`: runs the Fig. 2–3 and Fig. 5 sweeps, the kinetic-theory validation, the stability map, the
+//!   speed–accuracy sweeps, the settling box and the rotating drum in release mode and copies their CSV and
+//!   charts (and the two scenes' pictures) to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
 //! - `ci`: runs `.ci/run` (format, lint, tests);
 //! - `slurm-check`: runs a small sweep as a 2-task job array on a real one-node SLURM (installed here) and
@@ -17,7 +17,7 @@ use std::process::Command;
 const TASKS: [(&str, &str); 4] = [
     (
         "figures",
-        "run the Fig. 2-3 and Fig. 5 sweeps, the validation, the stability map and the speed-accuracy sweeps; copy CSV and charts to figures/",
+        "run the Fig. 2-3 and Fig. 5 sweeps, the validation, the stability map, the speed-accuracy sweeps, the settling box and the drum; copy CSV and charts to figures/",
     ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
@@ -44,9 +44,10 @@ fn run(program: &str, args: &[&str]) -> Result<()> {
 fn figures() -> Result<()> {
     // Each study's folder, its command, and the files copied under another name (a sweep's `results.csv`,
     // and Fig. 2's energy histories: cases 006 and 045 of the Fig. 3 sweep, E_b = 1e8 Pa with beta_b 0 and
-    // 0.676); every other CSV and SVG at the folder's top keeps its name.
+    // 0.676); every other CSV and SVG at the folder's top keeps its name, except for the general scenes (the
+    // settling box and the drum), whose files have generic names: only the renamed ones are copied.
     type Study<'a> = (&'a str, &'a [&'a str], &'a [(&'a str, &'a str)]);
-    let studies: [Study; 6] = [
+    let studies: [Study; 8] = [
         (
             "out/fig3",
             &["sweep", "configs/fig3_cor_sweep.ron"],
@@ -63,6 +64,16 @@ fn figures() -> Result<()> {
         ("out/stability", &["stability"], &[]),
         ("out/accuracy_cor", &["sweep", "configs/accuracy_cor.ron"], &[("results.csv", "accuracy_cor.csv")]),
         ("out/accuracy_shear", &["sweep", "configs/accuracy_shear.ron"], &[("results.csv", "accuracy_shear.csv")]),
+        ("out/settle", &["run", "configs/settle_box.ron", "--snapshot-every", "0"], &[("scene.svg", "settle_box.svg")]),
+        (
+            "out/drum",
+            &["run", "configs/rotating_drum.ron", "--snapshot-every", "0"],
+            &[
+                ("scene.svg", "rotating_drum.svg"),
+                ("measurements.svg", "rotating_drum_angle.svg"),
+                ("measurements.csv", "rotating_drum_angle.csv"),
+            ],
+        ),
     ];
     let target = root().join("figures");
     std::fs::create_dir_all(&target)?;
@@ -78,7 +89,8 @@ fn figures() -> Result<()> {
             let path = entry?.path();
             let name = path.file_name().expect("a file").to_string_lossy().to_string();
             let kept = renamed.iter().any(|(from, _)| *from == name);
-            if !kept && path.extension().is_some_and(|e| e == "svg" || e == "csv") {
+            let general = command[0] == "run";
+            if !kept && !general && path.extension().is_some_and(|e| e == "svg" || e == "csv") {
                 std::fs::copy(&path, target.join(name))?;
             }
         }

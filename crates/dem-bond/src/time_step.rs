@@ -1,5 +1,5 @@
 //! Stable time step of velocity Verlet for bonded chains, with the bond dampers seen at the half step
-//! (physics.md §4). This is the one formula: the engine's advisor (`dem-integrate`) calls [`mode_limits`].
+//! (docs/physics.md §4). This is the one formula: the engine's advisor (`dem-integrate`) calls [`mode_limits`].
 //!
 //! **The criterion.** Velocity Verlet with the damping force taken from the lagged (half-step) velocity is,
 //! for a linear system of mass `M`, stiffness `K` and damping `C` (all symmetric, `K`, `C` >= 0),

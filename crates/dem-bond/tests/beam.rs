@@ -1,4 +1,4 @@
-//! A bonded chain behaves as a beam (physics.md §7): cantilever deflection, free–free bending frequency,
+//! A bonded chain behaves as a beam (docs/physics.md §7): cantilever deflection, free–free bending frequency,
 //! axial wave speed, and energy conservation of a free vibrating rod. Both laws, integrated by
 //! [`dem_bond::verlet_chain`]. Reference rod: `r_s = 0.5 mm`, `rho = 2500 kg/m^3`, `E_b = 1e8 Pa`,
 //! `xi = 0.3`, `l_b = 2 r_s`.
@@ -127,7 +127,7 @@ fn free_free_frequency_ratio<L: BondLaw>(law: L, count: usize) -> f64 {
 
 #[test]
 fn free_free_bending_frequency_matches_the_discrete_chain() {
-    // physics.md §7: the discrete chain's ratio to the continuous beam is 0.986 (N = 10), 0.9965 (N = 20).
+    // docs/physics.md §7: the discrete chain's ratio to the continuous beam is 0.986 (N = 10), 0.9965 (N = 20).
     for (count, expected) in [(10, 0.986), (20, 0.9965)] {
         for (name, ratio) in [
             ("incremental", free_free_frequency_ratio(PotyondyCundall, count)),

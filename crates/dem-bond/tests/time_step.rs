@@ -1,4 +1,4 @@
-//! The critical time step (physics.md §4): the closed forms, and a chain integrated just below the limit
+//! The critical time step (docs/physics.md §4): the closed forms, and a chain integrated just below the limit
 //! stays bounded while just above it blows up.
 
 use dem_bond::verlet_chain::Chain;
@@ -26,7 +26,7 @@ fn the_undamped_reference_rod_is_limited_by_its_axial_mode() {
 #[test]
 fn bond_damping_shortens_the_limit_below_the_axial_estimate() {
     // beta_b = 0.676. The antiphase axial mode has zeta = sqrt(2) 0.676 = 0.956 and alone would allow
-    // sqrt(1 + zeta^2) - zeta = 0.4275 sqrt(m/K_n) (physics.md: "about 0.43"). The top of the
+    // sqrt(1 + zeta^2) - zeta = 0.4275 sqrt(m/K_n) (docs/physics.md: "about 0.43"). The top of the
     // shear-bending branch, the spheres turning together against the bonds' shear (omega^2 ~ K_t l_b^2/J),
     // is damped harder, zeta = c_t omega/(2 K_t) = 1.5, and sets a lower limit; the integration test below
     // shows the chain is indeed unstable just above it.

@@ -1,6 +1,7 @@
 //! `dem run` on a general scene (`Scene((…))`): the energy history with gravity and wall work
 //! (`energy.csv`, `energy.svg`), the force on every wall (`walls.csv`), the measurements over time
-//! (`measurements.csv`) and summarised (`summary.txt`), and VTK snapshots.
+//! (`measurements.csv`, `measurements.svg`) and summarised (`summary.txt`), a picture of the last state
+//! (`scene.svg`) and VTK snapshots.
 
 use crate::chart::{Chart, Curve, SeriesLabelPosition, draw};
 use crate::laws::{WithLaws, with_laws};
@@ -62,6 +63,7 @@ pub fn run_in(
         folder: &'a Path,
         snapshots: &'a mut Snapshots,
         progress: &'a mut dyn FnMut(f64),
+        last: &'a mut Option<(dem_core::Spheres, f64)>,
         _marker: std::marker::PhantomData<&'o ()>,
     }
     impl WithLaws for Run<'_, '_> {
@@ -71,10 +73,11 @@ pub fn run_in(
             contact: &F,
             bond: &B,
         ) -> Self::Output {
-            let (snapshots, progress) = (self.snapshots, self.progress);
+            let (snapshots, progress, last) = (self.snapshots, self.progress, self.last);
             let observe = &mut |spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64| {
                 snapshots.observe_spheres(spheres, bonds, time);
                 progress(time);
+                *last = Some((spheres.clone(), time));
             };
             run_general(self.scene, self.folder, contact, bond, crate::plan::memory_limit(), observe)
         }
@@ -90,17 +93,22 @@ pub fn run_in(
             next_tenth = (10.0 * time / duration).floor() as usize + 1;
         }
     };
+    let mut last = None;
     let job = Run {
         scene,
         folder: folder_of(origin),
         snapshots: &mut snapshots,
         progress: &mut progress,
+        last: &mut last,
         _marker: std::marker::PhantomData,
     };
     let result = with_laws(&scene.contact_law(), scene.bond_law, job)?;
     let wall = start.elapsed().as_secs_f64();
     snapshots.finish()?;
     write_outputs(scene, &result, out)?;
+    if let Some((spheres, time)) = &last {
+        crate::scene_picture::write(&out.join("scene.svg"), scene, spheres, *time)?;
+    }
     let mut text = format!(
         "spheres: {}, bodies: {}\ntime step: {:e} s (stable limit {:e} s), {} steps{}\n",
         result.spheres,
@@ -114,9 +122,22 @@ pub fn run_in(
     if driven {
         text += "energy balance: not closed (the Lees-Edwards images do work on the spheres that is not booked)\n";
     } else if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {
-        let drift = (last.total() - first.total()) / first.total().abs().max(last.kinetic.abs()).max(f64::MIN_POSITIVE);
+        // Relative to the energy the run turned over: a drum's total starts near zero (gravity's zero at its
+        // axis) while the walls put in and the contacts dissipate far more.
+        let turned_over = [
+            first.total().abs(),
+            last.kinetic,
+            last.dissipated,
+            last.wall_work.abs(),
+            (last.gravity_potential - first.gravity_potential).abs(),
+        ]
+        .into_iter()
+        .fold(f64::MIN_POSITIVE, f64::max);
+        let drift = (last.total() - first.total()) / turned_over;
         text += &format!(
-            "energy balance (kinetic + bond + contact + dissipated + gravity - wall work): drift {drift:.2e}\n"
+            "energy balance (kinetic + bond + contact + dissipated + gravity - wall work): drift {drift:.2e} of the \
+             energy turned over ({turned_over:.3e} J: the largest of the initial total, the dissipation, the walls' \
+             work, the change of gravity's potential)\n"
         );
     }
     for (name, estimate) in &result.measured {
@@ -208,6 +229,32 @@ fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> Re
             .collect();
         let header: Vec<&str> = header.iter().map(String::as_str).collect();
         write_csv(&out.join("measurements.csv"), &header, &rows)?;
+        // The chart: each measurement's main columns (a stress's pressure and shear stress, not its parts).
+        let main = |name: &str| !(name.contains("kinetic") || name.contains("collisional") || name.starts_with("P_"));
+        let curves = result
+            .measured
+            .iter()
+            .enumerate()
+            .filter(|(_, (name, _))| main(name))
+            .map(|(k, (name, _))| Curve {
+                label: name.clone(),
+                points: rows.iter().map(|r| (r[0], r[k + 1])).collect(),
+                errors: None,
+            })
+            .collect();
+        draw(
+            &out.join("measurements.svg"),
+            &Chart {
+                title: "Measurements",
+                x_label: "time (s)",
+                y_label: "value (units in the legend)",
+                log_x: false,
+                log_y: false,
+                curves,
+                legend: SeriesLabelPosition::LowerRight,
+                reference: None,
+            },
+        )?;
     }
     Ok(())
 }

@@ -25,6 +25,7 @@ mod plan;
 mod ron_tree;
 mod run;
 mod scene;
+mod scene_picture;
 mod shard;
 mod shear;
 mod slurm;

@@ -77,7 +77,7 @@ mod tests {
 
     #[test]
     fn the_reference_impact_has_the_tabulated_peak_overlap_and_contact_time() {
-        // physics.md §2: d = 1 mm, rho = 2500, E = 1e8, nu = 0.3, v0 = 1 m/s.
+        // docs/physics.md §2: d = 1 mm, rho = 2500, E = 1e8, nu = 0.3, v0 = 1 m/s.
         let radius = 0.5e-3;
         let mass = dem_core::sphere_mass(2500.0, radius);
         let material = ContactMaterial::new(1e8, 0.3, 0.0, 0.0).unwrap();

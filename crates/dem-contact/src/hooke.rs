@@ -37,7 +37,7 @@ mod tests {
 
     #[test]
     fn the_linear_restitution_matches_the_reference_values() {
-        // physics.md §2 quotes 4 decimals.
+        // docs/physics.md §2 quotes 4 decimals.
         assert!((linear_restitution(0.1) - 0.7292).abs() < 0.5e-4);
         assert!((linear_restitution(0.3) - 0.3723).abs() < 0.5e-4);
     }

@@ -1,7 +1,7 @@
 //! Rayleigh time step of an elastic sphere: `dt_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)`.
 //!
 //! The time a Rayleigh surface wave takes to cross a sphere; with the Hertz contact time at the largest
-//! expected impact speed (resolved by 30 or more steps) it bounds the contact time step (physics.md §4).
+//! expected impact speed (resolved by 30 or more steps) it bounds the contact time step (docs/physics.md §4).
 
 /// `dt_R = pi r sqrt(rho/G) / (0.1631 nu + 0.8766)`, s.
 pub fn rayleigh_time_step(radius: f64, density: f64, shear_modulus: f64, poisson_ratio: f64) -> f64 {

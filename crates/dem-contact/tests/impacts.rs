@@ -9,7 +9,7 @@ use dem_contact::{
 };
 use dem_core::ContactMaterial;
 
-/// The reference spheres of physics.md §2: d = 1 mm, rho = 2500 kg/m^3, E = 1e8 Pa, nu = 0.3.
+/// The reference spheres of docs/physics.md §2: d = 1 mm, rho = 2500 kg/m^3, E = 1e8 Pa, nu = 0.3.
 const RADIUS: f64 = 0.5e-3;
 
 fn sphere_mass() -> f64 {
@@ -109,7 +109,7 @@ fn a_restitution_of_0_95_between_spheres_calibrates_to_beta_0_01490() {
         collide_two_spheres(&hertz_with(beta), &setup).map(|o| o.restitution)
     })
     .unwrap();
-    // physics.md §2: beta_c = 0.01490 for two spheres; the brief's +- 0.00005.
+    // docs/physics.md §2: beta_c = 0.01490 for two spheres; the brief's +- 0.00005.
     assert!((calibration.damping_ratio - 0.01490).abs() < 5e-5, "{calibration:?}");
     // The root finder stops within its tolerance of the root: the COR there is the target to ~1e-6.
     assert!((calibration.restitution - 0.95).abs() < 1e-5, "{calibration:?}");

@@ -1,4 +1,4 @@
-//! Stability limits and contact duration of any contact law, asked of the law itself (physics.md §4): what
+//! Stability limits and contact duration of any contact law, asked of the law itself (docs/physics.md §4): what
 //! the time-step advisor needs of a sphere pair or of a wall, whatever the law (Hertz, Hooke, a user's).
 //!
 //! For a contact of effective radius `R*` and effective (body) mass `m*` between points of mobility `w`

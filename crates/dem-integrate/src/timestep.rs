@@ -1,5 +1,5 @@
 //! The time-step advisor: the stable limit of the explicit scheme for what a scene actually contains, the
-//! recommended step, and which element sets it (physics.md §4).
+//! recommended step, and which element sets it (docs/physics.md §4).
 //!
 //! Velocity Verlet with damping taken from the lagged (half-step) velocity is stable exactly while
 //! `dt^2 K + 2 dt C < 4 M` (see `dem_bond::time_step`); for one oscillator of `omega` and damping ratio

@@ -1,4 +1,4 @@
-//! The time-step limits that walls set, from each wall's own contact law (physics.md §4).
+//! The time-step limits that walls set, from each wall's own contact law (docs/physics.md §4).
 //!
 //! A sphere on a wall is one oscillator, not a pair: the wall has infinite mass, so the contact's
 //! effective mass is the sphere's body mass `m` (not `m/2`) and its radius the equivalent radius `R_e`

@@ -149,7 +149,7 @@ fn freely_tumbling_vibrating_rod_keeps_its_energy_over_1e5_steps() {
     );
     // The rod really tumbles: 13 turns, theta = |w| dt = 8.5e-4 rad per step.
     assert!(turned > 50.0, "turned only {turned} rad");
-    // physics.md: within 1e-4 over 1e5 steps at 0.2 sqrt(m_s/K_n). Measured 6.4e-7 (the Verlet fluctuation
+    // docs/physics.md: within 1e-4 over 1e5 steps at 0.2 sqrt(m_s/K_n). Measured 6.4e-7 (the Verlet fluctuation
     // of the vibration, a small share of the rotation's energy); the law that added its increments in the
     // end-of-step frame with the end-of-step lever arm moved it by 1.4e-3 here.
     assert!(worst < 1e-4, "total moved by {worst:e}");

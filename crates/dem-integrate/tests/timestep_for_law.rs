@@ -40,7 +40,7 @@ fn the_papers_hertz_law_asked_gives_the_material_based_advice() {
         // Peak overlap by bisection to 1e-14, stiffness and dashpots probed by exact differences of a
         // linear law: the limits agree to rounding, 1e-10.
         assert_relative_eq!(from_law.stable.limit, from_material.stable.limit, max_relative = 1e-10);
-        // The contact time by a 1000-point midpoint rule: 1e-7 (physics.md's constant is exact).
+        // The contact time by a 1000-point midpoint rule: 1e-7 (docs/physics.md's constant is exact).
         assert_relative_eq!(from_law.contact_time.unwrap(), from_material.contact_time.unwrap(), max_relative = 1e-6);
         assert_relative_eq!(from_law.recommended, from_material.recommended, max_relative = 1e-6);
     }

@@ -75,7 +75,7 @@ fn the_papers_damping_gives_a_hertz_wall_bounce_a_restitution_independent_of_spe
         let contact_time = dem_contact::hertz_contact_time(mass, RADIUS, e, speed);
         restitution(law, speed, contact_time, 5000.0)
     });
-    // With K = 2 E* a the restitution is a function of beta alone (physics.md §2); the two discretisations
+    // With K = 2 E* a the restitution is a function of beta alone (docs/physics.md §2); the two discretisations
     // differ by the step error, O(zeta omega dt) = 1e-4 at 5000 steps per contact.
     assert!((slow - fast).abs() < 2e-4, "{slow} at 0.1 m/s, {fast} at 3 m/s");
     assert!(slow > 0.5 && slow < 0.95, "{slow}");

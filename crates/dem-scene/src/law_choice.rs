@@ -1,5 +1,5 @@
 //! The contact law a scene file composes, after LAMMPS's granular sub-models: a normal law, a damping law
-//! and a tangential law (physics.md §2–3):
+//! and a tangential law (docs/physics.md §2–3):
 //!
 //! ```text
 //! contact_law: (normal: Hertz | Hooke(stiffness),

@@ -7,7 +7,7 @@
 //!   principal axis `e` of their second-moment tensor there lies along the bed's free surface (a bed
 //!   filling up to half the drum is a circular segment, elongated along its chord); the angle is
 //!   `asin(|e . g^|)`, `g^` the unit gravity, in degrees.
-//! - Stress: `dem_shear::rod_stress` (physics.md §6) over the box; reported as the pressure
+//! - Stress: `dem_shear::rod_stress` (docs/physics.md §6) over the box; reported as the pressure
 //!   `p = tr P / 3`, the shear stress `tau = -P_xy` and `P_xx, P_yy, P_zz`, each total, kinetic and
 //!   collisional ([`STRESS_COLUMNS`]).
 

@@ -234,9 +234,23 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
         }
     }
     let mut walls = WallSet::new();
-    for spec in &scene.walls {
+    for (index, spec) in scene.walls.iter().enumerate() {
         let material = spec.material.unwrap_or(scene.contact);
-        walls.push(spec.build(folder)?, make_contact(&material));
+        let wall = spec.build(folder)?;
+        // A sphere placed into a wall would be shot out by the overlap's force on the first step.
+        let s = &world.spheres;
+        if let Some((k, contact)) = (0..s.len()).find_map(|k| wall.contact(&s.position[k], s.radius[k]).map(|c| (k, c)))
+        {
+            let message = format!(
+                "overlaps the initial packing: sphere {k} (of rod {}) at {:?} m is {:e} m into it; move the wall or \
+                 the placement (a random placement keeps its rods inside its `min`–`max` box)",
+                s.body[k],
+                s.position[k].as_slice(),
+                contact.overlap
+            );
+            return Err(SceneError::Conflict { field: "shape", message }.in_item("walls", index).into());
+        }
+        walls.push(wall, make_contact(&material));
     }
     let advice = crate::law_choice::contact_advice(
         scene.contact_law.as_ref(),

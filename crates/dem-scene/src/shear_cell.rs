@@ -1,8 +1,8 @@
 //! Simple shear flow of rods in a Lees–Edwards cell (paper Figs. 4–5): rods placed at random, without
 //! overlaps, on the linear profile `u_x = gamma_dot (y - L_y/2)`, sheared at `gamma_dot` with the images
-//! sliding (physics.md §5). Measured: the stress tensor per rod ([`dem_shear::stress`]), its steady-state
+//! sliding (docs/physics.md §5). Measured: the stress tensor per rod ([`dem_shear::stress`]), its steady-state
 //! averages with block-averaged error bars, normalised as `tau* = -P_xy / (rho_p d_v^2 gamma_dot^2)`, and
-//! the work balance of physics.md §6.
+//! the work balance of docs/physics.md §6.
 
 use crate::budget::{Cost, RunPlan};
 use crate::cell_placement::place_rods;

@@ -34,7 +34,7 @@ fn default_blocks() -> usize {
     10
 }
 
-/// A shear cell, as read from a scene file. Reference values (physics.md §8): solid fraction 0.1,
+/// A shear cell, as read from a scene file. Reference values (docs/physics.md §8): solid fraction 0.1,
 /// `gamma_dot = 100 1/s`, edges of at least 4 rod lengths (about 450 rods in a 24 mm cube).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -283,7 +283,7 @@ impl ShearCellScene {
         let minimum = 2.0 * self.rod.length();
         for (field, edge) in ["box_edges.x", "box_edges.y", "box_edges.z"].into_iter().zip(self.box_lengths().iter()) {
             if !(edge.is_finite() && *edge >= minimum) {
-                let allowed = format!("at least 2 rod lengths ({minimum:e} m); physics.md §8 asks for 4");
+                let allowed = format!("at least 2 rod lengths ({minimum:e} m); docs/physics.md §8 asks for 4");
                 return Err(invalid(field, *edge, &allowed).into());
             }
         }

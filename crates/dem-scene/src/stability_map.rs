@@ -8,11 +8,11 @@
 //! stable fraction is found by
 //! bisection, for two excitations:
 //!
-//! - axial: velocities along the rod only, which excites only the axial modes. Theory (physics.md §4):
+//! - axial: velocities along the rod only, which excites only the axial modes. Theory (docs/physics.md §4):
 //!   the highest axial mode of a free chain of `N` spheres has `omega^2 = 4 K_n / m_s cos^2(pi / 2N)` and,
 //!   the bond dashpots being proportional to the springs, `zeta = sqrt(2) beta_b cos(pi / 2N)`; with the
 //!   damping seen at the half step the scheme is stable for `omega dt < 2 (sqrt(1 + zeta^2) - zeta)`, i.e.
-//!   `f < (sqrt(1 + zeta^2) - zeta) / cos(pi / 2N)` (physics.md's long-chain form drops the cosine);
+//!   `f < (sqrt(1 + zeta^2) - zeta) / cos(pi / 2N)` (docs/physics.md's long-chain form drops the cosine);
 //! - general: random 3-D velocities and spins, which excite the shear–bending branch too; it is compared
 //!   with the engine's time-step advisor (`dem_bond::mode_limits`: the exact discrete stability of the
 //!   infinite chain, damped shear–bending branch included), whose limit must lie below the measured one.

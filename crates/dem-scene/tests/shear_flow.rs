@@ -151,7 +151,7 @@ fn a_rod_straddling_the_sliding_boundary_moves_with_the_mean_flow_at_its_centre(
 
 #[test]
 fn the_builder_places_the_reference_cell_without_overlaps_on_the_linear_profile() {
-    // physics.md §8: a 24 mm cube (4 rod lengths) at phi = 0.1 holds 0.1 * 24^3 / (6 pi/6) = 440 rods.
+    // docs/physics.md §8: a 24 mm cube (4 rod lengths) at phi = 0.1 holds 0.1 * 24^3 / (6 pi/6) = 440 rods.
     let reference =
         ShearCellScene { box_edges: BoxEdges::RodLengths(4.0, 4.0, 4.0), ..scene(RodModel::Rigid, 1.0, 0.5) };
     let started = std::time::Instant::now();
@@ -189,7 +189,7 @@ fn invalid_scenes_are_refused_with_the_field_named() {
     );
     assert_eq!(
         message(ShearCellScene { box_edges: BoxEdges::Metres(24e-3, 9e-3, 24e-3), ..base.clone() }),
-        "`box_edges.y` is 0.009, but it must be at least 2 rod lengths (1.2e-2 m); physics.md §8 asks for 4"
+        "`box_edges.y` is 0.009, but it must be at least 2 rod lengths (1.2e-2 m); docs/physics.md §8 asks for 4"
     );
     assert_eq!(
         message(ShearCellScene { averaging_start_strain: 1.0, ..base.clone() }),
@@ -224,7 +224,7 @@ fn the_stress_tensor_is_symmetric_on_average() {
     assert_symmetric(flexible());
 }
 
-/// Work done by the shear = energy gained + work dissipated by the dampers (physics.md §6).
+/// Work done by the shear = energy gained + work dissipated by the dampers (docs/physics.md §6).
 fn assert_work_balance(result: &ShearCellResult) {
     let w = &result.work_balance;
     let spent = w.dissipated + w.energy_change;

@@ -1,5 +1,5 @@
 //! What a shear cell measures: stress samples, their steady-state averages (block averaging, normalised
-//! by `rho_p d_v^2 gamma_dot^2`) and the work balance of physics.md §6, `work = dissipated + change of
+//! by `rho_p d_v^2 gamma_dot^2`) and the work balance of docs/physics.md §6, `work = dissipated + change of
 //! energy`, with the exact Lees–Edwards power `-(P^kin_xy + P^col_yx) gamma_dot V`.
 
 use crate::statistics::Estimate;
@@ -67,7 +67,7 @@ pub struct ShearAverages {
     pub normal_stress_collisional: [Estimate; 3],
 }
 
-/// The work balance over the averaging window (physics.md §6): `work = change of energy + dissipated`.
+/// The work balance over the averaging window (docs/physics.md §6): `work = change of energy + dissipated`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct WorkBalance {
     /// Window length, s.

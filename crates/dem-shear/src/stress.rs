@@ -1,4 +1,4 @@
-//! The stress tensor of a shear cell (physics.md §6), compressive stresses positive.
+//! The stress tensor of a shear cell (docs/physics.md §6), compressive stresses positive.
 //!
 //! Per rod: `P = (1/V)[sum_rods m_p v'_p (x) v'_p + sum_contacts r_pq (x) F_pq]`, with the fluctuation
 //! velocity `v'_p = v_p - gamma_dot (y_p - y_0) e_x` of the rod's centre of mass, `r_pq = X_p - X_q` the
