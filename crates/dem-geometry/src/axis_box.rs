@@ -11,6 +11,7 @@
 //! all-periodic and all-sheared boxes keep their own types.
 
 use crate::SlidingImages;
+use crate::sheared::cross_sliding_face;
 use crate::space::{GeometryError, PairImage, Space, check_length, round_to_integer, wrap_coordinate};
 use dem_core::Vec3;
 
@@ -99,19 +100,7 @@ impl Space for AxisBox {
 
     fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3) {
         if self.periodic(1) && !(0.0..self.lengths.y).contains(&position.y) {
-            let height = self.lengths.y;
-            let mut crossings = (position.y / height).floor();
-            let mut y = position.y - crossings * height;
-            if y >= height {
-                // Round-off put a sphere just below the bottom at the top edge: it has not crossed.
-                y -= height;
-                crossings += 1.0;
-            }
-            if crossings != 0.0 {
-                position.x -= crossings * self.shift;
-                velocity.x -= crossings * self.jump_velocity;
-            }
-            position.y = y.max(0.0);
+            cross_sliding_face(position, velocity, self.lengths.y, self.shift, self.jump_velocity);
         }
         for axis in [0, 2] {
             if self.periodic(axis) {

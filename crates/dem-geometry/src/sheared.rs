@@ -77,6 +77,30 @@ impl ShearedBox {
     }
 }
 
+/// Brings `position.y` back into `[0, height)` across the sliding faces: each crossing upward moves the sphere
+/// to the image below, `x -= s`, `v_x -= U` (and the reverse downward). The one rule for every box whose
+/// y-images slide ([`ShearedBox`], [`crate::AxisBox`]); x and z are wrapped by the caller.
+pub(crate) fn cross_sliding_face(
+    position: &mut Vec3,
+    velocity: &mut Vec3,
+    height: f64,
+    shift: f64,
+    jump_velocity: f64,
+) {
+    let mut crossings = (position.y / height).floor();
+    let mut y = position.y - crossings * height;
+    if y >= height {
+        // Round-off put a sphere just below the bottom at the top edge: it has not crossed.
+        y -= height;
+        crossings += 1.0;
+    }
+    if crossings != 0.0 {
+        position.x -= crossings * shift;
+        velocity.x -= crossings * jump_velocity;
+    }
+    position.y = y.max(0.0);
+}
+
 impl Space for ShearedBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         let d = a - b;
@@ -106,18 +130,7 @@ impl Space for ShearedBox {
             position.z = wrap_coordinate(position.z, self.lengths.z);
             return;
         }
-        let mut crossings = (position.y / height).floor();
-        let mut y = position.y - crossings * height;
-        if y >= height {
-            // Round-off put a sphere just below the bottom at the top edge: it has not crossed.
-            y -= height;
-            crossings += 1.0;
-        }
-        if crossings != 0.0 {
-            position.x -= crossings * self.shift;
-            velocity.x -= crossings * self.jump_velocity;
-        }
-        position.y = y.max(0.0);
+        cross_sliding_face(position, velocity, height, self.shift, self.jump_velocity);
         position.x = wrap_coordinate(position.x, self.lengths.x);
         position.z = wrap_coordinate(position.z, self.lengths.z);
     }

@@ -167,7 +167,7 @@ fn lattice_and_file_placements_are_built_and_overlaps_refused() {
 }
 
 #[test]
-fn a_lees_edwards_scene_keeps_its_linear_mean_flow_and_refuses_walls() {
+fn a_lees_edwards_scene_keeps_its_linear_mean_flow_and_refuses_walls_its_images_cross() {
     // 300 frictionless spheres sheared at 100 1/s in a 10 mm Lees-Edwards box from the linear profile: the
     // images keep driving the profile, so after 10 strains the mean flow's slope, sum v_x (y - L/2) /
     // sum (y - L/2)^2 over the spheres, is still gamma_dot. Its scatter is that of the fluctuations
