@@ -11,8 +11,8 @@
 //! all-periodic and all-sheared boxes keep their own types.
 
 use crate::SlidingImages;
-use crate::sheared::cross_sliding_face;
-use crate::space::{GeometryError, PairImage, Space, check_length, round_to_integer, wrap_coordinate};
+use crate::sheared::{cross_sliding_face, sliding_minimum_image};
+use crate::space::{GeometryError, PairImage, Space, check_length, wrap_coordinate};
 use dem_core::Vec3;
 
 /// A box open or periodic per axis, optionally with sliding images across y.
@@ -79,19 +79,8 @@ impl SlidingImages for AxisBox {
 
 impl Space for AxisBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
-        let d = a - b;
-        let (l, inverse) = (&self.lengths, &self.inverse_lengths);
-        // 0 on an open y axis (inverse 0), so no x shift either.
-        let image = round_to_integer(d.y * inverse.y);
-        let x = d.x - image * self.shift;
-        PairImage {
-            displacement: Vec3::new(
-                x - l.x * round_to_integer(x * inverse.x),
-                d.y - image * l.y,
-                d.z - l.z * round_to_integer(d.z * inverse.z),
-            ),
-            image: image as i32,
-        }
+        // An open y axis (inverse 0) gives image 0, so no x shift either; without sliding the shift is 0.
+        sliding_minimum_image(a - b, &self.lengths, &self.inverse_lengths, self.shift)
     }
 
     fn velocity_jump(&self, image: i32) -> Vec3 {

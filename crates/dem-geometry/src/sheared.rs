@@ -77,6 +77,25 @@ impl ShearedBox {
     }
 }
 
+/// The nearest image of the pair vector `d` in a box of edges `lengths` (inverses `inverse_lengths`) whose
+/// y-images are shifted by `shift` along x: `k = round(d_y/L_y)`, `d_y -= k L_y`, `d_x -= k s`, then the x and
+/// z wraps. An edge and inverse of 0 leave that axis alone (an open axis of [`crate::AxisBox`]). The one
+/// minimum image of every box whose y-images slide.
+#[inline]
+pub(crate) fn sliding_minimum_image(d: Vec3, lengths: &Vec3, inverse_lengths: &Vec3, shift: f64) -> PairImage {
+    let (l, inverse) = (lengths, inverse_lengths);
+    let image = round_to_integer(d.y * inverse.y);
+    let x = d.x - image * shift;
+    PairImage {
+        displacement: Vec3::new(
+            x - l.x * round_to_integer(x * inverse.x),
+            d.y - image * l.y,
+            d.z - l.z * round_to_integer(d.z * inverse.z),
+        ),
+        image: image as i32,
+    }
+}
+
 /// Brings `position.y` back into `[0, height)` across the sliding faces: each crossing upward moves the sphere
 /// to the image below, `x -= s`, `v_x -= U` (and the reverse downward). The one rule for every box whose
 /// y-images slide ([`ShearedBox`], [`crate::AxisBox`]); x and z are wrapped by the caller.
@@ -103,19 +122,7 @@ pub(crate) fn cross_sliding_face(
 
 impl Space for ShearedBox {
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
-        let d = a - b;
-        let (l, inverse) = (&self.lengths, &self.inverse_lengths);
-        let image = round_to_integer(d.y * inverse.y);
-        let k = image as i32;
-        let x = d.x - image * self.shift;
-        PairImage {
-            displacement: Vec3::new(
-                x - l.x * round_to_integer(x * inverse.x),
-                d.y - image * l.y,
-                d.z - l.z * round_to_integer(d.z * inverse.z),
-            ),
-            image: k,
-        }
+        sliding_minimum_image(a - b, &self.lengths, &self.inverse_lengths, self.shift)
     }
 
     fn velocity_jump(&self, image: i32) -> Vec3 {

@@ -44,6 +44,22 @@ fn run(scene: &GeneralScene) -> GeneralResult {
 
 const ROD: RodGeometry = RodGeometry { spheres: 3, sphere_diameter: 1e-3, density: 2500.0 };
 
+/// `count` spheres of 1 mm placed at random in `[min, max]`, at rest.
+fn smooth_spheres(count: usize, min: Vec3, max: Vec3) -> ParticleKind {
+    ParticleKind {
+        rod: RodGeometry { spheres: 1, sphere_diameter: 1e-3, density: 2500.0 },
+        model: RodModel::Rigid,
+        placement: Placement::Random { count, min, max },
+        velocity: Vec3::zeros(),
+        bond_strength: None,
+    }
+}
+
+/// Frictionless contacts of the sheared tests (beta_c 0.0307: a restitution of about 0.9 with Hertz).
+fn smooth_contact() -> ContactMaterial {
+    ContactMaterial::new(1e8, 0.3, 0.0, 0.0307).unwrap()
+}
+
 #[test]
 fn rods_poured_into_a_box_rest_on_its_walls_with_their_weight() {
     let box_walls = vec![
@@ -173,15 +189,9 @@ fn a_lees_edwards_scene_keeps_its_linear_mean_flow_and_refuses_walls_its_images_
     // sum (y - L/2)^2 over the spheres, is still gamma_dot. Its scatter is that of the fluctuations
     // (~0.3 m/s) over sqrt(N) spheres spread over L/sqrt(12): ~6 1/s, so 25 1/s is four of it.
     let lengths = Vec3::repeat(0.01);
-    let spheres = ParticleKind {
-        rod: RodGeometry { spheres: 1, sphere_diameter: 1e-3, density: 2500.0 },
-        model: RodModel::Rigid,
-        placement: Placement::Random { count: 300, min: Vec3::zeros(), max: lengths },
-        velocity: Vec3::zeros(),
-        bond_strength: None,
-    };
+    let spheres = smooth_spheres(300, Vec3::zeros(), lengths);
     let mut sheared = scene(vec![spheres], Vec::new(), Vec3::zeros(), 0.1);
-    sheared.contact = ContactMaterial::new(1e8, 0.3, 0.0, 0.0307).unwrap();
+    sheared.contact = smooth_contact();
     sheared.boundaries = Boundaries::LeesEdwards { lengths, shear_rate: 100.0 };
     let slope = |s: &dem_core::Spheres| {
         let (mut vy, mut yy) = (0.0, 0.0);
@@ -217,20 +227,10 @@ fn a_layer_sheared_between_walls_keeps_its_mean_flow_and_stays_between_them() {
     // spheres: ~8 1/s; the walls' drag over the few diameters next to them lowers the slope a little;
     // 30 1/s is a bound on both. Nothing passes a wall.
     let lengths = Vec3::repeat(0.01);
-    let spheres = ParticleKind {
-        rod: RodGeometry { spheres: 1, sphere_diameter: 1e-3, density: 2500.0 },
-        model: RodModel::Rigid,
-        placement: Placement::Random {
-            count: 200,
-            min: Vec3::new(0.0, 0.0, 0.0006),
-            max: Vec3::new(0.01, 0.01, 0.0094),
-        },
-        velocity: Vec3::zeros(),
-        bond_strength: None,
-    };
+    let spheres = smooth_spheres(200, Vec3::new(0.0, 0.0, 0.0006), Vec3::new(0.01, 0.01, 0.0094));
     let walls = vec![plane(Vec3::zeros(), Vec3::z()), plane(Vec3::new(0.0, 0.0, 0.01), -Vec3::z())];
     let mut layer = scene(vec![spheres], walls, Vec3::zeros(), 0.05);
-    layer.contact = ContactMaterial::new(1e8, 0.3, 0.0, 0.0307).unwrap();
+    layer.contact = smooth_contact();
     layer.boundaries = Boundaries::Axes {
         x: AxisBoundary::Periodic(lengths.x),
         y: AxisBoundary::LeesEdwards { length: lengths.y, shear_rate: 100.0 },
