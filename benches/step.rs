@@ -4,14 +4,21 @@
 //! the rods as rigid clumps at the advisor's step. Throughput is reported in spheres per second of one step
 //! (sphere-steps per second). `dem bench` gives the same figures with the phase breakdown.
 //!
-//! Run with `cargo bench --bench step` (about a minute).
+//! Beside each whole step, the phases the performance targets name, timed inside the same step of the same
+//! scene (criterion's custom timing with the stepper's own phase clock): `integration/<scene>` is the kicks
+//! and drifts of the free spheres (throughput per sphere), `bonds/<scene>` the bond kernel with its
+//! kinematics and per-sphere sums (per bond), `clumps/<scene>` the rigid clumps (per clump).
+//!
+//! Run with `cargo bench --bench step` (about two minutes).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use dem::bond::{BondLaw, PotyondyCundall};
 use dem::contact::{ContactLaw, hertz_mindlin};
 use dem::core::{BondMaterial, ContactMaterial};
+use dem::integrate::Phase;
 use dem::integrate::TimeStep;
 use dem::scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
+use std::time::Duration;
 
 fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene {
     ShearCellScene {
@@ -50,6 +57,29 @@ fn bench_scene<C: ContactLaw, B: BondLaw + Clone>(
     group.throughput(Throughput::Elements(simulation.world.spheres.len() as u64));
     group.bench_function(name, |b| b.iter(|| simulation.step().unwrap()));
     group.finish();
+    let bodies = simulation.world.bodies.list.len() as u64;
+    let phases = [
+        ("integration", Phase::Integration, simulation.world.spheres.len() as u64),
+        ("bonds", Phase::Bonds, simulation.bonds.len() as u64),
+        ("clumps", Phase::Clumps, if simulation.clumps.list.is_empty() { 0 } else { bodies }),
+    ];
+    for (phase_name, phase, items) in phases {
+        if items == 0 {
+            continue;
+        }
+        let mut group = c.benchmark_group(phase_name);
+        group.sample_size(20);
+        group.throughput(Throughput::Elements(items));
+        group.bench_function(name, |b| {
+            b.iter_custom(|steps| {
+                simulation.reset_phase_times();
+                simulation.run(steps).unwrap();
+                let spent: Duration = simulation.phase_times().get(phase);
+                spent
+            })
+        });
+        group.finish();
+    }
 }
 
 fn step(c: &mut Criterion) {

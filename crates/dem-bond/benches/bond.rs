@@ -1,9 +1,13 @@
-//! Cost of one bond evaluation (one bond, one step) for each law.
+//! Cost of one bond evaluation (one bond, one step) for each law, and of a block of [`BOND_BLOCK`] bonds
+//! evaluated one by one and as a block (`evaluate_block`: the Potyondy–Cundall law in SIMD lanes), per bond.
 //!
 //! Run with `cargo bench -p dem-bond --bench bond -- --warm-up-time 1 --measurement-time 3`.
 
-use criterion::{Criterion, criterion_group, criterion_main};
-use dem_bond::{BondKinematics, BondLaw, BondProperties, PotyondyCundall, TotalRotation};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use dem_bond::{
+    BOND_BLOCK, BondKinematics, BondLaw, BondProperties, BondResponse, KinematicsBlock, PotyondyCundall, ResponseBlock,
+    TotalRotation,
+};
 use dem_core::{BondMaterial, Quat, Vec3};
 use std::hint::black_box;
 
@@ -34,9 +38,53 @@ fn bench_law<L: BondLaw>(c: &mut Criterion, name: &str, law: L) {
     });
 }
 
+/// A block of bonds, each its own slight variation of [`scene`] (so no two lanes are alike).
+fn block_scene() -> (Vec<BondProperties>, Vec<BondKinematics>) {
+    let (properties, kinematics) = scene();
+    let bonds = (0..BOND_BLOCK).map(|k| {
+        let f = 1.0 + 1e-3 * k as f64;
+        let mut bond = kinematics;
+        bond.displacement *= f;
+        bond.velocity_j *= f;
+        bond.angular_velocity_j *= f;
+        bond
+    });
+    (vec![properties; BOND_BLOCK], bonds.collect())
+}
+
+fn bench_block<L: BondLaw>(c: &mut Criterion, name: &str, law: L) {
+    let (properties, kinematics) = block_scene();
+    let mut states: Vec<_> = properties.iter().zip(&kinematics).map(|(p, k)| law.new_state(p, k)).collect();
+    let skip = vec![false; BOND_BLOCK];
+    let mut one_by_one = vec![BondResponse::BROKEN; BOND_BLOCK];
+    let mut block = KinematicsBlock::default();
+    for (k, kinematics) in kinematics.iter().enumerate() {
+        block.set(k, kinematics);
+    }
+    let mut responses = ResponseBlock::default();
+    let mut group = c.benchmark_group(name);
+    group.throughput(Throughput::Elements(BOND_BLOCK as u64));
+    group.bench_function("one_by_one", |b| {
+        b.iter(|| {
+            for k in 0..BOND_BLOCK {
+                one_by_one[k] = law.evaluate(black_box(&properties[k]), black_box(&kinematics[k]), &mut states[k]);
+            }
+            black_box(&one_by_one);
+        })
+    });
+    group.bench_function("block", |b| {
+        b.iter(|| {
+            law.evaluate_block(black_box(&properties), black_box(&block), &mut states, &skip, &mut responses);
+            black_box(&responses);
+        })
+    });
+    group.finish();
+}
+
 fn bond(c: &mut Criterion) {
     bench_law(c, "potyondy_cundall", PotyondyCundall);
     bench_law(c, "total_rotation", TotalRotation);
+    bench_block(c, "potyondy_cundall_block", PotyondyCundall);
 }
 
 criterion_group!(benches, bond);

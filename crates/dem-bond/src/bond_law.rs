@@ -5,7 +5,7 @@
 //! `d = x_j - x_i` and added its velocity jump to `v_j`. Forces act at the bond centre
 //! `c = x_i + d/2`, so the moments returned include the moments of the forces about each centre.
 
-use crate::{BondProperties, DamperLoads};
+use crate::{BondProperties, DamperLoads, KinematicsBlock, ResponseBlock};
 use dem_core::{Quat, Vec3};
 
 /// What the engine hands the law each step, for bond `(i, j)`.
@@ -107,4 +107,25 @@ pub trait BondLaw: Send + Sync {
         kinematics: &BondKinematics,
         state: &mut Self::State,
     ) -> BondResponse;
+
+    /// Evaluates a block of bonds: bond `k < properties.len()` (at most [`crate::BOND_BLOCK`]) has the kinematics
+    /// `kinematics.get(k)` and the state `states[k]`; it is left alone when `skip[k]` (its response is not
+    /// read), and otherwise gets its response set and its state advanced exactly as [`BondLaw::evaluate`]
+    /// does. The default evaluates the bonds one by one; a law may evaluate several at once (the built-in
+    /// Potyondy–Cundall law does, in SIMD lanes) as long as every bond gets the bits it would get alone.
+    fn evaluate_block(
+        &self,
+        properties: &[BondProperties],
+        kinematics: &KinematicsBlock,
+        states: &mut [Self::State],
+        skip: &[bool],
+        responses: &mut ResponseBlock,
+    ) {
+        for k in 0..properties.len() {
+            if !skip[k] {
+                let response = self.evaluate(&properties[k], &kinematics.get(k), &mut states[k]);
+                responses.set(k, &response);
+            }
+        }
+    }
 }

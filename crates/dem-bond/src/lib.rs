@@ -15,15 +15,18 @@
 //! (kinematics at the bond centre), [`ElasticLoads`] (breakage and the application of the loads) and
 //! [`DamperLoads`] (see `examples/custom_bond_law.rs`, which runs one in a `dem_integrate::Simulation`).
 
+pub mod bond_block;
 pub mod bond_centre;
 pub mod bond_law;
 pub mod breakage;
 pub mod potyondy_cundall;
+pub mod potyondy_cundall_lanes;
 pub mod properties;
 pub mod time_step;
 pub mod total_rotation;
 pub mod verlet_chain;
 
+pub use bond_block::{BOND_BLOCK, BlockVec3, KinematicsBlock, ResponseBlock};
 pub use bond_centre::{BondCentre, DamperLoads, ElasticLoads};
 pub use bond_law::{BondKinematics, BondLaw, BondResponse};
 pub use breakage::{BondFailure, BondStrength};

@@ -33,7 +33,7 @@
 //! `theta^3 c (1 - c^2)/24` per step, a relative error of order `theta^2`.
 
 use crate::bond_centre::{BondCentre, ElasticLoads};
-use crate::{BondKinematics, BondLaw, BondProperties, BondResponse};
+use crate::{BondKinematics, BondLaw, BondProperties, BondResponse, KinematicsBlock, ResponseBlock};
 use dem_core::{Vec3, sin_cos};
 use serde::{Deserialize, Serialize};
 
@@ -151,5 +151,18 @@ impl BondLaw for PotyondyCundall {
         }
         // 5. Dampers, applied at the bond centre.
         loads.response(properties, &centre)
+    }
+
+    /// Four bonds at a time in SIMD lanes, each with the bits of [`PotyondyCundall::evaluate`]
+    /// ([`crate::potyondy_cundall_lanes`]).
+    fn evaluate_block(
+        &self,
+        properties: &[BondProperties],
+        kinematics: &KinematicsBlock,
+        states: &mut [Self::State],
+        skip: &[bool],
+        responses: &mut ResponseBlock,
+    ) {
+        crate::potyondy_cundall_lanes::evaluate_block(self, properties, kinematics, states, skip, responses);
     }
 }

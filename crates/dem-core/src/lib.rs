@@ -3,10 +3,12 @@
 //! Everything above this crate speaks in these types. SI units throughout, `f64`.
 
 pub mod bodies;
+pub mod lanes;
 pub mod material;
 pub mod spheres;
 
 pub use bodies::{Bodies, Body, BodyKind};
+pub use lanes::{LaneVec3, Lanes};
 pub use material::{BondMaterial, ContactMaterial, MaterialError, SphereMaterial};
 pub use spheres::Spheres;
 

@@ -78,18 +78,22 @@ impl SlidingImages for AxisBox {
 }
 
 impl Space for AxisBox {
+    #[inline(always)]
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         // An open y axis (inverse 0) gives image 0, so no x shift either; without sliding the shift is 0.
         sliding_minimum_image(a - b, &self.lengths, &self.inverse_lengths, self.shift)
     }
 
+    #[inline]
     fn velocity_jump(&self, image: i32) -> Vec3 {
         Vec3::new(f64::from(image) * self.jump_velocity, 0.0, 0.0)
     }
 
+    #[inline(always)]
     fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3) {
         if self.periodic(1) && !(0.0..self.lengths.y).contains(&position.y) {
-            cross_sliding_face(position, velocity, self.lengths.y, self.shift, self.jump_velocity);
+            (*position, *velocity) =
+                cross_sliding_face(*position, *velocity, self.lengths.y, self.shift, self.jump_velocity);
         }
         for axis in [0, 2] {
             if self.periodic(axis) {

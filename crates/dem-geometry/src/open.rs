@@ -8,14 +8,17 @@ use dem_core::Vec3;
 pub struct OpenSpace;
 
 impl Space for OpenSpace {
+    #[inline(always)]
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         PairImage { displacement: a - b, image: 0 }
     }
 
+    #[inline]
     fn velocity_jump(&self, _image: i32) -> Vec3 {
         Vec3::zeros()
     }
 
+    #[inline(always)]
     fn wrap(&self, _position: &mut Vec3, _velocity: &mut Vec3) {}
 
     fn periodic_lengths(&self) -> [Option<f64>; 3] {

@@ -25,6 +25,7 @@ impl PeriodicBox {
 }
 
 impl Space for PeriodicBox {
+    #[inline(always)]
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         let d = a - b;
         let image = round_to_integer(d.y / self.lengths.y) as i32;
@@ -38,10 +39,12 @@ impl Space for PeriodicBox {
         }
     }
 
+    #[inline]
     fn velocity_jump(&self, _image: i32) -> Vec3 {
         Vec3::zeros()
     }
 
+    #[inline(always)]
     fn wrap(&self, position: &mut Vec3, _velocity: &mut Vec3) {
         for axis in 0..3 {
             position[axis] = wrap_coordinate(position[axis], self.lengths[axis]);

@@ -97,15 +97,19 @@ pub(crate) fn sliding_minimum_image(d: Vec3, lengths: &Vec3, inverse_lengths: &V
 }
 
 /// Brings `position.y` back into `[0, height)` across the sliding faces: each crossing upward moves the sphere
-/// to the image below, `x -= s`, `v_x -= U` (and the reverse downward). The one rule for every box whose
-/// y-images slide ([`ShearedBox`], [`crate::AxisBox`]); x and z are wrapped by the caller.
+/// to the image below, `x -= s`, `v_x -= U` (and the reverse downward); returns the new position and
+/// velocity. The one rule for every box whose y-images slide ([`ShearedBox`], [`crate::AxisBox`]); x and z
+/// are wrapped by the caller. Rare (a sphere crossing the face), so kept out of the drift's loop, and by value
+/// so that the caller's state can stay in registers.
+#[cold]
+#[inline(never)]
 pub(crate) fn cross_sliding_face(
-    position: &mut Vec3,
-    velocity: &mut Vec3,
+    mut position: Vec3,
+    mut velocity: Vec3,
     height: f64,
     shift: f64,
     jump_velocity: f64,
-) {
+) -> (Vec3, Vec3) {
     let mut crossings = (position.y / height).floor();
     let mut y = position.y - crossings * height;
     if y >= height {
@@ -118,17 +122,21 @@ pub(crate) fn cross_sliding_face(
         velocity.x -= crossings * jump_velocity;
     }
     position.y = y.max(0.0);
+    (position, velocity)
 }
 
 impl Space for ShearedBox {
+    #[inline(always)]
     fn minimum_image(&self, a: &Vec3, b: &Vec3) -> PairImage {
         sliding_minimum_image(a - b, &self.lengths, &self.inverse_lengths, self.shift)
     }
 
+    #[inline]
     fn velocity_jump(&self, image: i32) -> Vec3 {
         Vec3::new(f64::from(image) * self.jump_velocity, 0.0, 0.0)
     }
 
+    #[inline(always)]
     fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3) {
         let height = self.lengths.y;
         if (0.0..height).contains(&position.y) {
@@ -137,7 +145,7 @@ impl Space for ShearedBox {
             position.z = wrap_coordinate(position.z, self.lengths.z);
             return;
         }
-        cross_sliding_face(position, velocity, height, self.shift, self.jump_velocity);
+        (*position, *velocity) = cross_sliding_face(*position, *velocity, height, self.shift, self.jump_velocity);
         position.x = wrap_coordinate(position.x, self.lengths.x);
         position.z = wrap_coordinate(position.z, self.lengths.z);
     }

@@ -114,11 +114,19 @@ pub trait SlidingImages {
 }
 
 /// Wraps `x` into `[0, length)`, robust to round-off at the upper edge.
+#[inline(always)]
 pub(crate) fn wrap_coordinate(x: f64, length: f64) -> f64 {
     if (0.0..length).contains(&x) {
         // Nearly every call, every step: already inside, no library call.
         return x;
     }
+    wrap_outside(x, length)
+}
+
+/// [`wrap_coordinate`] of a coordinate outside the box: rare, kept out of the drift's loop.
+#[cold]
+#[inline(never)]
+fn wrap_outside(x: f64, length: f64) -> f64 {
     let wrapped = x.rem_euclid(length);
     if wrapped >= length { 0.0 } else { wrapped }
 }

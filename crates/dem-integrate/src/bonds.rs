@@ -4,7 +4,9 @@
 use crate::tasks::{Task, Tasks};
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
 use crate::world::World;
-use dem_bond::{BondKinematics, BondLaw, BondProperties, BondStrength};
+use dem_bond::{
+    BOND_BLOCK, BlockVec3, BondKinematics, BondLaw, BondProperties, BondStrength, KinematicsBlock, ResponseBlock,
+};
 use dem_contact::ContactLaw;
 use dem_core::{BodyKind, BondMaterial, ContactMaterial, Quat, Vec3};
 use dem_geometry::Space;
@@ -23,6 +25,15 @@ pub(crate) struct BondTotals {
 
 /// Bonds per parallel task: below this, a task costs more to hand out than its bonds take.
 const BOND_GRAIN: usize = 512;
+
+/// One parallel task's sums and its scratch for a block of bonds (made when the tasks are cut, so a step
+/// allocates nothing): the kinematics handed to [`BondLaw::evaluate_block`] and the responses it returns.
+#[derive(Clone, Debug, Default)]
+struct TaskSlot {
+    totals: BondTotals,
+    kinematics: Box<KinematicsBlock>,
+    responses: Box<ResponseBlock>,
+}
 
 /// The bond dampers' loads per sphere, for the ledger's booking of their work in each kick.
 #[derive(Clone, Debug, Default)]
@@ -71,7 +82,7 @@ pub struct Bonds<B: BondLaw> {
     /// Runs of bonds over disjoint sphere ranges (one rod's bonds never share a sphere with another's), for
     /// [`Bonds::apply`], and their sums; cut again when the number of bonds changes.
     tasks: Tasks,
-    task_totals: Vec<BondTotals>,
+    task_slots: Vec<TaskSlot>,
     damped: bool,
     /// Whether `damped` has asked the law ([`BondLaw::is_damped`]) about every bond: done at the first
     /// evaluation with the simulation's law, after bonds were added or resumed.
@@ -89,7 +100,7 @@ impl<B: BondLaw> Default for Bonds<B> {
             broken: Vec::new(),
             dampers: DamperLoadsPerSphere::default(),
             tasks: Tasks::default(),
-            task_totals: Vec::new(),
+            task_slots: Vec::new(),
             damped: false,
             law_asked: false,
             sorted_pairs: Vec::new(),
@@ -124,6 +135,20 @@ struct SphereMotion<'a> {
 }
 
 impl SphereMotion<'_> {
+    /// Sets bond `k` of `block` to bond `(i, j)`'s kinematics (as [`SphereMotion::bond_kinematics`] gives
+    /// them; orientations only when `orientations`, for a law that reads them).
+    #[inline(always)]
+    fn fill<S: Space>(&self, block: &mut KinematicsBlock, k: usize, space: &S, i: usize, j: usize, orientations: bool) {
+        let image = space.minimum_image(&self.position[j], &self.position[i]);
+        let velocity_j = self.velocity[j] - space.velocity_jump(image.image);
+        let spins = [&self.angular_velocity[i], &self.angular_velocity[j]];
+        block.set_motion(k, &image.displacement, &self.velocity[i], &velocity_j, spins);
+        if orientations {
+            block.orientation_i[k] = self.orientation[i];
+            block.orientation_j[k] = self.orientation[j];
+        }
+    }
+
     fn bond_kinematics<S: Space>(&self, space: &S, i: usize, j: usize, time_step: f64) -> BondKinematics {
         let image = space.minimum_image(&self.position[j], &self.position[i]);
         BondKinematics {
@@ -281,7 +306,7 @@ impl<B: BondLaw> Bonds<B> {
             states: checkpoint.states,
             broken: checkpoint.broken,
             tasks: Tasks::default(),
-            task_totals: Vec::new(),
+            task_slots: Vec::new(),
             dampers: DamperLoadsPerSphere {
                 force: checkpoint.damper_force,
                 torque: checkpoint.damper_torque,
@@ -323,7 +348,7 @@ impl<B: BondLaw> Bonds<B> {
             let spans: Vec<(usize, usize)> =
                 self.pairs.iter().map(|&(i, j)| (i.min(j) as usize, i.max(j) as usize)).collect();
             self.tasks = Tasks::new(&spans, BOND_GRAIN);
-            self.task_totals = vec![BondTotals::default(); self.tasks.len()];
+            self.task_slots = vec![TaskSlot::default(); self.tasks.len()];
         }
         if !self.law_asked {
             self.damped |= self.properties.iter().any(|p| law.is_damped(p));
@@ -348,50 +373,73 @@ impl<B: BondLaw> Bonds<B> {
             (&mut self.dampers.force[..], &mut self.dampers.torque[..]),
         );
         let bond_state = (&mut self.states[..], &mut self.broken[..]);
-        let work = |task: &Task, loads: SphereLoadsMut<'_>, bonds: BondStateMut<'_, B>, totals: &mut BondTotals| {
+        let work = |task: &Task, loads: SphereLoadsMut<'_>, bonds: BondStateMut<'_, B>, slot: &mut TaskSlot| {
             let ((force, torque), (damper_force, damper_torque)) = loads;
             let (states, broken) = bonds;
+            let totals = &mut slot.totals;
             *totals = BondTotals::default();
             damper_force.fill(Vec3::zeros());
             damper_torque.fill(Vec3::zeros());
             let first = task.first_sphere;
-            for b in task.items.clone() {
-                let local = b - task.items.start;
-                if broken[local] {
-                    continue;
+            // Blocks of bonds: their kinematics, then the law on the whole block (in SIMD lanes where it can),
+            // then the loads added to the spheres in bond order, as one bond at a time would add them (a
+            // bond's evaluation reads positions and velocities only, which no bond changes).
+            slot.kinematics.time_step = time_step;
+            for block_start in task.items.clone().step_by(BOND_BLOCK) {
+                let block = block_start..(block_start + BOND_BLOCK).min(task.items.end);
+                let local = block.start - task.items.start..block.end - task.items.start;
+                for (k, b) in block.clone().enumerate() {
+                    if !broken[b - task.items.start] {
+                        let (i, j) = (pairs[b].0 as usize, pairs[b].1 as usize);
+                        motion.fill(&mut slot.kinematics, k, space, i, j, B::USES_ORIENTATION);
+                    }
                 }
-                let (i, j) = (pairs[b].0 as usize, pairs[b].1 as usize);
-                let kinematics = motion.bond_kinematics(space, i, j, time_step);
-                let response = law.evaluate(&properties[b], &kinematics, &mut states[local]);
-                if response.broken {
-                    broken[local] = true;
-                    continue;
+                law.evaluate_block(
+                    &properties[block.clone()],
+                    &slot.kinematics,
+                    &mut states[local.clone()],
+                    &broken[local],
+                    &mut slot.responses,
+                );
+                let responses = &slot.responses;
+                for (k, b) in block.enumerate() {
+                    let local = b - task.items.start;
+                    if broken[local] {
+                        continue;
+                    }
+                    if responses.broken[k] {
+                        broken[local] = true;
+                        continue;
+                    }
+                    let (i, j) = (pairs[b].0 as usize, pairs[b].1 as usize);
+                    let (li, lj) = (i - first, j - first);
+                    let lane = |v: &BlockVec3| Vec3::new(v[0][k], v[1][k], v[2][k]);
+                    let force_on_i = lane(&responses.force_on_i);
+                    force[li] += force_on_i;
+                    force[lj] -= force_on_i;
+                    torque[li] += lane(&responses.moment_on_i);
+                    torque[lj] += lane(&responses.moment_on_j);
+                    totals.potential_energy += responses.potential_energy[k];
+                    if !damped {
+                        continue;
+                    }
+                    if !(integrated_alone[i] && integrated_alone[j]) {
+                        totals.clump_damper_power += responses.dissipation_power[k];
+                        continue;
+                    }
+                    let damper_on_i = lane(&responses.damper_force_on_i);
+                    damper_force[li] += damper_on_i;
+                    damper_force[lj] -= damper_on_i;
+                    damper_torque[li] += lane(&responses.damper_moment_on_i);
+                    damper_torque[lj] += lane(&responses.damper_moment_on_j);
+                    let jump = motion.velocity[j] - slot.kinematics.velocity_j(k);
+                    totals.damper_jump_power += damper_on_i.dot(&jump);
                 }
-                let (li, lj) = (i - first, j - first);
-                force[li] += response.force_on_i;
-                force[lj] -= response.force_on_i;
-                torque[li] += response.moment_on_i;
-                torque[lj] += response.moment_on_j;
-                totals.potential_energy += response.potential_energy;
-                if !damped {
-                    continue;
-                }
-                let dampers = &response.dampers;
-                if !(integrated_alone[i] && integrated_alone[j]) {
-                    totals.clump_damper_power += dampers.dissipation_power;
-                    continue;
-                }
-                damper_force[li] += dampers.force_on_i;
-                damper_force[lj] -= dampers.force_on_i;
-                damper_torque[li] += dampers.moment_on_i;
-                damper_torque[lj] += dampers.moment_on_j;
-                let jump = motion.velocity[j] - kinematics.velocity_j;
-                totals.damper_jump_power += dampers.force_on_i.dot(&jump);
             }
         };
-        self.tasks.run(loads, bond_state, &mut self.task_totals, &work);
+        self.tasks.run(loads, bond_state, &mut self.task_slots, &work);
         let mut totals = BondTotals::default();
-        for part in &self.task_totals {
+        for part in self.task_slots.iter().map(|slot| &slot.totals) {
             totals.potential_energy += part.potential_energy;
             totals.clump_damper_power += part.clump_damper_power;
             totals.damper_jump_power += part.damper_jump_power;

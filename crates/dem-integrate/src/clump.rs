@@ -125,37 +125,48 @@ impl Clump {
         self.angular_momentum = self.orientation.transform_vector(&body_momentum);
     }
 
-    /// Places the spheres rigidly on the clump: positions, velocities, angular velocities, orientations.
-    /// `spheres` is a view of the sphere arrays whose index 0 is sphere `first`.
-    /// With `motion_only`, positions and orientations are left as they are (after a kick, which changes only
-    /// velocities; the position is still computed, to know the image each sphere's velocity is seen in).
-    /// Returns whether everything placed is finite.
-    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, motion_only: bool) -> bool {
+    /// Places the spheres rigidly on the clump: velocities and angular velocities always, positions when
+    /// `placed.positions` and orientations when `placed.orientations` (a kick changes only velocities, so
+    /// after one the position is still computed, to know the image each sphere's velocity is seen in, but not
+    /// written; orientations are written only when something reads them). `spheres` is a view of the sphere
+    /// arrays whose index 0 is sphere `first`. Returns whether everything placed is finite.
+    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, placed: Placed) -> bool {
         let ((position, velocity), (angular_velocity, orientation)) = spheres;
         let w = self.angular_velocity();
         let rotation = self.orientation.to_rotation_matrix();
-        let mut finite = true;
+        // Finite in one test without branches: a sum of finite values is finite unless it overflows (a false
+        // alarm only makes the stepper look at every sphere itself).
+        let mut sum = w.x + w.y + w.z;
         for (k, offset) in self.offsets.iter().enumerate() {
             let branch_vector = rotation * offset;
             let mut x = self.centre + branch_vector;
             let mut v = self.velocity + w.cross(&branch_vector);
             space.wrap(&mut x, &mut v);
-            finite &= x.iter().chain(v.iter()).all(|c| c.is_finite());
+            sum += (x.x + x.y + x.z) + (v.x + v.y + v.z);
             velocity[first + k] = v;
             angular_velocity[first + k] = w;
-            if !motion_only {
+            if placed.positions {
                 position[first + k] = x;
+            }
+            if placed.orientations {
                 orientation[first + k] = self.orientation * self.sphere_orientations[k];
             }
         }
-        finite && w.iter().all(|c| c.is_finite())
+        sum.is_finite()
     }
+}
+
+/// What [`Clump::place`] writes besides the spheres' velocities.
+#[derive(Clone, Copy)]
+struct Placed {
+    positions: bool,
+    orientations: bool,
 }
 
 /// Which half of a step [`Clumps::update`] does.
 #[derive(Clone, Copy)]
 enum HalfStep {
-    First { h: f64, dt: f64 },
+    First { h: f64, dt: f64, orientations: bool },
     Second { h: f64 },
     Place,
 }
@@ -215,10 +226,10 @@ impl Clumps {
     }
 
     /// The first half of a step, one parallel pass over the clumps: a half kick `h` with the loads of the
-    /// last gather, the drift `dt` (free rotor), and the placement of every sphere. Returns whether every
-    /// placed sphere is finite.
-    pub(crate) fn first_half<S: Space>(&mut self, world: &mut World<S>, h: f64, dt: f64) -> bool {
-        self.update(world, HalfStep::First { h, dt })
+    /// last gather, the drift `dt` (free rotor), and the placement of every sphere (their orientations only
+    /// with `orientations`: when a law reads them). Returns whether every placed sphere is finite.
+    pub(crate) fn first_half<S: Space>(&mut self, world: &mut World<S>, h: f64, dt: f64, orientations: bool) -> bool {
+        self.update(world, HalfStep::First { h, dt, orientations })
     }
 
     /// The second half: the loads gathered from the spheres, a half kick `h`, and the spheres' velocities and
@@ -249,20 +260,20 @@ impl Clumps {
             *finite = true;
             for clump in clumps.iter_mut() {
                 let first = bodies.list[clump.body].first;
-                let motion_only = match half {
-                    HalfStep::First { h, dt } => {
+                let placed = match half {
+                    HalfStep::First { h, dt, orientations } => {
                         clump.kick(h);
                         clump.drift(space, dt);
-                        false
+                        Placed { positions: true, orientations }
                     }
                     HalfStep::Second { h } => {
                         clump.gather(first, force, torque);
                         clump.kick(h);
-                        true
+                        Placed { positions: false, orientations: false }
                     }
-                    HalfStep::Place => false,
+                    HalfStep::Place => Placed { positions: true, orientations: true },
                 };
-                *finite &= clump.place(space, first - task.first_sphere, reborrow(&mut view), motion_only);
+                *finite &= clump.place(space, first - task.first_sphere, reborrow(&mut view), placed);
             }
         };
         self.tasks.run(view, &mut self.list[..], &mut self.task_slots, &work);

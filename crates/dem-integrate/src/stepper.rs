@@ -263,7 +263,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.hook.advance_space(&mut self.world.space, self.world.time + dt);
         let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
         clock.charge(Phase::Integration);
-        let drifted_finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt) && drifted_finite;
+        let orientations = self.tracks_orientations();
+        let drifted_finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && drifted_finite;
         clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
@@ -300,37 +301,49 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let space = &self.world.space;
         let s = &mut self.world.spheres;
         let (force, torque) = (&s.force, &s.torque);
-        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)
             .zip(s.angular_velocity.par_chunks_mut(PARALLEL_GRAIN))
             .zip(s.position.par_chunks_mut(PARALLEL_GRAIN).zip(s.orientation.par_chunks_mut(PARALLEL_GRAIN)))
             .enumerate()
             .map(|(chunk, ((velocities, angular_velocities), (positions, orientations)))| {
+                let n = velocities.len();
+                let range = chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + n;
+                let (force, torque) = (&force[range.clone()], &torque[range.clone()]);
+                let (inverse_mass, inverse_inertia) = (&inverse_mass[range.clone()], &inverse_inertia[range.clone()]);
+                let (damper_force, damper_torque) =
+                    if damped { (&dampers.force[range.clone()], &dampers.torque[range]) } else { (&[][..], &[][..]) };
                 let (mut work, mut all_finite) = (0.0, true);
-                let first = chunk * PARALLEL_GRAIN;
-                let spheres = velocities.iter_mut().zip(angular_velocities.iter_mut());
-                let states = positions.iter_mut().zip(orientations.iter_mut());
-                for (offset, ((v, w), (x, q))) in spheres.zip(states).enumerate() {
-                    let k = first + offset;
+                for k in 0..n {
                     if inverse_mass[k] == 0.0 {
                         continue;
                     }
+                    // The sphere's state in registers: read once, written once.
+                    let (mut v, mut w) = (velocities[k], angular_velocities[k]);
                     let dv = force[k] * (h * inverse_mass[k]);
                     let dw = torque[k] * (h * inverse_inertia[k]);
                     if damped {
-                        work += dampers.force[k].dot(&(*v + dv * 0.5)) + dampers.torque[k].dot(&(*w + dw * 0.5));
+                        work += damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
                     }
-                    *v += dv;
-                    *w += dw;
+                    v += dv;
+                    w += dw;
+                    // Finite in one test without branches: a sum of finite values is finite unless it
+                    // overflows, and a false alarm only makes `check` look at every sphere itself. A kick
+                    // moves no sphere, so only a drift checks positions.
+                    let mut sum = 0.0;
                     if let Some(dt) = drift {
-                        *x += *v * dt;
-                        space.wrap(x, v);
+                        let mut x = positions[k] + v * dt;
+                        space.wrap(&mut x, &mut v);
+                        positions[k] = x;
+                        sum = x.x + x.y + x.z;
                         if track_orientations {
-                            *q = turn(q, w, dt);
+                            orientations[k] = turn(&orientations[k], &w, dt);
                         }
                     }
-                    all_finite &= finite(x) && finite(v) && finite(w);
+                    sum += (v.x + v.y + v.z) + (w.x + w.y + w.z);
+                    velocities[k] = v;
+                    angular_velocities[k] = w;
+                    all_finite &= sum.is_finite();
                 }
                 (work, all_finite)
             })
