@@ -376,8 +376,8 @@ impl<B: BondLaw> Bonds<B> {
         let work = |task: &Task, loads: SphereLoadsMut<'_>, bonds: BondStateMut<'_, B>, slot: &mut TaskSlot| {
             let ((force, torque), (damper_force, damper_torque)) = loads;
             let (states, broken) = bonds;
-            let totals = &mut slot.totals;
-            *totals = BondTotals::default();
+            // Summed in a local (kept in registers), in bond order, and stored in the slot at the end.
+            let mut totals = BondTotals::default();
             damper_force.fill(Vec3::zeros());
             damper_torque.fill(Vec3::zeros());
             let first = task.first_sphere;
@@ -436,6 +436,7 @@ impl<B: BondLaw> Bonds<B> {
                     totals.damper_jump_power += damper_on_i.dot(&jump);
                 }
             }
+            slot.totals = totals;
         };
         self.tasks.run(loads, bond_state, &mut self.task_slots, &work);
         let mut totals = BondTotals::default();
