@@ -250,3 +250,64 @@ fn kernel(
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{BOND_BLOCK, BondKinematics};
+    use dem_core::{BondMaterial, Quat, Vec3};
+
+    /// A block of bonds in varied states: stretched, bent, spinning (one lane past the sine's series).
+    fn block_of_bonds() -> (Vec<BondProperties>, KinematicsBlock, Vec<PotyondyCundallState>) {
+        let material = BondMaterial::new(1e8, 0.3, 0.3).unwrap();
+        let properties = vec![BondProperties::touching_equal_spheres(&material, 0.5e-3, 2500.0); BOND_BLOCK];
+        let mut block = KinematicsBlock::default();
+        let mut states = Vec::new();
+        for k in 0..BOND_BLOCK {
+            let f = 1.0 + 0.01 * k as f64;
+            let spin = if k == 5 { 1e5 } else { 10.0 * f };
+            let kinematics = BondKinematics {
+                displacement: Vec3::new(1.0e-3 * f, 1.0e-6 * k as f64, -2.0e-6 / f),
+                velocity_i: Vec3::new(0.1, 0.2 * f, -0.1),
+                velocity_j: Vec3::new(0.11 / f, 0.19, -0.12 * f),
+                angular_velocity_i: Vec3::new(spin, -5.0, 3.0 * f),
+                angular_velocity_j: Vec3::new(11.0, -4.0 * f, 2.5),
+                orientation_i: Quat::identity(),
+                orientation_j: Quat::identity(),
+                time_step: 1e-7,
+            };
+            block.set(k, &kinematics);
+            let mut state = PotyondyCundall.new_state(&properties[k], &kinematics);
+            state.shear_force = Vec3::new(1e-3, -2e-3 * f, 5e-4);
+            state.bending_moment = Vec3::new(-1e-7 * f, 3e-7, 2e-7);
+            state.twist_moment = 1e-7 / f;
+            state.axis = (state.axis + Vec3::new(0.0, 1e-3, -1e-3 * f)).normalize();
+            states.push(state);
+        }
+        (properties, block, states)
+    }
+
+    #[test]
+    fn the_avx_and_the_sse2_kernels_give_the_same_bits() {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx") {
+            let (properties, block, states) = block_of_bonds();
+            let skip = [false; BOND_BLOCK];
+            let (mut portable_states, mut avx_states) = (states.clone(), states);
+            let (mut portable, mut avx) = (ResponseBlock::default(), ResponseBlock::default());
+            self::block(&PotyondyCundall, &properties, &block, &mut portable_states, &skip, &mut portable);
+            // SAFETY: the CPU has AVX (checked above).
+            unsafe { block_avx(&PotyondyCundall, &properties, &block, &mut avx_states, &skip, &mut avx) };
+            let bits = |r: &ResponseBlock| format!("{r:?}");
+            assert_eq!(bits(&portable), bits(&avx));
+            assert_eq!(format!("{portable_states:?}"), format!("{avx_states:?}"));
+            // And both are the one-by-one law's.
+            let mut alone = ResponseBlock::default();
+            let (_, _, mut states) = block_of_bonds();
+            for k in 0..BOND_BLOCK {
+                alone.set(k, &PotyondyCundall.evaluate(&properties[k], &block.get(k), &mut states[k]));
+            }
+            assert_eq!(bits(&portable), bits(&alone));
+        }
+    }
+}
