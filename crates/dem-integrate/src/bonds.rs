@@ -1,5 +1,8 @@
 //! The bonds of a scene: which spheres each joins, its constants, its law's state, and the per-step
-//! evaluation (parallel per bond, summed per sphere in bond order).
+//! evaluation: rods in parallel (disjoint sphere ranges), each rod's bonds in blocks of
+//! [`dem_bond::BOND_BLOCK`] — their kinematics gathered into a structure of arrays, the law run on the whole
+//! block ([`BondLaw::evaluate_block`], SIMD lanes for the built-in law), and the loads summed per sphere in
+//! bond order, so that every sphere gets the bits one bond at a time would give it, on any thread count.
 
 use crate::tasks::{Task, Tasks};
 use crate::timestep::{TimeStepAdvice, TimeStepInputs, advise_time_step};
