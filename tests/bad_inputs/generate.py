@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 # Writes the bad-input corpus of tests/bad_inputs/ (run from the repository root, after
-#   cargo run -p dem-cli -- run crates/dem-cli/tests/data/tiny_shear.ron --out target/corpus-base \
+#   cargo run -p dem-cli -- run tests/data/tiny_shear.ron --out target/corpus-base \
 #       --checkpoint-every 3 --snapshot-every 0
 # which makes the valid checkpoint the bad ones are edited from). Each scene file starts with
 # `// expect: TEXT` (what the error must name) and `// located` when it must give line and column;
@@ -13,7 +13,7 @@ for old in os.listdir(out) if os.path.isdir(out) else []:
 os.makedirs(out, exist_ok=True)
 COLL = open('configs/two_rod_collision.ron').read()
 COLL = '\n'.join(l for l in COLL.splitlines() if not l.startswith('//')) + '\n'
-SHEAR = open('crates/dem-cli/tests/data/tiny_shear.ron').read()
+SHEAR = open('tests/data/tiny_shear.ron').read()
 FIG3 = '\n'.join(l for l in open('configs/fig3_cor_sweep.ron').read().splitlines() if not l.startswith('//')) + '\n'
 FIG5 = '\n'.join(l for l in open('configs/fig5_shear_sweep.ron').read().splitlines() if not l.startswith('//')) + '\n'
 CK = open('target/corpus-base/checkpoint.ron').read()
@@ -105,8 +105,8 @@ emit('shear_rod_spheres_zero', sub(s, 'spheres: 2', 'spheres: 0'), 'rod.spheres'
 emit('shear_unknown_field', sub(s, 'seed: 1,', 'seed: 1,\n    temperature: 300.0,'), 'temperature')
 emit('shear_unknown_model', sub(s, 'model: Flexible(', 'model: Elastic('), 'Elastic')
 emit('shear_max_hours_negative', sub(s, 'seed: 1,', 'seed: 1,\n    max_estimated_hours: -1.0,'), 'max_estimated_hours')
-# --- general scenes (base: crates/dem-cli/tests/data/tiny_pour.ron)
-g = '\n'.join(l for l in open('crates/dem-cli/tests/data/tiny_pour.ron').read().splitlines() if not l.startswith('//')) + '\n'
+# --- general scenes (base: tests/data/tiny_pour.ron)
+g = '\n'.join(l for l in open('tests/data/tiny_pour.ron').read().splitlines() if not l.startswith('//')) + '\n'
 emit('scene_no_particles', re.sub(r'particles: \[\(.*?\)\],\n', 'particles: [],\n', g, flags=re.S), 'particles')
 emit('scene_placement_count_zero', sub(g, 'Random(count: 12', 'Random(count: 0'), 'placement.count', located=False)
 emit('scene_placement_box_inverted', sub(g, 'max: (0.008, 0.008, 0.008)', 'max: (-0.008, 0.008, 0.008)'), 'placement.max', located=False)

@@ -2,12 +2,11 @@
 //! embedded; or the shear-flow files given), for each thread count asked, with the stepper's phase
 //! breakdown, the time step, and a check that every thread count ends in the same state bit for bit.
 
-use crate::laws::{WithLaws, with_laws};
-use crate::scene::{SceneFile, parse};
 use anyhow::{Context, Result, bail};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::ContactMaterial;
+use dem_files::{SceneFile, WithLaws, parse, with_laws};
 use dem_integrate::Phase;
 use dem_scene::{ShearBench, ShearCellError, ShearCellScene, bench_shear_cell};
 use std::path::PathBuf;
@@ -66,7 +65,7 @@ pub fn bench(options: &BenchOptions) -> Result<()> {
         }
     } else {
         for path in &options.files {
-            scenes.push((path.display().to_string(), crate::scene::load(path)?));
+            scenes.push((path.display().to_string(), dem_files::load(path)?));
         }
     }
     if !(options.scale.is_finite() && options.scale > 0.0 && options.scale <= 1e3) {

@@ -10,30 +10,8 @@
 //! - `dem bench`: throughput in sphere-steps per second on named scenes.
 
 mod bench;
-mod cases;
-mod chart;
-mod checkpoint;
-mod field_sweep;
-mod general;
-mod laws;
-mod lock;
-mod merge;
-mod output;
-#[cfg(test)]
-mod parser_fuzz;
-mod plan;
-mod ron_tree;
 mod run;
-mod scene;
-mod scene_picture;
-mod shard;
-mod shear;
-mod slurm;
-mod snapshots;
-mod stability;
 mod sweep;
-mod sweep_results;
-mod vtk;
 
 use clap::{Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -68,6 +46,11 @@ enum Command {
         /// was started with).
         #[arg(long)]
         snapshot_every: Option<usize>,
+        /// Snapshot files: `vtp` (VTK XML PolyData, binary, listed with their times in `NAME.pvd`: one time
+        /// series in ParaView; the default) or `vtk` (legacy ASCII); a resumed run keeps the format it was
+        /// started with.
+        #[arg(long, value_name = "vtp|vtk")]
+        snapshot_format: Option<dem_output::SnapshotFormat>,
         /// Replace the results of an earlier run in the output folder.
         #[arg(long)]
         force: bool,
@@ -89,7 +72,7 @@ enum Command {
         /// Run only the K-th of N cost-balanced parts of the cases (1 <= K <= N), keeping them in
         /// `OUT/cases/` for `dem sweep merge`; shards may share one folder.
         #[arg(long, value_name = "K/N", conflicts_with = "slurm")]
-        shard: Option<shard::Shard>,
+        shard: Option<dem_batch::Shard>,
         /// Print the cases (of the shard, with `--shard`), each one's estimated cost and the total; run
         /// nothing and touch no folder.
         #[arg(long, conflicts_with = "slurm")]
@@ -172,16 +155,24 @@ fn main() -> ExitCode {
     // Each command checks its input first, then owns its output folder while it writes it (locked, with a
     // manifest; see `output.rs`).
     let outcome = match cli.command {
-        Command::Run { resume: Some(checkpoint), out, snapshot_every, checkpoint_every, force, .. } => {
-            let flags = run::OptionFlags { snapshot_every, checkpoint_every };
+        Command::Run {
+            resume: Some(checkpoint),
+            out,
+            snapshot_every,
+            snapshot_format,
+            checkpoint_every,
+            force,
+            ..
+        } => {
+            let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
             run::resume(&checkpoint, out.as_deref(), flags, force)
         }
-        Command::Run { scene, resume: None, out, snapshot_every, checkpoint_every, force } => {
-            let flags = run::OptionFlags { snapshot_every, checkpoint_every };
+        Command::Run { scene, resume: None, out, snapshot_every, snapshot_format, checkpoint_every, force } => {
+            let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
             run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force)
         }
         Command::Sweep { merge: Some(SweepCommand::Merge { sweep, folders, out }), .. } => {
-            merge::merge(&sweep, &folders, &out)
+            dem_batch::merge::merge(&sweep, &folders, &out).map_err(anyhow::Error::from)
         }
         Command::Sweep { sweep: None, .. } => unreachable!("clap requires the sweep file"),
         Command::Sweep { sweep: Some(file), plan: true, shard, .. } => sweep_plan(&file, shard),
@@ -196,13 +187,20 @@ fn main() -> ExitCode {
             partition,
             submit,
             ..
-        } => slurm::slurm(&file, &out, &slurm::SlurmOptions { shards, time, cpus_per_task, mem, partition, submit }),
+        } => {
+            let options = dem_batch::slurm::SlurmOptions { shards, time, cpus_per_task, mem, partition, submit };
+            dem_batch::slurm::slurm(&file, &out, &options).map_err(anyhow::Error::from)
+        }
         Command::Sweep { sweep: Some(file), out, force, shard, .. } => sweep::sweep(&file, &out, force, shard),
         Command::Check { files } => check(&files),
         Command::Bench { files, steps, warmup, threads, scale } => {
             bench::bench(&bench::BenchOptions { files, steps, warmup, threads, scale })
         }
-        Command::Stability { out, force } => builtin(&out, "stability", force, stability::stability),
+        Command::Stability { out, force } => builtin(&out, "stability", force, |out| {
+            print!("{}", dem_batch::stability_run::stability(out)?);
+            println!("results in {}", out.display());
+            Ok(())
+        }),
     };
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
@@ -215,20 +213,20 @@ fn main() -> ExitCode {
 
 /// A built-in study into `out`.
 fn builtin(out: &Path, command: &str, force: bool, study: fn(&Path) -> anyhow::Result<()>) -> anyhow::Result<()> {
-    let folder = output::OutputFolder::open(out, command, "built-in", "", output::Reuse::Fresh, force)?;
+    let folder = dem_output::OutputFolder::open(out, command, "built-in", "", dem_output::Reuse::Fresh, force)?;
     study(out)?;
-    folder.complete()
+    Ok(folder.complete()?)
 }
 
 /// `dem sweep FILE --plan`: the cases (of `shard`), their estimated costs and the total.
-fn sweep_plan(file: &Path, shard: Option<shard::Shard>) -> anyhow::Result<()> {
-    let (text, origin) = scene::read(file)?;
-    let parsed = scene::parse(&text, &origin)?;
+fn sweep_plan(file: &Path, shard: Option<dem_batch::Shard>) -> anyhow::Result<()> {
+    let (text, origin) = dem_files::read(file)?;
+    let parsed = dem_files::parse(&text, &origin)?;
     if !parsed.is_sweep() {
         anyhow::bail!("{origin} holds a single scene, not a sweep: `dem check {origin}` shows its plan");
     }
-    let plan = plan::plan(&parsed, &text, &origin)?;
-    println!("{}", plan.listing(&origin, shard));
+    let plan = dem_files::plan(&parsed, &text, &origin)?;
+    println!("{}", dem_batch::shard::listing(&plan, &origin, shard));
     Ok(())
 }
 
@@ -236,18 +234,19 @@ fn sweep_plan(file: &Path, shard: Option<shard::Shard>) -> anyhow::Result<()> {
 fn check(files: &[PathBuf]) -> anyhow::Result<()> {
     let mut failed = 0;
     for file in files {
-        let checked = scene::read(file).and_then(|(text, origin)| {
-            if checkpoint::is_checkpoint(&text) {
-                laws::check_checkpoint(&text, &origin).map(|()| "a checkpoint that can be resumed".to_string())
+        let checked = dem_files::read(file).and_then(|(text, origin)| {
+            if dem_files::checkpoint::is_checkpoint(&text) {
+                dem_files::laws::check_checkpoint(&text, &origin)
+                    .map(|()| "a checkpoint that can be resumed".to_string())
             } else {
                 // Each case that cannot run is named with its file, line and column.
-                scene::load_planned(file).and_then(|(_, plan)| plan.runnable().map(|()| plan.to_string()))
+                dem_files::load_planned(file).and_then(|(_, plan)| plan.runnable().map(|()| plan.to_string()))
             }
         });
         match checked {
             Ok(plan) => println!("ok: {}\n{plan}", file.display()),
             Err(error) => {
-                eprintln!("error: {}", message(&error));
+                eprintln!("error: {}", dem_output::message(&error));
                 failed += 1;
             }
         }
@@ -258,19 +257,7 @@ fn check(files: &[PathBuf]) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// An error and its causes, `a: b: c`, each cause left out when the message before already says it (a
-/// wrapper that prints its source used to repeat it: `…has blown up: sphere 0 … has blown up`).
+/// An error and its causes, `a: b: c`, each cause left out when the message before already says it.
 fn message(error: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in error.chain() {
-        let part = cause.to_string();
-        if text.contains(&part) {
-            continue;
-        }
-        if !text.is_empty() {
-            text.push_str(": ");
-        }
-        text.push_str(&part);
-    }
-    text
+    dem_output::message(error.as_ref())
 }

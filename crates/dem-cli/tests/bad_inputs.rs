@@ -89,7 +89,7 @@ fn every_bad_checkpoint_is_refused_by_check_and_resume_and_leaves_no_result() {
     // A real run to resume in: its checkpoint is replaced by each bad one, its results removed, and its
     // manifest marked unfinished, as a run killed after its last checkpoint leaves them.
     let base = out.join("base");
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_shear.ron");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_shear.ron");
     let status = dem()
         .args(["run", "--checkpoint-every", "3", "--snapshot-every", "0", "--out"])
         .arg(&base)

@@ -176,7 +176,7 @@ fn an_accuracy_chart_draws_the_error_against_a_reference_case_over_cost_with_its
 #[test]
 fn a_general_scene_named_as_a_file_is_swept_through_a_variant_and_its_measurements_are_outputs() {
     let root = scratch("general");
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_pour.ron");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_pour.ron");
     // The base is a file; the path goes through the one-value variant `Mindlin(0.5)` to its friction.
     let text = format!(
         "Sweep((\n    base: {:?},\n    cases: [Zip([(\"contact_law.tangential.Mindlin\", [0.2, 0.5])])],\n    charts: [(file: \

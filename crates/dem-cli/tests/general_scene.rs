@@ -7,7 +7,7 @@ use std::process::Command;
 
 #[test]
 fn a_poured_bed_writes_its_energy_walls_measurements_and_snapshots() {
-    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_pour.ron");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_pour.ron");
     let out = std::env::temp_dir().join(format!("dem-general-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let output = Command::new(env!("CARGO_BIN_EXE_dem"))
@@ -31,7 +31,9 @@ fn a_poured_bed_writes_its_energy_walls_measurements_and_snapshots() {
     let (first, last) = (&rows[0], rows.last().unwrap());
     let dissipated = last[4];
     assert!(dissipated > 0.0 && (last[7] - first[7]).abs() < 0.03 * dissipated, "{first:?} -> {last:?}");
-    assert!(out.join("measurements.csv").exists() && out.join("snapshots/scene_00000.vtk").exists());
+    assert!(out.join("measurements.csv").exists() && out.join("snapshots/scene_00000.vtp").exists());
+    let series = std::fs::read_to_string(out.join("snapshots/scene.pvd")).unwrap();
+    assert!(series.contains("timestep=\"0e0\" group=\"\" part=\"0\" file=\"scene_00000.vtp\""), "{series}");
     assert!(std::fs::read_to_string(out.join("manifest.ron")).unwrap().contains("complete: true"));
     std::fs::remove_dir_all(&out).unwrap();
 }

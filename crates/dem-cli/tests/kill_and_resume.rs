@@ -19,7 +19,7 @@ fn dem() -> Command {
 /// The scene: the small test shear flow, run long enough (strain 30, about a second) to be killed in the
 /// middle of its work.
 fn scene(folder: &Path) -> PathBuf {
-    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_shear.ron");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_shear.ron");
     let text = std::fs::read_to_string(base).unwrap().replace("total_strain: 1.0", "total_strain: 30.0");
     let path = folder.join("scene.ron");
     std::fs::write(&path, text).unwrap();
@@ -38,19 +38,25 @@ fn all_whole(folder: &Path, after: usize) {
             all_whole(&path, after);
             continue;
         }
-        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{what}: {e}"));
         if name.ends_with(".tmp") {
             // A temporary of the killed process: never a result (removed by the next run).
             continue;
         }
+        if name.ends_with(".vtp") {
+            // Binary arrays: whole when it opens as VTK XML and closes its root element.
+            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{what}: {e}"));
+            assert!(bytes.starts_with(b"<?xml") && bytes.ends_with(b"</VTKFile>\n"), "{what} is cut");
+            continue;
+        }
+        let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{what}: {e}"));
         assert!(!text.is_empty() && !text.contains('\0'), "{what} is empty or holds NUL bytes");
         if name.ends_with(".csv") {
             let widths: Vec<usize> = text.lines().map(|l| l.split(',').count()).collect();
             assert!(text.ends_with('\n') && widths.iter().all(|w| *w == widths[0]), "{what} is cut");
         } else if name.ends_with(".svg") {
             assert!(text.trim_end().ends_with("</svg>"), "{what} is cut");
-        } else if name.ends_with(".vtk") {
-            assert!(text.starts_with("# vtk DataFile") && text.ends_with('\n'), "{what} is cut");
+        } else if name.ends_with(".pvd") {
+            assert!(text.ends_with("</VTKFile>\n"), "{what} is cut");
         } else if name == "checkpoint.ron" {
             let check = dem().arg("check").arg(&path).output().unwrap();
             assert!(check.status.success(), "{what}: {}", String::from_utf8_lossy(&check.stderr));

@@ -14,7 +14,7 @@ fn dem(args: &[&str]) -> Output {
 }
 
 fn tiny_shear() -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny_shear.ron").display().to_string()
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_shear.ron").display().to_string()
 }
 
 fn stderr(output: &Output) -> String {

@@ -1,0 +1,227 @@
+//! A general scene run to its folder (`Scene((…))`): the energy history with gravity and wall work
+//! (`energy.csv`, `energy.svg`), the force on every wall (`walls.csv`), the measurements over time
+//! (`measurements.csv`, `measurements.svg`) and summarised (`summary.txt`), a picture of the last state
+//! (`scene.svg`) and VTK snapshots.
+
+use crate::error::Result;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::ContactMaterial;
+use dem_files::{WithLaws, folder_of, memory_limit, with_laws};
+use dem_output::{Chart, Curve, SeriesLabelPosition, SnapshotFormat, Snapshots, draw, write_atomically, write_csv};
+use dem_scene::run::GeneralError;
+use dem_scene::{GeneralResult, GeneralScene, run_general};
+use std::path::Path;
+use std::time::Instant;
+
+/// Runs a general scene read from `origin` (its files are read relative to it) and writes its results
+/// under `out`, a snapshot every `snapshot_every` samples in `format` (progress lines on stderr with `log`):
+/// the result and the summary written.
+pub fn run_in(
+    scene: &GeneralScene,
+    origin: &str,
+    out: &Path,
+    snapshot_every: usize,
+    format: SnapshotFormat,
+    log: bool,
+) -> Result<(GeneralResult, String)> {
+    struct Run<'a, 'o> {
+        scene: &'a GeneralScene,
+        folder: &'a Path,
+        snapshots: &'a mut Snapshots,
+        progress: &'a mut dyn FnMut(f64),
+        last: &'a mut Option<(dem_core::Spheres, f64)>,
+        _marker: std::marker::PhantomData<&'o ()>,
+    }
+    impl WithLaws for Run<'_, '_> {
+        type Output = Result<GeneralResult, GeneralError>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            let (snapshots, progress, last) = (self.snapshots, self.progress, self.last);
+            let observe = &mut |spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64| {
+                snapshots.observe_spheres(spheres, bonds, time);
+                progress(time);
+                *last = Some((spheres.clone(), time));
+            };
+            run_general(self.scene, self.folder, contact, bond, memory_limit(), observe)
+        }
+    }
+    let mut snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every).format(format);
+    let start = Instant::now();
+    let duration = scene.duration;
+    let mut next_tenth = 1;
+    let mut progress = |time: f64| {
+        if log && time >= 0.1 * next_tenth as f64 * duration && next_tenth < 10 {
+            let elapsed = start.elapsed().as_secs_f64();
+            eprintln!("t = {time:.4} of {duration} s, {elapsed:.1} s so far");
+            next_tenth = (10.0 * time / duration).floor() as usize + 1;
+        }
+    };
+    let mut last = None;
+    let job = Run {
+        scene,
+        folder: folder_of(origin),
+        snapshots: &mut snapshots,
+        progress: &mut progress,
+        last: &mut last,
+        _marker: std::marker::PhantomData,
+    };
+    let result = with_laws(&scene.contact_law(), scene.bond_law, job)?;
+    let wall = start.elapsed().as_secs_f64();
+    snapshots.finish()?;
+    write_outputs(scene, &result, out)?;
+    if let Some((spheres, time)) = &last {
+        dem_output::scene_picture::write(&out.join("scene.svg"), scene, spheres, *time)?;
+    }
+    let mut text = format!(
+        "spheres: {}, bodies: {}\ntime step: {:e} s (stable limit {:e} s), {} steps{}\n",
+        result.spheres,
+        result.bodies,
+        result.time_step,
+        result.stable_time_step,
+        result.steps,
+        if result.at_rest { " (stopped: at rest)" } else { "" }
+    );
+    let driven = scene.boundaries.shear().is_some();
+    if driven {
+        text += "energy balance: not closed (the Lees-Edwards images do work on the spheres that is not booked)\n";
+    } else if let (Some(first), Some(last)) = (result.samples.first(), result.samples.last()) {
+        // Relative to the energy the run turned over: a drum's total starts near zero (gravity's zero at its
+        // axis) while the walls put in and the contacts dissipate far more.
+        let turned_over = [
+            first.total().abs(),
+            last.kinetic,
+            last.dissipated,
+            last.wall_work.abs(),
+            (last.gravity_potential - first.gravity_potential).abs(),
+        ]
+        .into_iter()
+        .fold(f64::MIN_POSITIVE, f64::max);
+        let drift = (last.total() - first.total()) / turned_over;
+        text += &format!(
+            "energy balance (kinetic + bond + contact + dissipated + gravity - wall work): drift {drift:.2e} of the \
+             energy turned over ({turned_over:.3e} J: the largest of the initial total, the dissipation, the walls' \
+             work, the change of gravity's potential)\n"
+        );
+    }
+    for (name, estimate) in &result.measured {
+        if estimate.error > 0.0 {
+            text += &format!("{name}: {:.4} ± {:.4}\n", estimate.mean, estimate.error);
+        } else {
+            text += &format!("{name}: {:.4}\n", estimate.mean);
+        }
+    }
+    text += &format!("wall time: {wall:.2} s\n");
+    write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;
+    Ok((result, text))
+}
+
+fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> dem_output::Result<()> {
+    let header = [
+        "time_s",
+        "kinetic_j",
+        "bond_potential_j",
+        "contact_elastic_j",
+        "dissipated_j",
+        "gravity_potential_j",
+        "wall_work_j",
+        "total_j",
+    ];
+    let rows: Vec<Vec<f64>> = result
+        .samples
+        .iter()
+        .map(|s| {
+            vec![
+                s.time,
+                s.kinetic,
+                s.bond_potential,
+                s.contact_elastic,
+                s.dissipated,
+                s.gravity_potential,
+                s.wall_work,
+                s.total(),
+            ]
+        })
+        .collect();
+    write_csv(&out.join("energy.csv"), &header, &rows)?;
+    let curve = |label: &str, column: usize| Curve {
+        label: label.into(),
+        points: rows.iter().map(|r| (r[0], r[column])).collect(),
+        errors: None,
+    };
+    draw(
+        &out.join("energy.svg"),
+        &Chart {
+            title: "Energy history (gravity and wall work included: the total is conserved)",
+            x_label: "time (s)",
+            y_label: "energy (J)",
+            log_x: false,
+            log_y: false,
+            curves: vec![
+                curve("kinetic", 1),
+                curve("bond potential", 2),
+                curve("contact elastic", 3),
+                curve("dissipated", 4),
+                curve("total", 7),
+            ],
+            legend: SeriesLabelPosition::MiddleRight,
+            reference: None,
+        },
+    )?;
+    if !scene.walls.is_empty() {
+        let mut header: Vec<String> = vec!["time_s".into()];
+        for w in 0..scene.walls.len() {
+            header.extend(["x", "y", "z"].map(|a| format!("wall{w}_force_{a}_n")));
+        }
+        let rows: Vec<Vec<f64>> = result
+            .samples
+            .iter()
+            .map(|s| std::iter::once(s.time).chain(s.wall_forces.iter().flat_map(|f| [f.x, f.y, f.z])).collect())
+            .collect();
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        write_csv(&out.join("walls.csv"), &header, &rows)?;
+    }
+    if !scene.measurements.is_empty() {
+        let mut header: Vec<String> = vec!["time_s".into()];
+        header.extend(result.measured.iter().map(|(name, _)| name.replace(' ', "_").replace(['(', ')'], "")));
+        // A measurement that cannot be made yet (an empty box, too few spheres) is left out of the rows.
+        let rows: Vec<Vec<f64>> = result
+            .samples
+            .iter()
+            .filter(|s| s.measurements.iter().all(|m| m.is_finite()))
+            .map(|s| std::iter::once(s.time).chain(s.measurements.iter().copied()).collect())
+            .collect();
+        let header: Vec<&str> = header.iter().map(String::as_str).collect();
+        write_csv(&out.join("measurements.csv"), &header, &rows)?;
+        // The chart: each measurement's main columns (a stress's pressure and shear stress, not its parts).
+        let main = |name: &str| !(name.contains("kinetic") || name.contains("collisional") || name.starts_with("P_"));
+        let curves = result
+            .measured
+            .iter()
+            .enumerate()
+            .filter(|(_, (name, _))| main(name))
+            .map(|(k, (name, _))| Curve {
+                label: name.clone(),
+                points: rows.iter().map(|r| (r[0], r[k + 1])).collect(),
+                errors: None,
+            })
+            .collect();
+        draw(
+            &out.join("measurements.svg"),
+            &Chart {
+                title: "Measurements",
+                x_label: "time (s)",
+                y_label: "value (units in the legend)",
+                log_x: false,
+                log_y: false,
+                curves,
+                legend: SeriesLabelPosition::LowerRight,
+                reference: None,
+            },
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,160 @@
+//! `dem sweep SWEEP.ron --slurm --out DIR`: a SLURM job array that runs the sweep's shards, one per task,
+//! into `DIR`, and a merge job that writes the results into `DIR` once every task has succeeded.
+//! `DIR/sweep.sbatch` and `DIR/merge.sbatch` are written (and printed); `--submit` submits them with
+//! `sbatch`, the merge with `--dependency=afterok:<array job id>`. The logs go to `DIR/logs/`.
+
+use crate::error::{BatchError, Result};
+use crate::shard::{Part, Shard};
+use dem_files::{FilePlan, parse, read};
+use dem_output::{OutputError, OutputFolder, Reuse, write_atomically};
+use std::path::Path;
+use std::process::Command;
+
+/// The resources and options of `--slurm`.
+pub struct SlurmOptions {
+    /// Tasks in the array (shards).
+    pub shards: usize,
+    /// `--time` of each task (default: three times the largest shard's estimate, and ten minutes).
+    pub time: Option<String>,
+    /// `--cpus-per-task` (the threads of each shard).
+    pub cpus_per_task: usize,
+    /// `--mem` of each task (default: the cluster's).
+    pub mem: Option<String>,
+    /// `--partition` (default: the cluster's).
+    pub partition: Option<String>,
+    /// Submit with `sbatch`.
+    pub submit: bool,
+}
+
+/// Writes (and with `submit`, submits) the job scripts of the sweep in `path` into `out`.
+pub fn slurm(path: &Path, out: &Path, options: &SlurmOptions) -> Result<()> {
+    let (text, origin) = read(path)?;
+    let file = parse(&text, &origin)?;
+    if !file.is_sweep() {
+        return Err(BatchError::Refused(format!("{origin} holds a single scene: run it with `dem run {origin}`")));
+    }
+    let plan = dem_files::plan(&file, &text, &origin)?;
+    if options.shards == 0 {
+        return Err(BatchError::Refused("--shards 0: a job array needs at least one task".to_string()));
+    }
+    let time = match &options.time {
+        Some(time) => checked("--time", time, |c| c.is_ascii_digit() || c == ':' || c == '-')?.to_string(),
+        None => default_time(&plan, options.shards),
+    };
+    let mem = options.mem.as_deref().map(|m| checked("--mem", m, |c| c.is_ascii_alphanumeric())).transpose()?;
+    let partition = options
+        .partition
+        .as_deref()
+        .map(|p| checked("--partition", p, |c| c.is_ascii_alphanumeric() || "_-.,".contains(c)))
+        .transpose()?;
+    let output = OutputFolder::open(out, "sweep --slurm", &origin, &text, Reuse::Share("slurm".into()), false)?;
+    output.declare(&["sweep.sbatch", "merge.sbatch", "logs"])?;
+    let folder = std::fs::canonicalize(out).map_err(OutputError::io("find", out))?;
+    std::fs::create_dir_all(folder.join("logs"))
+        .map_err(OutputError::io("create", format!("{}/logs", out.display())))?;
+    let sweep = std::fs::canonicalize(path).map_err(OutputError::io("find", path))?;
+    let dem = std::env::current_exe().map_err(BatchError::Executable)?;
+    let n = options.shards;
+    let mut resources =
+        format!("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task={}\n#SBATCH --time={time}\n", options.cpus_per_task);
+    if let Some(mem) = mem {
+        resources.push_str(&format!("#SBATCH --mem={mem}\n"));
+    }
+    if let Some(partition) = partition {
+        resources.push_str(&format!("#SBATCH --partition={partition}\n"));
+    }
+    let array = format!(
+        "#!/bin/bash\n# `dem sweep {origin} --slurm`: array task K runs shard K/{n} of the sweep into {dir}.\n\
+         #SBATCH --job-name=dem-sweep\n#SBATCH --array=1-{n}\n{resources}#SBATCH --output={dir}/logs/shard-%a-of-{n}.log\n\
+         set -euo pipefail\nexport RAYON_NUM_THREADS=\"${{SLURM_CPUS_PER_TASK:-1}}\"\n\
+         exec {dem} sweep {file} --shard \"${{SLURM_ARRAY_TASK_ID}}/{n}\" --out {dir}\n",
+        dir = folder.display(),
+        dem = quote(&dem),
+        file = quote(&sweep),
+    );
+    let merge = format!(
+        "#!/bin/bash\n# `dem sweep {origin} --slurm`: merges the shards' cases in {dir} into its results.\n\
+         #SBATCH --job-name=dem-merge\n{resources}#SBATCH --output={dir}/logs/merge.log\n\
+         set -euo pipefail\nexec {dem} sweep merge {file} {folder} --out {folder}\n",
+        dir = folder.display(),
+        dem = quote(&dem),
+        file = quote(&sweep),
+        folder = quote(&folder),
+    );
+    let write = |name: &str, script: &str| write_atomically(&out.join(name), |o| o.write_all(script.as_bytes()));
+    write("sweep.sbatch", &array)?;
+    write("merge.sbatch", &merge)?;
+    let (array_path, merge_path) = (folder.join("sweep.sbatch"), folder.join("merge.sbatch"));
+    println!("# {}\n{array}\n# {}\n{merge}", array_path.display(), merge_path.display());
+    if !options.submit {
+        println!(
+            "submit with:\n  job=$(sbatch --parsable {})\n  sbatch --dependency=afterok:${{job%%;*}} {}\n\
+             (or run `dem sweep {origin} --slurm --out {} --submit`)",
+            array_path.display(),
+            merge_path.display(),
+            out.display()
+        );
+        return Ok(output.complete()?);
+    }
+    let array_job = sbatch(&[array_path.as_os_str()])?;
+    let dependency = format!("--dependency=afterok:{array_job}");
+    let merge_job = sbatch(&[dependency.as_ref(), merge_path.as_os_str()])?;
+    println!(
+        "submitted the sweep as job array {array_job} ({n} tasks) and the merge as job {merge_job} (after every task \
+         succeeds); watch them with `squeue`, the logs are in {}/logs",
+        folder.display()
+    );
+    Ok(output.complete()?)
+}
+
+/// `value` of `option` if every character passes `allowed` (it goes into a job script).
+fn checked<'a>(option: &str, value: &'a str, allowed: impl Fn(char) -> bool) -> Result<&'a str> {
+    if value.is_empty() || !value.chars().all(allowed) {
+        return Err(BatchError::Refused(format!(
+            "{option} {value:?} is not a value SLURM takes (e.g. --time 02:00:00, --mem 4G, --partition short)"
+        )));
+    }
+    Ok(value)
+}
+
+/// Three times the estimate of the costliest shard, and ten minutes.
+fn default_time(plan: &FilePlan, shards: usize) -> String {
+    let seconds = plan.seconds();
+    let largest = (1..=shards)
+        .map(|index| {
+            let part = Part::of(Shard { index, count: shards }, plan);
+            part.cases.iter().map(|&k| seconds[k]).sum::<f64>()
+        })
+        .fold(0.0, f64::max);
+    let seconds = (3.0 * largest + 600.0).min(1.0e8).ceil() as u64;
+    format!("{}:{:02}:{:02}", seconds / 3600, seconds / 60 % 60, seconds % 60)
+}
+
+/// `path` quoted for bash.
+fn quote(path: &Path) -> String {
+    format!("'{}'", path.display().to_string().replace('\'', r"'\''"))
+}
+
+/// Submits with `sbatch --parsable ARGS` and returns the job id.
+fn sbatch(args: &[&std::ffi::OsStr]) -> Result<String> {
+    let output = Command::new("sbatch").arg("--parsable").args(args).output().map_err(|e| {
+        if e.kind() == std::io::ErrorKind::NotFound {
+            BatchError::Sbatch(format!("cannot submit: `sbatch` is not on PATH (is SLURM installed here? run without --submit to only write the scripts)"))
+        } else {
+            BatchError::Sbatch(format!("cannot run sbatch: {e}"))
+        }
+    })?;
+    if !output.status.success() {
+        return Err(BatchError::Sbatch(format!(
+            "sbatch failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr).trim()
+        )));
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let id = stdout.trim().split(';').next().unwrap_or("").to_string();
+    if id.is_empty() || !id.chars().all(|c| c.is_ascii_digit()) {
+        return Err(BatchError::Sbatch(format!("sbatch printed no job id: {:?}", stdout.trim())));
+    }
+    Ok(id)
+}

@@ -1,0 +1,102 @@
+//! VTK XML PolyData snapshots (`.vtp`) with their arrays appended as raw little-endian binary: sphere
+//! centres as points (one vertex each) with radius, body id, velocity, angular velocity, force and torque,
+//! the bonds as lines, and the time as field data (`TimeValue`). About a fifth of the legacy ASCII file's
+//! size and an order of magnitude faster to write (README, "Snapshots").
+//!
+//! Each array is an 8-byte length (`header_type="UInt64"`) followed by its bytes, at the `offset` its
+//! `DataArray` names from the `_` that opens `<AppendedData encoding="raw">`. In ParaView, a Glyph filter
+//! (sphere, scale by `radius`, factor 2) shows the spheres.
+
+use dem_core::{Spheres, Vec3};
+use std::io::{self, Write};
+
+/// One array of the appended block: its XML attributes and its bytes.
+struct Array {
+    name: &'static str,
+    kind: &'static str,
+    components: usize,
+    bytes: Vec<u8>,
+}
+
+fn f64s(values: impl Iterator<Item = f64>) -> Vec<u8> {
+    values.flat_map(f64::to_le_bytes).collect()
+}
+
+fn vectors(values: &[Vec3]) -> Vec<u8> {
+    f64s(values.iter().flat_map(|v| [v.x, v.y, v.z]))
+}
+
+fn i64s(values: impl Iterator<Item = i64>) -> Vec<u8> {
+    values.flat_map(i64::to_le_bytes).collect()
+}
+
+fn array(name: &'static str, kind: &'static str, components: usize, bytes: Vec<u8>) -> Array {
+    Array { name, kind, components, bytes }
+}
+
+/// Writes one snapshot of `spheres` and the bond lines `bonds` at `time` to `out` as `.vtp`.
+pub fn write_snapshot(
+    out: &mut (impl Write + ?Sized),
+    spheres: &Spheres,
+    bonds: &[(u32, u32)],
+    time: f64,
+) -> io::Result<()> {
+    let n = spheres.len();
+    let field = [array("TimeValue", "Float64", 1, f64s(std::iter::once(time)))];
+    let points = [array("Points", "Float64", 3, vectors(&spheres.position))];
+    let point_data = [
+        array("radius", "Float64", 1, f64s(spheres.radius.iter().copied())),
+        array("body", "UInt32", 1, spheres.body.iter().flat_map(|b| b.to_le_bytes()).collect()),
+        array("velocity", "Float64", 3, vectors(&spheres.velocity)),
+        array("angular_velocity", "Float64", 3, vectors(&spheres.angular_velocity)),
+        array("force", "Float64", 3, vectors(&spheres.force)),
+        array("torque", "Float64", 3, vectors(&spheres.torque)),
+    ];
+    let verts = [
+        array("connectivity", "Int64", 1, i64s((0..n as i64).map(|i| i))),
+        array("offsets", "Int64", 1, i64s((1..=n as i64).map(|i| i))),
+    ];
+    let lines = [
+        array("connectivity", "Int64", 1, i64s(bonds.iter().flat_map(|&(i, j)| [i64::from(i), i64::from(j)]))),
+        array("offsets", "Int64", 1, i64s((1..=bonds.len() as i64).map(|k| 2 * k))),
+    ];
+    let mut offset = 0usize;
+    let mut tags = |arrays: &[Array], indent: &str| -> String {
+        let mut text = String::new();
+        for a in arrays {
+            text += &format!(
+                "{indent}<DataArray type=\"{}\" Name=\"{}\" NumberOfComponents=\"{}\" format=\"appended\" offset=\"{offset}\"/>\n",
+                a.kind, a.name, a.components
+            );
+            offset += 8 + a.bytes.len();
+        }
+        text
+    };
+    let mut xml = String::from(
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" \
+         header_type=\"UInt64\">\n  <PolyData>\n",
+    );
+    xml += "    <FieldData>\n";
+    xml += &tags(&field, "      ");
+    xml += "    </FieldData>\n";
+    xml += &format!(
+        "    <Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{n}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" \
+         NumberOfPolys=\"0\">\n",
+        bonds.len()
+    );
+    xml += "      <PointData Scalars=\"radius\" Vectors=\"velocity\">\n";
+    xml += &tags(&point_data, "        ");
+    xml += "      </PointData>\n      <Points>\n";
+    xml += &tags(&points, "        ");
+    xml += "      </Points>\n      <Verts>\n";
+    xml += &tags(&verts, "        ");
+    xml += "      </Verts>\n      <Lines>\n";
+    xml += &tags(&lines, "        ");
+    xml += "      </Lines>\n    </Piece>\n  </PolyData>\n  <AppendedData encoding=\"raw\">\n   _";
+    out.write_all(xml.as_bytes())?;
+    for a in field.iter().chain(&point_data).chain(&points).chain(&verts).chain(&lines) {
+        out.write_all(&(a.bytes.len() as u64).to_le_bytes())?;
+        out.write_all(&a.bytes)?;
+    }
+    out.write_all(b"\n  </AppendedData>\n</VTKFile>\n")
+}
