@@ -13,7 +13,8 @@
 //! and successive stretches shrink by `exp(-zeta omega_0 T)`. The example prints both, measured and in
 //! theory, and the energy ledger's balance.
 //!
-//! Run with `cargo run -p dem-bond --example custom_bond_law`.
+//! Run with `cargo run --example custom_bond_law` (an example of the facade package `dem`: it runs a whole
+//! simulation, so it lives above the law crates, which import nothing above them).
 
 use dem_bond::{BondCentre, BondKinematics, BondLaw, BondProperties, BondResponse, DamperLoads, ElasticLoads};
 use dem_core::{Bodies, BodyKind, BondMaterial, ContactMaterial, Spheres, Vec3};

@@ -11,7 +11,8 @@
 //!    `zeta = c / (2 sqrt(m* k))`: `m* = m/2` for two equal spheres, `m* = m` on a wall, so the same law
 //!    restitutes differently in the two, and the example prints both against theory.
 //!
-//! Run with `cargo run -p dem-contact --example custom_law`.
+//! Run with `cargo run --example custom_law` (an example of the facade package `dem`: it runs a whole
+//! simulation, so it lives above the law crates, which import nothing above them).
 
 use dem_contact::{
     ContactGeometry, ContactLaw, ContactModel, ContactResponse, NoTangential, NormalLaw, NormalResponse,
