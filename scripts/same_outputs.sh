@@ -2,8 +2,8 @@
 # Runs every shipped config (configs/*.ron) with two `dem` binaries and compares every output file byte for
 # byte: what `dem run` or `dem sweep` writes into its folder, and what it prints on stdout. Left out of the
 # comparison: wall times (the `wall time:` lines of summary.txt and stdout, the `wall_s` column of
-# results.csv, `wall_seconds` of the cases kept in cases/NNN.ron) and, unless --legacy-snapshots, the
-# snapshots/ folders (their format is the new binary's choice). stderr (progress, with elapsed seconds) is kept
+# results.csv, `wall_seconds` of the cases kept in cases/NNN.ron, the charts a sweep draws against `wall_s`)
+# and, unless --legacy-snapshots, the snapshots/ folders (their format is the new binary's choice). stderr (progress, with elapsed seconds) is kept
 # beside the outputs but not compared.
 #
 #   scripts/same_outputs.sh [--old BIN | --old-rev REV] [--new BIN] [--work DIR] [--only old|new]
@@ -93,14 +93,24 @@ normalized() {
     esac
 }
 
+# The charts of sweep file $1 drawn against wall times (`wall_s` named after their `file:`), one a line.
+timed_charts() {
+    awk '/file: "/ { match($0, /file: "[^"]*"/); f = substr($0, RSTART + 7, RLENGTH - 8) }
+         /"wall_s"/ { if (f != "") print f ".svg" }' "$1" | sort -u
+}
+
 compare_one() {
-    local name="$1" a="$work/old/out" b="$work/new/out" differ=0 list_a list_b
+    local name="$1" config="$2" a="$work/old/out" b="$work/new/out" differ=0 list_a list_b chart
     list_a="$(cd "$a" && find "$name" "$name.stdout" "$name.status" -type f ! -name '.*' | sort)"
     list_b="$(cd "$b" && find "$name" "$name.stdout" "$name.status" -type f ! -name '.*' | sort)"
     if [[ $legacy == 0 ]]; then
         list_a="$(grep -v '/snapshots/' <<<"$list_a" || true)"
         list_b="$(grep -v '/snapshots/' <<<"$list_b" || true)"
     fi
+    for chart in $(timed_charts "$config"); do
+        list_a="$(grep -v -x -F "$name/$chart" <<<"$list_a" || true)"
+        list_b="$(grep -v -x -F "$name/$chart" <<<"$list_b" || true)"
+    done
     if [[ "$list_a" != "$list_b" ]]; then
         echo "  DIFFERENT FILES in $name:"; diff <(echo "$list_a") <(echo "$list_b") | sed 's/^/    /' || true
         differ=1
@@ -123,7 +133,7 @@ for config in "${configs[@]}"; do
     config="$(cd "$(dirname "$config")" && pwd)/$(basename "$config")"
     [[ "$only" == new ]] || run_one old "$config" "$old"
     [[ "$only" == old ]] || run_one new "$config" "$new"
-    [[ -n "$only" ]] || compare_one "$(basename "$config" .ron)" || failed=$((failed + 1))
+    [[ -n "$only" ]] || compare_one "$(basename "$config" .ron)" "$config" || failed=$((failed + 1))
 done
 [[ -z "$only" ]] || exit 0
 if [[ $failed == 0 ]]; then

@@ -91,7 +91,8 @@ pub fn read_case<T: DeserializeOwned>(out: &Path, k: usize) -> Result<Option<Cas
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(OutputError::io("read", &path)(e).into()),
     };
-    let record = ron::from_str(&text).map_err(|source| BatchError::Damaged { path: path.clone(), source })?;
+    let record =
+        ron::from_str(&text).map_err(|source| BatchError::Damaged { path: path.clone(), source: Box::new(source) })?;
     Ok(Some(record))
 }
 

@@ -43,7 +43,7 @@ pub enum BatchError {
         path: PathBuf,
         /// What the RON reader found.
         #[source]
-        source: ron::error::SpannedError,
+        source: Box<ron::error::SpannedError>,
     },
     /// A case's record cannot be encoded.
     #[error("cannot encode the case")]

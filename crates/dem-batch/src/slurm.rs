@@ -139,7 +139,11 @@ fn quote(path: &Path) -> String {
 fn sbatch(args: &[&std::ffi::OsStr]) -> Result<String> {
     let output = Command::new("sbatch").arg("--parsable").args(args).output().map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
-            BatchError::Sbatch(format!("cannot submit: `sbatch` is not on PATH (is SLURM installed here? run without --submit to only write the scripts)"))
+            BatchError::Sbatch(
+                "cannot submit: `sbatch` is not on PATH (is SLURM installed here? run without --submit to only write the \
+                 scripts)"
+                    .to_string(),
+            )
         } else {
             BatchError::Sbatch(format!("cannot run sbatch: {e}"))
         }

@@ -47,7 +47,7 @@ pub enum OutputError {
         path: PathBuf,
         /// What the RON reader found.
         #[source]
-        source: ron::error::SpannedError,
+        source: Box<ron::error::SpannedError>,
     },
     /// A manifest could not be encoded.
     #[error(transparent)]

@@ -76,7 +76,8 @@ pub fn manifests(folder: &Path) -> Result<Vec<(String, Manifest)>> {
         }
         let path = folder.join(&name);
         let text = fs::read_to_string(&path).map_err(OutputError::io("read", &path))?;
-        let manifest = ron::from_str(&text).map_err(|source| OutputError::Damaged { path: path.clone(), source })?;
+        let manifest = ron::from_str(&text)
+            .map_err(|source| OutputError::Damaged { path: path.clone(), source: Box::new(source) })?;
         found.push((name, manifest));
     }
     Ok(found)

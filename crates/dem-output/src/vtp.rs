@@ -1,7 +1,7 @@
 //! VTK XML PolyData snapshots (`.vtp`) with their arrays appended as raw little-endian binary: sphere
 //! centres as points (one vertex each) with radius, body id, velocity, angular velocity, force and torque,
-//! the bonds as lines, and the time as field data (`TimeValue`). About a fifth of the legacy ASCII file's
-//! size and an order of magnitude faster to write (README, "Snapshots").
+//! the bonds as lines (indices `Int32` while they fit), and the time as field data (`TimeValue`). Measured
+//! at 200,000 spheres against the legacy ASCII file: README, "Snapshots".
 //!
 //! Each array is an 8-byte length (`header_type="UInt64"`) followed by its bytes, at the `offset` its
 //! `DataArray` names from the `_` that opens `<AppendedData encoding="raw">`. In ParaView, a Glyph filter
@@ -26,8 +26,13 @@ fn vectors(values: &[Vec3]) -> Vec<u8> {
     f64s(values.iter().flat_map(|v| [v.x, v.y, v.z]))
 }
 
-fn i64s(values: impl Iterator<Item = i64>) -> Vec<u8> {
-    values.flat_map(i64::to_le_bytes).collect()
+/// Indices as `Int32` (4 bytes each) while every index of the snapshot fits, else as `Int64`.
+fn indices(values: impl Iterator<Item = u64>, wide: bool) -> (&'static str, Vec<u8>) {
+    if wide {
+        ("Int64", values.flat_map(|v| (v as i64).to_le_bytes()).collect())
+    } else {
+        ("Int32", values.flat_map(|v| (v as i32).to_le_bytes()).collect())
+    }
 }
 
 fn array(name: &'static str, kind: &'static str, components: usize, bytes: Vec<u8>) -> Array {
@@ -52,13 +57,14 @@ pub fn write_snapshot(
         array("force", "Float64", 3, vectors(&spheres.force)),
         array("torque", "Float64", 3, vectors(&spheres.torque)),
     ];
-    let verts = [
-        array("connectivity", "Int64", 1, i64s((0..n as i64).map(|i| i))),
-        array("offsets", "Int64", 1, i64s((1..=n as i64).map(|i| i))),
-    ];
+    let wide = n.max(2 * bonds.len()) > i32::MAX as usize;
+    let index_array = |name, (kind, bytes)| array(name, kind, 1, bytes);
+    let verts =
+        [index_array("connectivity", indices(0..n as u64, wide)), index_array("offsets", indices(1..=n as u64, wide))];
+    let pairs = bonds.iter().flat_map(|&(i, j)| [u64::from(i), u64::from(j)]);
     let lines = [
-        array("connectivity", "Int64", 1, i64s(bonds.iter().flat_map(|&(i, j)| [i64::from(i), i64::from(j)]))),
-        array("offsets", "Int64", 1, i64s((1..=bonds.len() as i64).map(|k| 2 * k))),
+        index_array("connectivity", indices(pairs, wide)),
+        index_array("offsets", indices((1..=bonds.len() as u64).map(|k| 2 * k), wide)),
     ];
     let mut offset = 0usize;
     let mut tags = |arrays: &[Array], indent: &str| -> String {

@@ -65,9 +65,10 @@ impl Vtp {
         raw.chunks_exact(8).map(|c| f64::from_le_bytes(c.try_into().unwrap())).collect()
     }
 
+    /// Indices, written as `Int32` (every snapshot here is far from 2^31 spheres).
     fn i64s(&self, section: &str, name: &str) -> Vec<i64> {
-        let raw = self.array(section, name, "Int64", 1);
-        raw.chunks_exact(8).map(|c| i64::from_le_bytes(c.try_into().unwrap())).collect()
+        let raw = self.array(section, name, "Int32", 1);
+        raw.chunks_exact(4).map(|c| i64::from(i32::from_le_bytes(c.try_into().unwrap()))).collect()
     }
 }
 
