@@ -86,8 +86,8 @@ normalized() {
     case "$(basename "$file")" in
         summary.txt|*.stdout) sed -E 's/^(.*wall time: )[0-9.e+-]+( s.*)$/\1…\2/' "$file" ;;
         results.csv)
-            awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "wall_s") w = i }
-                     { if (w) $w = "…"; print }' OFS=, "$file" ;;
+            # `…,wall_s,status` ends every row (a quoted cell may hold commas: counted from the end).
+            awk -F, 'NR == 1 { w = ($(NF - 1) == "wall_s") } { if (w) $(NF - 1) = "…"; print }' OFS=, "$file" ;;
         [0-9][0-9][0-9].ron) sed -E 's/wall_seconds: ?[0-9.e+-]+/wall_seconds:…/' "$file" ;;
         *) cat "$file" ;;
     esac
