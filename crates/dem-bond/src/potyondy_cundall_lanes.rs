@@ -263,7 +263,7 @@ mod tests {
         let properties = vec![BondProperties::touching_equal_spheres(&material, 0.5e-3, 2500.0); BOND_BLOCK];
         let mut block = KinematicsBlock::default();
         let mut states = Vec::new();
-        for k in 0..BOND_BLOCK {
+        for (k, bond) in properties.iter().enumerate() {
             let f = 1.0 + 0.01 * k as f64;
             let spin = if k == 5 { 1e5 } else { 10.0 * f };
             let kinematics = BondKinematics {
@@ -277,7 +277,7 @@ mod tests {
                 time_step: 1e-7,
             };
             block.set(k, &kinematics);
-            let mut state = PotyondyCundall.new_state(&properties[k], &kinematics);
+            let mut state = PotyondyCundall.new_state(bond, &kinematics);
             state.shear_force = Vec3::new(1e-3, -2e-3 * f, 5e-4);
             state.bending_moment = Vec3::new(-1e-7 * f, 3e-7, 2e-7);
             state.twist_moment = 1e-7 / f;
@@ -304,8 +304,8 @@ mod tests {
             // And both are the one-by-one law's.
             let mut alone = ResponseBlock::default();
             let (_, _, mut states) = block_of_bonds();
-            for k in 0..BOND_BLOCK {
-                alone.set(k, &PotyondyCundall.evaluate(&properties[k], &block.get(k), &mut states[k]));
+            for (k, (bond, state)) in properties.iter().zip(&mut states).enumerate() {
+                alone.set(k, &PotyondyCundall.evaluate(bond, &block.get(k), state));
             }
             assert_eq!(bits(&portable), bits(&alone));
         }
