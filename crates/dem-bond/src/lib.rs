@@ -21,6 +21,7 @@ pub mod bond_law;
 pub mod breakage;
 pub mod potyondy_cundall;
 pub mod potyondy_cundall_lanes;
+pub mod potyondy_cundall_state;
 pub mod properties;
 pub mod time_step;
 pub mod total_rotation;

@@ -33,6 +33,7 @@
 //! `theta^3 c (1 - c^2)/24` per step, a relative error of order `theta^2`.
 
 use crate::bond_centre::{BondCentre, ElasticLoads};
+pub use crate::potyondy_cundall_state::PotyondyCundallState;
 use crate::{BondKinematics, BondLaw, BondProperties, BondResponse, KinematicsBlock, ResponseBlock};
 use dem_core::{Vec3, sin_cos};
 use serde::{Deserialize, Serialize};
@@ -40,23 +41,6 @@ use serde::{Deserialize, Serialize};
 /// The paper's incremental law; the state holds the loads that are integrated in time.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct PotyondyCundall;
-
-/// What a Potyondy–Cundall bond remembers between steps.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PotyondyCundallState {
-    /// Bond vector `d_0 = x_j - x_i` of the last evaluation, m.
-    pub displacement: Vec3,
-    /// Its unit axis `n_0 = d_0 / |d_0|` (kept so the next step need not normalise `d_0` again).
-    pub axis: Vec3,
-    /// Stored shear force `F_t` on `i`, perpendicular to `axis`, N.
-    pub shear_force: Vec3,
-    /// Stored twisting moment `M_n` on `i` about `axis`, N m.
-    pub twist_moment: f64,
-    /// Stored bending moment `M_t` on `i`, perpendicular to `axis`, N m.
-    pub bending_moment: Vec3,
-    /// The bond has broken.
-    pub broken: bool,
-}
 
 /// Rotates `v` by the smallest rotation taking unit `from` onto unit `to`, given `k = from x to`,
 /// `cos = from . to` and `1/(1 + cos)`: Rodrigues' `v cos + k x v + k (k . v) / (1 + cos)` (with `sin = |k|`,
@@ -163,6 +147,7 @@ impl BondLaw for PotyondyCundall {
         skip: &[bool],
         responses: &mut ResponseBlock,
     ) {
-        crate::potyondy_cundall_lanes::evaluate_block(self, properties, kinematics, states, skip, responses);
+        let one = |p: &BondProperties, k: &BondKinematics, s: &mut Self::State| self.evaluate(p, k, s);
+        crate::potyondy_cundall_lanes::evaluate_block(&one, properties, kinematics, states, skip, responses);
     }
 }

@@ -1,7 +1,7 @@
 //! The Potyondy–Cundall step ([`crate::potyondy_cundall`]) for [`LANES`] bonds at once, in SIMD lanes.
 //!
 //! The same midpoint rule, operation for operation and in the same order, on [`Lanes`] instead of `f64`:
-//! lane `k` gives bond `k` the bits the one-bond [`PotyondyCundall::evaluate`] gives it (tested bond by
+//! lane `k` gives bond `k` the bits the one-bond `PotyondyCundall::evaluate` gives it (tested bond by
 //! bond, `tests/lanes.rs`, and end to end by the engine's bit-identity tests). Bonds are read from and
 //! written to their usual structures; only the arithmetic runs in lanes. Two things leave the lanes: a
 //! spin angle of 1e-3 rad or more (the library's sine, never reached at the engine's steps) and a bond
@@ -14,21 +14,24 @@
 //! speed, never the bits.
 
 use crate::bond_centre::ElasticLoads;
-use crate::potyondy_cundall::{PotyondyCundall, PotyondyCundallState};
-use crate::{BlockVec3, BondLaw, BondProperties, BondResponse, KinematicsBlock, ResponseBlock};
+use crate::potyondy_cundall_state::PotyondyCundallState;
+use crate::{BlockVec3, BondKinematics, BondProperties, BondResponse, KinematicsBlock, ResponseBlock};
 use dem_core::{LaneVec3, Lanes, sin_cos};
 
 /// Bonds per kernel call.
 pub const LANES: usize = 4;
 
 type L = Lanes<LANES>;
+
+/// The one-bond law (`PotyondyCundall::evaluate`), for the bonds the lanes leave.
+pub(crate) type OneBond<'a> = dyn Fn(&BondProperties, &BondKinematics, &mut PotyondyCundallState) -> BondResponse + 'a;
 type V = LaneVec3<LANES>;
 
 /// Evaluates a block as [`BondLaw::evaluate_block`] asks: groups of [`LANES`] intact bonds in lanes, the
 /// rest (skipped or broken bonds in a group, a last partial group) one by one; in the widest registers this
 /// CPU has.
 pub(crate) fn evaluate_block(
-    law: &PotyondyCundall,
+    one_bond: &OneBond,
     properties: &[BondProperties],
     kinematics: &KinematicsBlock,
     states: &mut [PotyondyCundallState],
@@ -39,29 +42,29 @@ pub(crate) fn evaluate_block(
     {
         if std::arch::is_x86_feature_detected!("avx") {
             // SAFETY: the CPU has AVX (checked just above), the only requirement of the function.
-            unsafe { block_avx(law, properties, kinematics, states, skip, responses) };
+            unsafe { block_avx(one_bond, properties, kinematics, states, skip, responses) };
             return;
         }
     }
-    block(law, properties, kinematics, states, skip, responses);
+    block(one_bond, properties, kinematics, states, skip, responses);
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 fn block_avx(
-    law: &PotyondyCundall,
+    one_bond: &OneBond,
     properties: &[BondProperties],
     kinematics: &KinematicsBlock,
     states: &mut [PotyondyCundallState],
     skip: &[bool],
     responses: &mut ResponseBlock,
 ) {
-    block(law, properties, kinematics, states, skip, responses);
+    block(one_bond, properties, kinematics, states, skip, responses);
 }
 
 #[inline(always)]
 fn block(
-    law: &PotyondyCundall,
+    one_bond: &OneBond,
     properties: &[BondProperties],
     kinematics: &KinematicsBlock,
     states: &mut [PotyondyCundallState],
@@ -78,7 +81,7 @@ fn block(
         } else {
             for k in start..end {
                 if !skip[k] {
-                    let response = law.evaluate(&properties[k], &kinematics.get(k), &mut states[k]);
+                    let response = one_bond(&properties[k], &kinematics.get(k), &mut states[k]);
                     responses.set(k, &response);
                 }
             }
@@ -254,7 +257,7 @@ fn kernel(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{BOND_BLOCK, BondKinematics};
+    use crate::{BOND_BLOCK, BondLaw, PotyondyCundall};
     use dem_core::{BondMaterial, Quat, Vec3};
 
     /// A block of bonds in varied states: stretched, bent, spinning (one lane past the sine's series).
@@ -295,9 +298,12 @@ mod tests {
             let skip = [false; BOND_BLOCK];
             let (mut portable_states, mut avx_states) = (states.clone(), states);
             let (mut portable, mut avx) = (ResponseBlock::default(), ResponseBlock::default());
-            self::block(&PotyondyCundall, &properties, &block, &mut portable_states, &skip, &mut portable);
+            let one = |p: &BondProperties, k: &BondKinematics, s: &mut PotyondyCundallState| {
+                PotyondyCundall.evaluate(p, k, s)
+            };
+            self::block(&one, &properties, &block, &mut portable_states, &skip, &mut portable);
             // SAFETY: the CPU has AVX (checked above).
-            unsafe { block_avx(&PotyondyCundall, &properties, &block, &mut avx_states, &skip, &mut avx) };
+            unsafe { block_avx(&one, &properties, &block, &mut avx_states, &skip, &mut avx) };
             let bits = |r: &ResponseBlock| format!("{r:?}");
             assert_eq!(bits(&portable), bits(&avx));
             assert_eq!(format!("{portable_states:?}"), format!("{avx_states:?}"));
