@@ -18,7 +18,6 @@ use dem::core::{BondMaterial, ContactMaterial};
 use dem::integrate::Phase;
 use dem::integrate::TimeStep;
 use dem::scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
-use std::time::Duration;
 
 fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene {
     ShearCellScene {
@@ -74,8 +73,7 @@ fn bench_scene<C: ContactLaw, B: BondLaw + Clone>(
             b.iter_custom(|steps| {
                 simulation.reset_phase_times();
                 simulation.run(steps).unwrap();
-                let spent: Duration = simulation.phase_times().get(phase);
-                spent
+                simulation.phase_times().get(phase)
             })
         });
         group.finish();

@@ -209,12 +209,14 @@ fn kernel(
         + twist_damping * twist_rate * twist_rate
         + bending_damping * bending_rate.norm_squared();
     let damper_moment_of_force = half_displacement.cross(&damper_force);
+    let damper_moment_on_i = damper_moment_of_force + damper_couple;
+    let damper_moment_on_j = damper_moment_of_force - damper_couple;
     let elastic_force = n.scale(normal_force) + shear_force;
     let elastic_couple = n.scale(twist_moment) + bending_moment;
     let elastic_moment_of_force = half_displacement.cross(&elastic_force);
     let force_on_i = elastic_force + damper_force;
-    let moment_on_i = elastic_moment_of_force + elastic_couple + (damper_moment_of_force + damper_couple);
-    let moment_on_j = elastic_moment_of_force - elastic_couple + (damper_moment_of_force - damper_couple);
+    let moment_on_i = elastic_moment_of_force + elastic_couple + damper_moment_on_i;
+    let moment_on_j = elastic_moment_of_force - elastic_couple + damper_moment_on_j;
     let potential_energy = L::splat(0.5)
         * (normal_force * normal_force / normal_stiffness
             + shear_force.norm_squared() / constant(|p| p.shear_stiffness)
@@ -226,8 +228,8 @@ fn kernel(
     store(&mut responses.moment_on_j, start, &moment_on_j);
     responses.potential_energy[start..start + LANES].copy_from_slice(&potential_energy.0);
     store(&mut responses.damper_force_on_i, start, &damper_force);
-    store(&mut responses.damper_moment_on_i, start, &(damper_moment_of_force + damper_couple));
-    store(&mut responses.damper_moment_on_j, start, &(damper_moment_of_force - damper_couple));
+    store(&mut responses.damper_moment_on_i, start, &damper_moment_on_i);
+    store(&mut responses.damper_moment_on_j, start, &damper_moment_on_j);
     responses.dissipation_power[start..start + LANES].copy_from_slice(&dissipation_power.0);
     responses.broken[start..start + LANES].fill(false);
     for k in 0..LANES {

@@ -172,14 +172,6 @@ impl<const N: usize> Sub for LaneVec3<N> {
     }
 }
 
-impl<const N: usize> Mul<Lanes<N>> for LaneVec3<N> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, factor: Lanes<N>) -> Self {
-        self.scale(factor)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
