@@ -3,11 +3,13 @@
 //! Everything above this crate speaks in these types. SI units throughout, `f64`.
 
 pub mod bodies;
+pub mod exact_sum;
 pub mod lanes;
 pub mod material;
 pub mod spheres;
 
 pub use bodies::{Bodies, Body, BodyKind};
+pub use exact_sum::ExactSum;
 pub use lanes::{LaneVec3, Lanes};
 pub use material::{BondMaterial, ContactMaterial, MaterialError, SphereMaterial};
 pub use spheres::Spheres;

@@ -11,19 +11,54 @@ use dem_bond::{
     BOND_BLOCK, BlockVec3, BondKinematics, BondLaw, BondProperties, BondStrength, KinematicsBlock, ResponseBlock,
 };
 use dem_contact::ContactLaw;
-use dem_core::{BodyKind, BondMaterial, ContactMaterial, Quat, Vec3};
+use dem_core::{BodyKind, BondMaterial, ContactMaterial, ExactSum, Quat, Vec3};
 use dem_geometry::Space;
 use serde::{Deserialize, Serialize};
 
-/// What one evaluation of all bonds adds up to.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What one evaluation of the bonds of the owned rods adds up to: exact sums of each rod's own sum (in bond
+/// order), so that the totals do not depend on how rods are split between threads or ranks.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub(crate) struct BondTotals {
     /// Bond potential energy (Eq. 16), J.
-    pub potential_energy: f64,
-    /// Power of the dampers of bonds that touch a sphere of a rigid clump (booked as `P dt`), W.
-    pub clump_damper_power: f64,
-    /// `sum F_d . J` over the other bonds: the dampers' power that the spheres' own velocities do not show, W.
-    pub damper_jump_power: f64,
+    pub potential_energy: ExactSum,
+    /// Work of the dampers of bonds that touch a sphere of a rigid clump over the step (`P dt`), J.
+    pub clump_damper_work: ExactSum,
+    /// `sum F_d . J h` over the other bonds, `h = dt/2`: the dampers' work over one half kick that the
+    /// spheres' own velocities do not show, J.
+    pub damper_jump_work: ExactSum,
+}
+
+impl BondTotals {
+    fn merge(&mut self, other: &BondTotals) {
+        self.potential_energy.merge(&other.potential_energy);
+        self.clump_damper_work.merge(&other.clump_damper_work);
+        self.damper_jump_work.merge(&other.damper_jump_work);
+    }
+}
+
+/// One rod's sums in bond order, flushed into the exact totals when the next rod starts.
+#[derive(Clone, Copy)]
+struct RodSums {
+    body: u32,
+    owned: bool,
+    potential_energy: f64,
+    clump_damper_work: f64,
+    damper_jump_work: f64,
+}
+
+impl RodSums {
+    /// Before the first rod (no body has this index).
+    const NONE: RodSums =
+        RodSums { body: u32::MAX, owned: false, potential_energy: 0.0, clump_damper_work: 0.0, damper_jump_work: 0.0 };
+
+    fn flush_into(&mut self, totals: &mut BondTotals) {
+        if self.owned {
+            totals.potential_energy.add(self.potential_energy);
+            totals.clump_damper_work.add(self.clump_damper_work);
+            totals.damper_jump_work.add(self.damper_jump_work);
+        }
+        *self = RodSums::NONE;
+    }
 }
 
 /// Bonds per parallel task: below this, a task costs more to hand out than its bonds take.
@@ -45,8 +80,9 @@ pub(crate) struct DamperLoadsPerSphere {
     pub force: Vec<Vec3>,
     /// Damping moment on each sphere, N m.
     pub torque: Vec<Vec3>,
-    /// `sum F_d . J` over the bonds: the dampers' power that the spheres' own velocities do not show, W.
-    pub jump_power: f64,
+    /// `sum F_d . J h` over the bonds, `h = dt/2`: the dampers' work over a half kick that the spheres' own
+    /// velocities do not show (owned rods only), J.
+    pub jump_work: ExactSum,
 }
 
 /// The bonds' part of a [`crate::Checkpoint`]: the bonds, and their dampers' loads of the last evaluation
@@ -66,8 +102,8 @@ pub struct BondsCheckpoint<S> {
     pub damper_force: Vec<Vec3>,
     /// Damping moment on each sphere in the last evaluation, N m (empty without dampers).
     pub damper_torque: Vec<Vec3>,
-    /// `sum F_d . J` of the last evaluation, W.
-    pub damper_jump_power: f64,
+    /// `sum F_d . J h` of the last evaluation (`h = dt/2`), J.
+    pub damper_jump_work: ExactSum,
 }
 
 /// All bonds, with the state of law `B`.
@@ -292,7 +328,7 @@ impl<B: BondLaw> Bonds<B> {
             broken: self.broken.clone(),
             damper_force: self.dampers.force.clone(),
             damper_torque: self.dampers.torque.clone(),
-            damper_jump_power: self.dampers.jump_power,
+            damper_jump_work: self.dampers.jump_work.clone(),
         }
     }
 
@@ -313,7 +349,7 @@ impl<B: BondLaw> Bonds<B> {
             dampers: DamperLoadsPerSphere {
                 force: checkpoint.damper_force,
                 torque: checkpoint.damper_torque,
-                jump_power: checkpoint.damper_jump_power,
+                jump_work: checkpoint.damper_jump_work,
             },
             sorted_pairs,
         }
@@ -340,11 +376,13 @@ impl<B: BondLaw> Bonds<B> {
     /// collects their part per sphere for the spheres the stepper integrates alone (`integrated_alone`;
     /// the dampers of bonds to a clump's sphere are booked as `P dt` instead). Rods are evaluated in
     /// parallel, each rod's bonds in order ([`Tasks`]), so every sphere gets its loads in bond order.
+    /// The energies are booked for the rods whose spheres are `owned`.
     pub(crate) fn apply<S: Space>(
         &mut self,
         law: &B,
         world: &mut World<S>,
         integrated_alone: &[bool],
+        owned: &[bool],
         time_step: f64,
     ) -> BondTotals {
         if !self.tasks.cover(self.pairs.len()) {
@@ -370,6 +408,8 @@ impl<B: BondLaw> Bonds<B> {
             orientation: &spheres.orientation,
         };
         let space = &world.space;
+        let body_of = &spheres.body;
+        let half_step = 0.5 * time_step;
         let (pairs, properties) = (&self.pairs, &self.properties);
         let loads = (
             (&mut spheres.force[..], &mut spheres.torque[..]),
@@ -379,8 +419,9 @@ impl<B: BondLaw> Bonds<B> {
         let work = |task: &Task, loads: SphereLoadsMut<'_>, bonds: BondStateMut<'_, B>, slot: &mut TaskSlot| {
             let ((force, torque), (damper_force, damper_torque)) = loads;
             let (states, broken) = bonds;
-            // Summed in a local (kept in registers), in bond order, and stored in the slot at the end.
+            // Summed per rod in locals (kept in registers), in bond order, and into the slot's exact sums.
             let mut totals = BondTotals::default();
+            let mut rod = RodSums::NONE;
             damper_force.fill(Vec3::zeros());
             damper_torque.fill(Vec3::zeros());
             let first = task.first_sphere;
@@ -415,6 +456,11 @@ impl<B: BondLaw> Bonds<B> {
                         continue;
                     }
                     let (i, j) = (pairs[b].0 as usize, pairs[b].1 as usize);
+                    if body_of[i] != rod.body {
+                        rod.flush_into(&mut totals);
+                        rod.body = body_of[i];
+                        rod.owned = owned[i];
+                    }
                     let (li, lj) = (i - first, j - first);
                     let lane = |v: &BlockVec3| Vec3::new(v[0][k], v[1][k], v[2][k]);
                     let force_on_i = lane(&responses.force_on_i);
@@ -422,12 +468,12 @@ impl<B: BondLaw> Bonds<B> {
                     force[lj] -= force_on_i;
                     torque[li] += lane(&responses.moment_on_i);
                     torque[lj] += lane(&responses.moment_on_j);
-                    totals.potential_energy += responses.potential_energy[k];
+                    rod.potential_energy += responses.potential_energy[k];
                     if !damped {
                         continue;
                     }
                     if !(integrated_alone[i] && integrated_alone[j]) {
-                        totals.clump_damper_power += responses.dissipation_power[k];
+                        rod.clump_damper_work += responses.dissipation_power[k] * time_step;
                         continue;
                     }
                     let damper_on_i = lane(&responses.damper_force_on_i);
@@ -436,20 +482,19 @@ impl<B: BondLaw> Bonds<B> {
                     damper_torque[li] += lane(&responses.damper_moment_on_i);
                     damper_torque[lj] += lane(&responses.damper_moment_on_j);
                     let jump = motion.velocity[j] - slot.kinematics.velocity_j(k);
-                    totals.damper_jump_power += damper_on_i.dot(&jump);
+                    rod.damper_jump_work += damper_on_i.dot(&jump) * half_step;
                 }
             }
+            rod.flush_into(&mut totals);
             slot.totals = totals;
         };
         self.tasks.run(loads, bond_state, &mut self.task_slots, &work);
         let mut totals = BondTotals::default();
         for part in self.task_slots.iter().map(|slot| &slot.totals) {
-            totals.potential_energy += part.potential_energy;
-            totals.clump_damper_power += part.clump_damper_power;
-            totals.damper_jump_power += part.damper_jump_power;
+            totals.merge(part);
         }
         if damped {
-            self.dampers.jump_power = totals.damper_jump_power;
+            self.dampers.jump_work = totals.damper_jump_work.clone();
         }
         totals
     }

@@ -11,6 +11,7 @@
 use crate::bonds::{Bonds, BondsCheckpoint};
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{Contacts, ContactsCheckpoint};
+use crate::energy::EnergyLedger;
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::StepHook;
@@ -18,23 +19,46 @@ use crate::stepper::{Simulation, integrated_alone, inverse_masses};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::BodyKind;
+use dem_core::{BodyKind, ExactSum};
 use dem_geometry::Space;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// The running sums of the energy ledger and the energies of the last evaluation, J.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+/// The running sums of the energy ledger and the energies of the last evaluation, J, as exact sums (the
+/// order of their terms, and how they were split between threads or ranks, changes no bit).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LedgerSums {
     /// Bond potential energy of the last evaluation.
-    pub bond_potential: f64,
+    pub bond_potential: ExactSum,
     /// Contact elastic energy of the last evaluation.
-    pub contact_elastic: f64,
+    pub contact_elastic: ExactSum,
     /// Work dissipated by contact dampers and sliding so far.
-    pub dissipated_contact: f64,
+    pub dissipated_contact: ExactSum,
     /// Work dissipated by bond dampers so far.
-    pub dissipated_bond: f64,
+    pub dissipated_bond: ExactSum,
+}
+
+impl LedgerSums {
+    /// Adds another part's sums (a part of a decomposed domain books its own spheres).
+    pub fn merge(&mut self, other: &LedgerSums) {
+        self.bond_potential.merge(&other.bond_potential);
+        self.contact_elastic.merge(&other.contact_elastic);
+        self.dissipated_contact.merge(&other.dissipated_contact);
+        self.dissipated_bond.merge(&other.dissipated_bond);
+    }
+
+    /// The ledger with these sums rounded and the kinetic energies given.
+    pub fn rounded(&self, global_kinetic: f64, local_kinetic: f64) -> EnergyLedger {
+        EnergyLedger {
+            global_kinetic,
+            local_kinetic,
+            bond_potential: self.bond_potential.value(),
+            contact_elastic: self.contact_elastic.value(),
+            dissipated_contact: self.dissipated_contact.value(),
+            dissipated_bond: self.dissipated_bond.value(),
+        }
+    }
 }
 
 /// A simulation between two steps, as data: space `S`, contact history `H`, bond state `B`.
@@ -194,12 +218,7 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             guard: self.guard,
             initial_total: self.initial_total,
             loads_ready: self.forces_ready,
-            ledger: LedgerSums {
-                bond_potential: self.bond_potential,
-                contact_elastic: self.contact_elastic,
-                dissipated_contact: self.dissipated_contact,
-                dissipated_bond: self.dissipated_bond,
-            },
+            ledger: self.ledger.clone(),
         }
     }
 
@@ -216,6 +235,7 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
         let contacts = Contacts::resume(checkpoint.contacts, &checkpoint.world, &bonds)?;
         let integrated_alone = integrated_alone(&checkpoint.world);
         let (inverse_mass, inverse_inertia) = inverse_masses(&checkpoint.world, &integrated_alone);
+        let n = checkpoint.world.spheres.len();
         Ok(Self {
             inverse_mass,
             inverse_inertia,
@@ -230,10 +250,8 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             guard: checkpoint.guard,
             contacts,
             time_step: checkpoint.time_step,
-            bond_potential: checkpoint.ledger.bond_potential,
-            contact_elastic: checkpoint.ledger.contact_elastic,
-            dissipated_contact: checkpoint.ledger.dissipated_contact,
-            dissipated_bond: checkpoint.ledger.dissipated_bond,
+            owned: vec![true; n],
+            ledger: checkpoint.ledger,
             forces_ready: checkpoint.loads_ready,
             initial_total: checkpoint.initial_total,
             phase_times: Default::default(),

@@ -198,6 +198,11 @@ impl PartialEq for Clumps {
 }
 
 impl Clumps {
+    /// Clumps already made (their spheres already placed), e.g. a part's of a decomposed domain.
+    pub(crate) fn with_list(list: Vec<Clump>) -> Self {
+        Self { list, ..Self::default() }
+    }
+
     /// A clump for every body marked [`BodyKind::Rigid`] with more than one sphere (a rigid body of one
     /// sphere is a sphere, integrated as one), and its spheres placed rigidly on it.
     pub fn from_world<S: Space>(world: &mut World<S>) -> Self {

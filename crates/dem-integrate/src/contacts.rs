@@ -8,7 +8,7 @@ use crate::walls::WallSets;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::{ContactGeometry, ContactLaw};
-use dem_core::{BodyKind, Vec3};
+use dem_core::{BodyKind, ExactSum, Vec3};
 use dem_geometry::{Space, VerletList};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -25,7 +25,7 @@ pub enum SelfContact {
 }
 
 /// One touching pair in the last force evaluation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ContactRecord {
     /// First sphere.
     pub i: u32,
@@ -44,6 +44,13 @@ pub struct ContactRecord {
     /// Power dissipated in the contact, W.
     pub dissipation_power: f64,
     touching: bool,
+}
+
+impl ContactRecord {
+    /// The same record for spheres numbered `i` and `j`.
+    pub(crate) fn relabelled(&self, i: u32, j: u32) -> ContactRecord {
+        ContactRecord { i, j, ..*self }
+    }
 }
 
 /// The contacts' part of a [`crate::Checkpoint`].
@@ -77,7 +84,7 @@ pub struct Contacts<C: ContactLaw> {
     sphere_rows: Vec<u32>,
     sphere_pairs: Vec<u32>,
     /// Per-chunk energy sums of the last evaluation (scratch, kept to allocate nothing per step).
-    partials: Vec<(f64, f64)>,
+    partials: Vec<(ExactSum, ExactSum)>,
     /// The walls the spheres touch (none unless attached with [`crate::Simulation::with_walls`]); not part
     /// of a checkpoint: a resumed simulation gets them again from its scene.
     pub(crate) walls: WallSets,
@@ -118,6 +125,26 @@ impl<C: ContactLaw> Contacts<C> {
     /// Number of pairs touching in the last evaluation.
     pub fn touching_count(&self) -> usize {
         self.records.iter().filter(|r| r.touching).count()
+    }
+
+    /// The records of the touching pairs of the last evaluation.
+    pub(crate) fn touching_records(&self) -> Vec<ContactRecord> {
+        self.records.iter().filter(|r| r.touching).copied().collect()
+    }
+
+    /// Sets the records of the last evaluation to `records` (touching pairs), e.g. those a decomposed
+    /// domain's parts evaluated, each in its pair's slot of the neighbour list (which holds every touching
+    /// pair); every other slot is not touching. Returns false if a record's pair is not in the list.
+    pub(crate) fn install_records(&mut self, records: &[ContactRecord]) -> bool {
+        self.records.fill(ContactRecord::default());
+        let pairs = self.list.pairs();
+        for record in records {
+            match pairs.binary_search(&(record.i, record.j)) {
+                Ok(slot) => self.records[slot] = ContactRecord { touching: true, ..*record },
+                Err(_) => return false,
+            }
+        }
+        true
     }
 
     /// Rebuilds the list if needed, carrying each surviving pair's history over.
@@ -233,8 +260,17 @@ impl<C: ContactLaw> Contacts<C> {
 
     /// Evaluates every candidate pair and sets each sphere's load to the sum over its touching pairs, in
     /// pair order (what a serial pass adding pair after pair would give, bit for bit). Returns the
-    /// contact elastic energy and the power dissipated in contacts. [`Contacts::update`] must have run.
-    pub(crate) fn apply<S: Space>(&mut self, law: &C, world: &mut World<S>, time_step: f64) -> (f64, f64) {
+    /// contact elastic energy and the work dissipated in contacts over the step (`P dt`), each an exact sum
+    /// over the spheres marked `owned` of their pairs' (a pair is booked with its sphere `i`), so that the
+    /// totals do not depend on how the spheres are split between threads or ranks. [`Contacts::update`] must
+    /// have run.
+    pub(crate) fn apply<S: Space>(
+        &mut self,
+        law: &C,
+        world: &mut World<S>,
+        owned: &[bool],
+        time_step: f64,
+    ) -> (ExactSum, ExactSum) {
         {
             let spheres = &world.spheres;
             let space = &world.space;
@@ -286,10 +322,12 @@ impl<C: ContactLaw> Contacts<C> {
             .zip(spheres.torque.par_chunks_mut(SPHERE_CHUNK))
             .enumerate()
             .map(|(chunk, (forces, torques))| {
-                let (mut elastic, mut dissipation) = (0.0, 0.0);
+                let (mut elastic, mut dissipated) = (ExactSum::new(), ExactSum::new());
                 for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
                     let k = chunk * SPHERE_CHUNK + offset;
                     let (mut f, mut t) = (Vec3::zeros(), Vec3::zeros());
+                    // The energies of the pairs whose `i` this sphere is, in pair order.
+                    let (mut sphere_elastic, mut sphere_power) = (0.0, 0.0);
                     for &entry in &entries[rows[k] as usize..rows[k + 1] as usize] {
                         let record = &records[(entry >> 1) as usize];
                         if !record.touching {
@@ -298,8 +336,8 @@ impl<C: ContactLaw> Contacts<C> {
                         if entry & 1 == 0 {
                             f += record.force;
                             t += record.torque_i;
-                            elastic += record.elastic_energy;
-                            dissipation += record.dissipation_power;
+                            sphere_elastic += record.elastic_energy;
+                            sphere_power += record.dissipation_power;
                         } else {
                             f -= record.force;
                             t += record.torque_j;
@@ -307,10 +345,19 @@ impl<C: ContactLaw> Contacts<C> {
                     }
                     *force = f;
                     *torque = t;
+                    if owned[k] {
+                        elastic.add(sphere_elastic);
+                        dissipated.add(sphere_power * time_step);
+                    }
                 }
-                (elastic, dissipation)
+                (elastic, dissipated)
             })
             .collect_into_vec(&mut self.partials);
-        self.partials.iter().fold((0.0, 0.0), |(e, d), (pe, pd)| (e + pe, d + pd))
+        let (mut elastic, mut dissipated) = (ExactSum::new(), ExactSum::new());
+        for (e, d) in &self.partials {
+            elastic.merge(e);
+            dissipated.merge(d);
+        }
+        (elastic, dissipated)
     }
 }

@@ -48,4 +48,14 @@ pub enum StepError {
         /// The cause.
         source: GeometryError,
     },
+    /// Another part of a decomposed domain failed, or its messages could not be read.
+    #[error("step {step}: rank {rank}: {message}")]
+    Rank {
+        /// Step at which it failed.
+        step: u64,
+        /// The rank that failed.
+        rank: usize,
+        /// What it reported.
+        message: String,
+    },
 }

@@ -14,6 +14,7 @@ pub mod bonds;
 pub mod checkpoint;
 pub mod clump;
 pub mod contacts;
+pub mod domain;
 pub mod energy;
 pub mod error;
 pub mod guard;

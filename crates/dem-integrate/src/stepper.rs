@@ -24,6 +24,7 @@
 //! by exactly that much.
 
 use crate::bonds::Bonds;
+use crate::checkpoint::LedgerSums;
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
 use crate::energy::{EnergyLedger, rod_energy};
@@ -36,7 +37,7 @@ use crate::walls::{WallLoad, WallSet};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::Vec3;
+use dem_core::{ExactSum, Vec3};
 use dem_geometry::{Space, Wall};
 use rayon::prelude::*;
 
@@ -67,16 +68,18 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) inverse_inertia: Vec<f64>,
     /// Orientations integrated or not, by the caller's choice (`None`: as the laws need).
     pub(crate) track_orientations: Option<bool>,
-    pub(crate) bond_potential: f64,
-    pub(crate) contact_elastic: f64,
-    pub(crate) dissipated_contact: f64,
-    pub(crate) dissipated_bond: f64,
+    /// The ledger: energies of the last evaluation and work dissipated so far, exact sums (so that they do
+    /// not depend on how the spheres are split between threads or ranks).
+    pub(crate) ledger: LedgerSums,
+    /// Whether each sphere's energies are booked here (all `true` but in a part of a decomposed domain, whose
+    /// ghosts another part books).
+    pub(crate) owned: Vec<bool>,
     pub(crate) forces_ready: bool,
     pub(crate) initial_total: Option<f64>,
     pub(crate) phase_times: PhaseTimes,
     /// Per-chunk results of a kick pass, the dampers' work and whether all was finite (scratch, so a step
     /// allocates nothing).
-    pub(crate) partials: Vec<(f64, bool)>,
+    pub(crate) partials: Vec<(ExactSum, bool)>,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -113,6 +116,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         hook: H,
     ) -> Self {
         let clumps = Clumps::from_world(&mut world);
+        let n = world.spheres.len();
         let integrated_alone = integrated_alone(&world);
         let (inverse_mass, inverse_inertia) = inverse_masses(&world, &integrated_alone);
         let skin = 0.1 * world.spheres.max_radius();
@@ -130,10 +134,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             inverse_mass,
             inverse_inertia,
             track_orientations: None,
-            bond_potential: 0.0,
-            contact_elastic: 0.0,
-            dissipated_contact: 0.0,
-            dissipated_bond: 0.0,
+            ledger: LedgerSums::default(),
+            owned: vec![true; n],
             forces_ready: false,
             initial_total: None,
             phase_times: PhaseTimes::default(),
@@ -210,23 +212,23 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.touching()
     }
 
-    /// The energy ledger now.
+    /// The energy ledger now (each part an exact sum, rounded once).
     pub fn energy(&self) -> EnergyLedger {
+        let (global_kinetic, local_kinetic) = self.kinetic_sums();
+        self.ledger.rounded(global_kinetic.value(), local_kinetic.value())
+    }
+
+    /// The global and local kinetic energies (Eqs. 14–15) of the bodies whose spheres are owned, as exact sums
+    /// over bodies.
+    pub(crate) fn kinetic_sums(&self) -> (ExactSum, ExactSum) {
         let s = &self.world.spheres;
-        let (mut global_kinetic, mut local_kinetic) = (0.0, 0.0);
-        for body in &self.world.bodies.list {
+        let (mut global_kinetic, mut local_kinetic) = (ExactSum::new(), ExactSum::new());
+        for body in self.world.bodies.list.iter().filter(|b| self.owned[b.first]) {
             let energy = rod_energy(s, body, &self.world.space);
-            global_kinetic += energy.global_kinetic;
-            local_kinetic += energy.local_kinetic;
+            global_kinetic.add(energy.global_kinetic);
+            local_kinetic.add(energy.local_kinetic);
         }
-        EnergyLedger {
-            global_kinetic,
-            local_kinetic,
-            bond_potential: self.bond_potential,
-            contact_elastic: self.contact_elastic,
-            dissipated_contact: self.dissipated_contact,
-            dissipated_bond: self.dissipated_bond,
-        }
+        (global_kinetic, local_kinetic)
     }
 
     /// Advances the world by `steps` steps; stops at the first error.
@@ -259,6 +261,14 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     }
 
     fn timed_step(&mut self, clock: &mut PhaseClock<'_>) -> Result<(), StepError> {
+        let drifted_finite = self.drift_half(clock);
+        self.force_half(clock, drifted_finite)
+    }
+
+    /// The first part of a step: the space moved to the new time, the first half kick and the drift (of
+    /// spheres and clumps), the clock advanced, the walls placed and the hook's `before_forces`. Returns
+    /// whether every sphere moved is finite. A decomposed domain refreshes its ghosts after it.
+    pub(crate) fn drift_half(&mut self, clock: &mut PhaseClock<'_>) -> bool {
         let dt = self.time_step;
         self.hook.advance_space(&mut self.world.space, self.world.time + dt);
         let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
@@ -271,14 +281,20 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
-        let (contact_power, clump_bond_power) = self.compute_forces(clock)?;
+        drifted_finite
+    }
+
+    /// The rest of a step after [`Simulation::drift_half`]: the loads at the new positions, the second half
+    /// kick, the ledger and the blow-up guard.
+    pub(crate) fn force_half(&mut self, clock: &mut PhaseClock<'_>, drifted_finite: bool) -> Result<(), StepError> {
+        let dt = self.time_step;
+        let contact_work = self.compute_forces(clock)?;
         let kicked_finite = self.kick_pass(0.5 * dt, None);
         clock.charge(Phase::Integration);
         let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
-        self.dissipated_contact += contact_power * dt;
+        self.ledger.dissipated_contact.merge(&contact_work);
         self.contacts.walls.work += self.contacts.walls.power * dt;
-        self.dissipated_bond += clump_bond_power * dt;
         let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
         clock.charge(Phase::Integration);
         checked
@@ -298,6 +314,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let track_orientations = self.tracks_orientations();
         let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
         let dampers = self.bonds.damper_loads();
+        let owned = &self.owned;
         let space = &self.world.space;
         let s = &mut self.world.spheres;
         let (force, torque) = (&s.force, &s.torque);
@@ -308,12 +325,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             .enumerate()
             .map(|(chunk, ((velocities, angular_velocities), (positions, orientations)))| {
                 let n = velocities.len();
-                let range = chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + n;
+                let range_start = chunk * PARALLEL_GRAIN;
+                let range = range_start..range_start + n;
                 let (force, torque) = (&force[range.clone()], &torque[range.clone()]);
                 let (inverse_mass, inverse_inertia) = (&inverse_mass[range.clone()], &inverse_inertia[range.clone()]);
                 let (damper_force, damper_torque) =
                     if damped { (&dampers.force[range.clone()], &dampers.torque[range]) } else { (&[][..], &[][..]) };
-                let (mut work, mut all_finite) = (0.0, true);
+                let (mut work, mut all_finite) = (ExactSum::new(), true);
                 for k in 0..n {
                     if inverse_mass[k] == 0.0 {
                         continue;
@@ -322,8 +340,9 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     let (mut v, mut w) = (velocities[k], angular_velocities[k]);
                     let dv = force[k] * (h * inverse_mass[k]);
                     let dw = torque[k] * (h * inverse_inertia[k]);
-                    if damped {
-                        work += damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
+                    if damped && owned[range_start + k] {
+                        let power = damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
+                        work.add(power * h);
                     }
                     v += dv;
                     w += dw;
@@ -349,9 +368,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             })
             .collect_into_vec(&mut self.partials);
         if damped {
-            let sphere_work: f64 = self.partials.iter().map(|p| p.0).sum();
+            let mut work = dampers.jump_work.clone();
+            self.partials.iter().for_each(|p| work.merge(&p.0));
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
-            self.dissipated_bond -= (dampers.jump_power + sphere_work) * h;
+            self.ledger.dissipated_bond.merge(&work.negated());
         }
         self.partials.iter().all(|p| p.1)
     }
@@ -370,23 +390,25 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self
     }
 
-    /// Loads at the present state; returns the power dissipated in contacts and in bonds to clump spheres
-    /// (the work of the other bonds' dampers is booked in the kicks).
-    fn compute_forces(&mut self, clock: &mut PhaseClock<'_>) -> Result<(f64, f64), StepError> {
+    /// Loads at the present state; books the work of the dampers of bonds to clump spheres over the step
+    /// (the work of the other bonds' dampers is booked in the kicks) and returns the work dissipated in
+    /// contacts over the step.
+    fn compute_forces(&mut self, clock: &mut PhaseClock<'_>) -> Result<ExactSum, StepError> {
         self.contacts.update(&self.world, &self.bonds)?;
         clock.charge(Phase::Neighbours);
         // The contact sum sets every sphere's load; bonds and body forces add to it.
-        let (mut elastic, mut contact_power) = self.contacts.apply(&self.contact_law, &mut self.world, self.time_step);
+        let (mut elastic, mut contact_work) =
+            self.contacts.apply(&self.contact_law, &mut self.world, &self.owned, self.time_step);
         if !self.contacts.walls.groups.is_empty() {
             let walls = self.contacts.walls.apply(&mut self.world.spheres, &self.world.bodies, self.time_step);
-            elastic += walls.elastic_energy;
-            contact_power += walls.dissipation_power;
+            elastic.add(walls.elastic_energy);
+            contact_work.add(walls.dissipation_power * self.time_step);
         }
         clock.charge(Phase::Contacts);
         let bond_totals = if self.bonds.is_empty() {
             Default::default()
         } else {
-            self.bonds.apply(&self.bond_law, &mut self.world, &self.integrated_alone, self.time_step)
+            self.bonds.apply(&self.bond_law, &mut self.world, &self.integrated_alone, &self.owned, self.time_step)
         };
         clock.charge(Phase::Bonds);
         if let Some(g) = self.world.gravity {
@@ -394,9 +416,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             s.force.par_iter_mut().zip(s.mass.par_iter()).with_min_len(PARALLEL_GRAIN).for_each(|(f, m)| *f += g * *m);
             clock.charge(Phase::Integration);
         }
-        self.contact_elastic = elastic;
-        self.bond_potential = bond_totals.potential_energy;
-        Ok((contact_power, bond_totals.clump_damper_power))
+        self.ledger.contact_elastic = elastic;
+        self.ledger.bond_potential = bond_totals.potential_energy;
+        self.ledger.dissipated_bond.merge(&bond_totals.clump_damper_work);
+        Ok(contact_work)
     }
 
     /// The blow-up guard, after a step whose passes found every sphere finite (`all_finite`) or not.

@@ -14,8 +14,9 @@ pub(crate) trait SplitAt: Sized + Send {
 }
 
 impl<T: Send> SplitAt for &mut [T] {
+    /// An empty view (the dampers' loads of undamped bonds) splits into two empty views.
     fn split_at_index(self, at: usize) -> (Self, Self) {
-        self.split_at_mut(at)
+        if self.is_empty() { (self, &mut []) } else { self.split_at_mut(at) }
     }
 }
 

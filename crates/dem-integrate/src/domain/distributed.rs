@@ -1,0 +1,374 @@
+//! A simulation decomposed over parts (MPI ranks, or threads in a test): each part steps the bodies it owns
+//! and the ghosts around them, and the parts together give the one-part run's bits.
+//!
+//! One step of a part: the first half kick and drift of its own spheres and clumps ([`Simulation`]'s own),
+//! then the ghosts' positions, velocities, spins and orientations set to their owners' (one exchange: ghosts
+//! are never integrated), then the loads, the second half kick and the guard, then one gather of a small status: the first non-finite
+//! own sphere (the lowest global index wins, as on one part), the energy sums on the guard's steps, and how
+//! far the own spheres have moved since the last refresh. When any has moved half the margin, and whenever
+//! the whole is read ([`Distributed::whole`]), the parts are refreshed: each hands its own state to all
+//! ([`PartState`]), each assembles the whole and cuts its part again (rebalanced by sphere count).
+//!
+//! Energies and the ledger are exact sums ([`dem_core::ExactSum`]): each part books its own spheres, rods and
+//! the pairs whose first sphere it owns, and the parts' sums add to the whole's bits.
+
+use super::part_state::{PartState, assemble};
+use super::slabs::{DomainError, Slabs};
+use super::split::{PartMap, split};
+use super::transport::Transport;
+use crate::checkpoint::{Checkpoint, LedgerSums};
+use crate::contacts::ContactRecord;
+use crate::error::StepError;
+use crate::hooks::StepHook;
+use crate::phases::{PhaseClock, PhaseTimes};
+use crate::stepper::Simulation;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_core::{ExactSum, Vec3};
+use dem_geometry::Space;
+use serde::{Deserialize, Serialize};
+
+/// What each part reports after a step.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Status {
+    /// The first non-finite own sphere (global index) and which quantity: 0 position, 1 velocity, 2 spin.
+    non_finite: Option<(u32, u8)>,
+    /// Any other error, as its message.
+    failed: Option<String>,
+    /// The largest distance an own sphere has moved since the last refresh, m.
+    moved: f64,
+    /// On the guard's steps: the part's ledger and kinetic sums.
+    energy: Option<(LedgerSums, ExactSum, ExactSum)>,
+}
+
+/// Counters of a decomposed run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DomainStats {
+    /// Refreshes so far (migrations and rebalancing).
+    pub refreshes: u64,
+    /// Spheres this part owns now.
+    pub own_spheres: usize,
+    /// Ghost spheres it holds now.
+    pub ghost_spheres: usize,
+    /// The largest part's own spheres over the mean (1 = balanced).
+    pub imbalance: f64,
+    /// Bytes this part sent in ghost exchanges so far.
+    pub halo_bytes: u64,
+}
+
+/// One part of a decomposed simulation (see the module header).
+pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, T: Transport + ?Sized> {
+    transport: &'t T,
+    contact_law: C,
+    bond_law: B,
+    hook: H,
+    track_orientations: Option<bool>,
+    guard: crate::guard::Guard,
+    /// The whole at the last refresh.
+    whole: Checkpoint<S, C::History, B::State>,
+    part: Simulation<S, C, B, H>,
+    map: PartMap,
+    /// Own spheres' positions at the last refresh.
+    reference: Vec<Vec3>,
+    /// How far a sphere may move between refreshes, twice, m.
+    margin: f64,
+    parts: usize,
+    view: Option<Simulation<S, C, B, H>>,
+    stats: DomainStats,
+    phase_times: PhaseTimes,
+}
+
+impl<'t, S, C, B, H, T> Distributed<'t, S, C, B, H, T>
+where
+    S: Space + Clone,
+    C: ContactLaw + Clone,
+    B: BondLaw + Clone,
+    H: StepHook<S> + Clone,
+    T: Transport + ?Sized,
+{
+    /// Decomposes `simulation` (the same on every part: each builds the whole scene) over the transport's
+    /// parts. Its loads are evaluated first if they were not. Refused: walls (not decomposed yet), and a
+    /// domain too thin for the parts.
+    pub fn new(mut simulation: Simulation<S, C, B, H>, transport: &'t T) -> Result<Self, DomainError> {
+        if !simulation.contacts.walls.groups.is_empty() {
+            return Err(DomainError::Unsupported("a scene with walls"));
+        }
+        simulation.prepare().map_err(|e| DomainError::Message { rank: transport.rank(), reason: e.to_string() })?;
+        let margin = simulation.world.spheres.max_radius();
+        let mut distributed = Self {
+            transport,
+            contact_law: simulation.contact_law.clone(),
+            bond_law: simulation.bond_law.clone(),
+            hook: simulation.hook.clone(),
+            track_orientations: Some(simulation.tracks_orientations()),
+            guard: simulation.guard,
+            whole: simulation.checkpoint(),
+            part: simulation,
+            map: PartMap::default(),
+            reference: Vec::new(),
+            margin,
+            parts: transport.parts(),
+            view: None,
+            stats: DomainStats::default(),
+            phase_times: PhaseTimes::default(),
+        };
+        distributed.cut()?;
+        Ok(distributed)
+    }
+
+    /// The ghost range: twice the largest radius (the farthest two touching centres are) plus the margin.
+    fn reach(&self) -> f64 {
+        2.0 * self.whole.world.spheres.max_radius() + self.margin
+    }
+
+    /// Cuts this part out of `self.whole` afresh.
+    fn cut(&mut self) -> Result<(), DomainError> {
+        let slabs = Slabs::balanced(&self.whole.world, self.parts, self.reach())?;
+        let (part, map) = split(&self.whole, &slabs, self.transport.rank());
+        let mut simulation =
+            Simulation::from_checkpoint(part, self.contact_law.clone(), self.bond_law.clone(), self.hook.clone())
+                .map_err(|e| DomainError::Message { rank: self.transport.rank(), reason: e.to_string() })?;
+        simulation.track_orientations = self.track_orientations;
+        simulation.owned = map.owned.clone();
+        // Ghosts are not integrated: the kicks skip spheres of zero inverse mass.
+        for (k, _) in map.owned.iter().enumerate().filter(|(_, own)| !**own) {
+            simulation.inverse_mass[k] = 0.0;
+            simulation.inverse_inertia[k] = 0.0;
+        }
+        self.reference = simulation.world.spheres.position.clone();
+        let own = map.owned.iter().filter(|&&o| o).count();
+        let (needed, owner) = slabs.assign(&self.whole.world);
+        let mut own_per_part = vec![0usize; self.parts];
+        for (b, body) in self.whole.world.bodies.list.iter().enumerate() {
+            own_per_part[owner[b]] += body.count;
+        }
+        drop(needed);
+        let mean = self.whole.world.spheres.len() as f64 / self.parts as f64;
+        self.stats.own_spheres = own;
+        self.stats.ghost_spheres = map.owned.len() - own;
+        self.stats.imbalance = own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
+        self.part = simulation;
+        self.map = map;
+        Ok(())
+    }
+
+    /// Counters of the run so far.
+    pub fn stats(&self) -> DomainStats {
+        self.stats
+    }
+
+    /// This part's own simulation (own bodies and ghosts, local indices).
+    pub fn part(&self) -> &Simulation<S, C, B, H> {
+        &self.part
+    }
+
+    /// The time step, s.
+    pub fn time_step(&self) -> f64 {
+        self.part.time_step()
+    }
+
+    /// Steps taken.
+    pub fn steps(&self) -> u64 {
+        self.part.world.step
+    }
+
+    /// Wall time per phase of this part's steps.
+    pub fn phase_times(&self) -> &PhaseTimes {
+        &self.phase_times
+    }
+
+    /// Advances by `steps` steps; stops at the first error.
+    pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        (0..steps).try_for_each(|_| self.step())
+    }
+
+    /// One step of every part (collective: every part calls it).
+    pub fn step(&mut self) -> Result<(), StepError> {
+        self.view = None;
+        let mut times = self.phase_times;
+        let mut clock = PhaseClock::start(&mut times);
+        let drifted_finite = self.part.drift_half(&mut clock);
+        self.exchange_ghosts();
+        let outcome = self.part.force_half(&mut clock, drifted_finite);
+        times.steps += 1;
+        self.phase_times = times;
+        let mut status = Status::default();
+        match outcome {
+            Ok(()) => {}
+            Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
+            Err(other) => status.failed = Some(other.to_string()),
+        }
+        let space = &self.part.world.space;
+        let positions = &self.part.world.spheres.position;
+        status.moved = (0..positions.len())
+            .filter(|&k| self.map.owned[k])
+            .map(|k| space.displacement(&positions[k], &self.reference[k]).norm())
+            .fold(0.0, f64::max);
+        let step = self.part.world.step;
+        let check_energy = self.guard.energy_growth_factor.is_some()
+            && step.is_multiple_of(self.guard.energy_check_interval.max(1))
+            && self.whole.initial_total.is_some_and(|e| e > 0.0);
+        if check_energy {
+            let (global, local) = self.part.kinetic_sums();
+            status.energy = Some((self.part.ledger.clone(), global, local));
+        }
+        let all = self.gather_status(&status)?;
+        if let Some((rank, message)) = all.iter().enumerate().find_map(|(r, s)| s.failed.clone().map(|m| (r, m))) {
+            return Err(StepError::Rank { step, rank, message });
+        }
+        if let Some((sphere, quantity)) = all.iter().filter_map(|s| s.non_finite).min() {
+            let body = self.whole.world.spheres.body[sphere as usize];
+            let quantity = ["position", "velocity", "angular velocity"][quantity as usize];
+            return Err(StepError::NonFinite {
+                step,
+                time: self.part.world.time,
+                sphere: sphere as usize,
+                body,
+                quantity,
+            });
+        }
+        if check_energy {
+            let (mut ledger, mut global, mut local) = (LedgerSums::default(), ExactSum::new(), ExactSum::new());
+            for (l, g, k) in all.iter().filter_map(|s| s.energy.as_ref()) {
+                ledger.merge(l);
+                global.merge(g);
+                local.merge(k);
+            }
+            let energy = ledger.rounded(global.value(), local.value()).total();
+            let (factor, initial) =
+                (self.guard.energy_growth_factor.unwrap_or(f64::INFINITY), self.whole.initial_total.unwrap_or(0.0));
+            let bound = factor * initial;
+            if energy.is_nan() || energy > bound {
+                return Err(StepError::EnergyGrowth { step, time: self.part.world.time, energy, bound, initial });
+            }
+        }
+        if all.iter().map(|s| s.moved).fold(0.0, f64::max) > 0.5 * self.margin {
+            self.refresh().map_err(|e| StepError::Rank {
+                step,
+                rank: self.transport.rank(),
+                message: e.to_string(),
+            })?;
+        }
+        Ok(())
+    }
+
+    /// The first own sphere (lowest global index) with a non-finite position, velocity or spin.
+    fn first_non_finite_own(&self) -> Option<(u32, u8)> {
+        let s = &self.part.world.spheres;
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        (0..s.len()).filter(|&k| self.map.owned[k]).find_map(|k| {
+            let quantity = if !finite(&s.position[k]) {
+                0
+            } else if !finite(&s.velocity[k]) {
+                1
+            } else if !finite(&s.angular_velocity[k]) {
+                2
+            } else {
+                return None;
+            };
+            Some((self.map.sphere[k], quantity))
+        })
+    }
+
+    fn gather_status(&self, status: &Status) -> Result<Vec<Status>, StepError> {
+        let bytes = postcard::to_stdvec(status).expect("a status serialises");
+        self.transport
+            .all_gather(&bytes)
+            .iter()
+            .enumerate()
+            .map(|(rank, b)| {
+                postcard::from_bytes(b).map_err(|e| StepError::Rank {
+                    step: self.part.world.step,
+                    rank,
+                    message: format!("unreadable status: {e}"),
+                })
+            })
+            .collect()
+    }
+
+    /// Overwrites every ghost's position, velocity, spin and orientation with its owner's.
+    fn exchange_ghosts(&mut self) {
+        if self.parts == 1 {
+            return;
+        }
+        let s = &mut self.part.world.spheres;
+        let outgoing: Vec<Vec<f64>> = self
+            .map
+            .sends
+            .iter()
+            .map(|list| {
+                let mut buffer = Vec::with_capacity(13 * list.len());
+                for &k in list {
+                    let k = k as usize;
+                    buffer.extend_from_slice(s.position[k].as_slice());
+                    buffer.extend_from_slice(s.velocity[k].as_slice());
+                    buffer.extend_from_slice(s.angular_velocity[k].as_slice());
+                    buffer.extend_from_slice(s.orientation[k].coords.as_slice());
+                }
+                buffer
+            })
+            .collect();
+        self.stats.halo_bytes += outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
+        let incoming = self.transport.exchange(&outgoing);
+        for (list, buffer) in self.map.receives.iter().zip(&incoming) {
+            for (n, &k) in list.iter().enumerate() {
+                let (k, v) = (k as usize, &buffer[13 * n..13 * n + 13]);
+                s.position[k] = Vec3::new(v[0], v[1], v[2]);
+                s.velocity[k] = Vec3::new(v[3], v[4], v[5]);
+                s.angular_velocity[k] = Vec3::new(v[6], v[7], v[8]);
+                s.orientation[k] = dem_core::Quat::new_unchecked(nalgebra::Quaternion::new(v[12], v[9], v[10], v[11]));
+            }
+        }
+    }
+
+    /// Every part hands its own state to all; each assembles the whole and cuts its part again. Returns the
+    /// touching records and kinetic sums of the whole.
+    fn refresh(&mut self) -> Result<(Vec<ContactRecord>, (ExactSum, ExactSum)), DomainError> {
+        let part = self.part.checkpoint();
+        let records = self.part.contacts.touching_records();
+        let state = PartState::of(&part, &self.map, &records, self.part.kinetic_sums());
+        let bytes = postcard::to_stdvec(&state).expect("a part's state serialises");
+        let states = self
+            .transport
+            .all_gather(&bytes)
+            .iter()
+            .enumerate()
+            .map(|(rank, b)| postcard::from_bytes(b).map_err(|e| DomainError::Message { rank, reason: e.to_string() }))
+            .collect::<Result<Vec<PartState<C::History, B::State>>, _>>()?;
+        let world = &self.part.world;
+        let (whole, records, kinetic) = assemble(&self.whole, &states, world.time, world.step, world.space.clone());
+        self.whole = whole;
+        self.cut()?;
+        self.stats.refreshes += 1;
+        Ok((records, kinetic))
+    }
+
+    /// The whole simulation now, the same on every part (collective: every part calls it at the same step).
+    /// Built afresh after every step; reading it twice between steps costs nothing.
+    pub fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError> {
+        if self.view.is_none() {
+            let step = self.part.world.step;
+            let fail = |rank: usize, message: String| StepError::Rank { step, rank, message };
+            let (records, _) = self.refresh().map_err(|e| fail(self.transport.rank(), e.to_string()))?;
+            let mut view = Simulation::from_checkpoint(
+                self.whole.clone(),
+                self.contact_law.clone(),
+                self.bond_law.clone(),
+                self.hook.clone(),
+            )
+            .map_err(|e| fail(self.transport.rank(), e.to_string()))?;
+            view.track_orientations = self.track_orientations;
+            if !view.contacts.install_records(&records) {
+                return Err(fail(self.transport.rank(), "a touching pair is missing from the whole's list".into()));
+            }
+            self.view = Some(view);
+        }
+        Ok(self.view.as_ref().expect("just built"))
+    }
+
+    /// The whole as a checkpoint (collective), to resume on any number of parts.
+    pub fn checkpoint(&mut self) -> Result<Checkpoint<S, C::History, B::State>, StepError> {
+        self.whole()?;
+        Ok(self.whole.clone())
+    }
+}

@@ -1,0 +1,20 @@
+//! Domain decomposition: one simulation split over parts (MPI ranks, or threads in a test) that together
+//! give the bits of the one-part run, for any number of parts.
+//!
+//! - [`Slabs`]: the cut (slabs across one axis, balanced by sphere count) and which bodies each part holds;
+//! - [`split`]: a part cut out of the whole, in global order;
+//! - [`PartState`] and [`assemble`]: what a part hands the others at a refresh, and the whole rebuilt;
+//! - [`Distributed`]: a part stepping, exchanging ghosts and status, refreshing;
+//! - [`Transport`]: the two collective operations it needs ([`InProcess`] threads here, MPI in `dem-mpi`).
+
+mod distributed;
+mod part_state;
+mod slabs;
+mod split;
+mod transport;
+
+pub use distributed::{Distributed, DomainStats};
+pub use part_state::{PartState, assemble};
+pub use slabs::{DomainError, Slabs};
+pub use split::{PartMap, split};
+pub use transport::{Alone, InProcess, Transport};

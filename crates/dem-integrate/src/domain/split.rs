@@ -1,0 +1,168 @@
+//! A part cut out of the whole: the bodies it needs (its own and its ghosts, whole, in ascending global
+//! order, so that every local index order is the global one), the touching pairs among them with their
+//! history, the bonds and clumps of its own bodies (a ghost is never integrated: its owner's state
+//! overwrites it every step), and the maps back to global indices and to the other parts.
+//!
+//! Because local order is global order, the part's neighbour list holds its pairs in global pair order and
+//! each owned sphere sums its loads in the order the whole would: the part's owned spheres get the bits of
+//! the one-part run.
+
+use super::slabs::Slabs;
+use crate::bonds::BondsCheckpoint;
+use crate::checkpoint::{Checkpoint, LedgerSums};
+use crate::clump::Clumps;
+use crate::contacts::ContactsCheckpoint;
+use crate::world::World;
+use dem_core::{Bodies, Body, BodyKind, ExactSum, Spheres};
+use dem_geometry::Space;
+
+/// Where a part's spheres, bodies and bonds are in the whole, and what it exchanges with the other parts.
+#[derive(Clone, Debug, Default)]
+pub struct PartMap {
+    /// Global index of each local sphere.
+    pub sphere: Vec<u32>,
+    /// Global index of each local body.
+    pub body: Vec<u32>,
+    /// Global index of each local bond.
+    pub bond: Vec<u32>,
+    /// Whether each local sphere is this part's own (not a ghost).
+    pub owned: Vec<bool>,
+    /// Per part: the local spheres of this part that are ghosts there, ascending.
+    pub sends: Vec<Vec<u32>>,
+    /// Per part: the local ghosts that part owns, ascending.
+    pub receives: Vec<Vec<u32>>,
+}
+
+/// Cuts part `rank` out of `whole` with `slabs`. The running sums of the ledger (and the dampers' pending
+/// work) go to part 0 alone, so that the parts' sums add up to the whole's.
+pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
+    whole: &Checkpoint<S, H, B>,
+    slabs: &Slabs,
+    rank: usize,
+) -> (Checkpoint<S, H, B>, PartMap) {
+    let world = &whole.world;
+    let (needed, owner) = slabs.assign(world);
+    let parts = needed.len();
+    let mine = &needed[rank];
+    let n = world.spheres.len();
+    // Global sphere -> local sphere (u32::MAX: not here).
+    let mut local_sphere = vec![u32::MAX; n];
+    let mut map = PartMap::default();
+    let mut spheres = Spheres::with_capacity(mine.iter().map(|&b| world.bodies.list[b].count).sum());
+    let mut bodies = Bodies::default();
+    let g = &world.spheres;
+    for (local_body, &b) in mine.iter().enumerate() {
+        let body = &world.bodies.list[b];
+        // A ghost has no clump here (its owner integrates it): in the part it is a body without bonds, which
+        // touches others as the rigid body does (same spheres, same body mass, no contact within itself).
+        let kind = if owner[b] == rank { body.kind } else { BodyKind::Flexible };
+        bodies.list.push(Body { first: spheres.len(), count: body.count, kind });
+        map.body.push(b as u32);
+        for s in body.spheres() {
+            local_sphere[s] = spheres.len() as u32;
+            map.sphere.push(s as u32);
+            map.owned.push(owner[b] == rank);
+            spheres.position.push(g.position[s]);
+            spheres.velocity.push(g.velocity[s]);
+            spheres.angular_velocity.push(g.angular_velocity[s]);
+            spheres.orientation.push(g.orientation[s]);
+            spheres.radius.push(g.radius[s]);
+            spheres.mass.push(g.mass[s]);
+            spheres.inertia.push(g.inertia[s]);
+            spheres.force.push(g.force[s]);
+            spheres.torque.push(g.torque[s]);
+            spheres.body.push(local_body as u32);
+        }
+    }
+    // Exchange lists: my own spheres that part q needs, and my ghosts that part p owns, in global order.
+    map.sends = vec![Vec::new(); parts];
+    map.receives = vec![Vec::new(); parts];
+    for (q, wanted) in needed.iter().enumerate().filter(|(q, _)| *q != rank) {
+        for &b in wanted {
+            let body = &world.bodies.list[b];
+            if owner[b] == rank {
+                map.sends[q].extend(body.spheres().map(|s| local_sphere[s]));
+            }
+        }
+    }
+    for &b in mine.iter().filter(|&&b| owner[b] != rank) {
+        map.receives[owner[b]].extend(world.bodies.list[b].spheres().map(|s| local_sphere[s]));
+    }
+    let local = |s: u32| local_sphere[s as usize];
+    let bonds = &whole.bonds;
+    let mut part_bonds = BondsCheckpoint {
+        pairs: Vec::new(),
+        properties: Vec::new(),
+        states: Vec::new(),
+        broken: Vec::new(),
+        damper_force: Vec::new(),
+        damper_torque: Vec::new(),
+        damper_jump_work: if rank == 0 { bonds.damper_jump_work.clone() } else { ExactSum::new() },
+    };
+    // Only the own rods' bonds: a ghost is moved by its owner's state alone, never by its own loads.
+    let own_sphere = |s: u32| owner[world.spheres.body[s as usize] as usize] == rank;
+    for (k, &(i, j)) in bonds.pairs.iter().enumerate() {
+        if own_sphere(i) {
+            map.bond.push(k as u32);
+            part_bonds.pairs.push((local(i), local(j)));
+            part_bonds.properties.push(bonds.properties[k]);
+            part_bonds.states.push(bonds.states[k].clone());
+            part_bonds.broken.push(bonds.broken[k]);
+        }
+    }
+    if !bonds.damper_force.is_empty() {
+        part_bonds.damper_force = map.sphere.iter().map(|&s| bonds.damper_force[s as usize]).collect();
+        part_bonds.damper_torque = map.sphere.iter().map(|&s| bonds.damper_torque[s as usize]).collect();
+    }
+    let contacts = &whole.contacts;
+    let mut part_contacts = ContactsCheckpoint {
+        skin: contacts.skin,
+        self_contact: contacts.self_contact,
+        pairs: Vec::new(),
+        history: Vec::new(),
+    };
+    for (&(i, j), h) in contacts.pairs.iter().zip(&contacts.history) {
+        if local(i) != u32::MAX && local(j) != u32::MAX {
+            part_contacts.pairs.push((local(i), local(j)));
+            part_contacts.history.push(h.clone());
+        }
+    }
+    let mut local_body = vec![usize::MAX; world.bodies.list.len()];
+    for (k, &b) in mine.iter().enumerate() {
+        local_body[b] = k;
+    }
+    let clumps = whole
+        .clumps
+        .list
+        .iter()
+        .filter(|c| owner[c.body] == rank)
+        .map(|c| {
+            let mut clump = c.clone();
+            clump.body = local_body[c.body];
+            clump
+        })
+        .collect();
+    let ledger = if rank == 0 { whole.ledger.clone() } else { LedgerSums::default() };
+    let mut guard = whole.guard;
+    // The parts' own guards look for non-finite states only; the energy bound is checked on the whole.
+    guard.energy_growth_factor = None;
+    let part = Checkpoint {
+        world: World {
+            spheres,
+            bodies,
+            space: world.space.clone(),
+            time: world.time,
+            step: world.step,
+            gravity: world.gravity,
+        },
+        bonds: part_bonds,
+        contacts: part_contacts,
+        clumps: Clumps::with_list(clumps),
+        time_step: whole.time_step,
+        guard,
+        initial_total: whole.initial_total,
+        loads_ready: whole.loads_ready,
+        ledger,
+    };
+    (part, map)
+}

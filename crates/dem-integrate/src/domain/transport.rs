@@ -1,0 +1,109 @@
+//! How the parts of a decomposed domain talk: two collective operations, and an in-process transport (one
+//! thread per part) that tests the decomposition without MPI. The MPI transport is `dem-mpi`'s.
+//!
+//! Both operations are collective: every part calls them in the same order, and each returns only when all
+//! have contributed.
+
+use std::sync::{Arc, Barrier, Mutex};
+
+/// The messages a decomposed domain needs between its parts (ranks).
+pub trait Transport {
+    /// This part's index, `0..parts()`.
+    fn rank(&self) -> usize;
+    /// How many parts there are.
+    fn parts(&self) -> usize;
+    /// Every part's bytes, in rank order (this part's own included).
+    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>>;
+    /// Sends `outgoing[q]` to part `q` (this part's own entry is ignored) and returns what each part sent
+    /// here (empty for this part).
+    fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>>;
+}
+
+/// One part alone: nothing to exchange.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Alone;
+
+impl Transport for Alone {
+    fn rank(&self) -> usize {
+        0
+    }
+
+    fn parts(&self) -> usize {
+        1
+    }
+
+    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
+        vec![mine.to_vec()]
+    }
+
+    fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        vec![Vec::new(); outgoing.len()]
+    }
+}
+
+/// What the threads of an [`InProcess`] transport share.
+struct Shared {
+    barrier: Barrier,
+    gathered: Mutex<Vec<Vec<u8>>>,
+    /// `mail[from][to]`.
+    mail: Mutex<Vec<Vec<Vec<f64>>>>,
+}
+
+/// Parts as threads of one process (for tests): [`InProcess::parts`] makes one handle per part.
+#[derive(Clone)]
+pub struct InProcess {
+    rank: usize,
+    parts: usize,
+    shared: Arc<Shared>,
+}
+
+impl InProcess {
+    /// One handle for each of `parts` parts, to be moved to one thread each.
+    pub fn parts(parts: usize) -> Vec<InProcess> {
+        let shared = Arc::new(Shared {
+            barrier: Barrier::new(parts),
+            gathered: Mutex::new(vec![Vec::new(); parts]),
+            mail: Mutex::new(vec![vec![Vec::new(); parts]; parts]),
+        });
+        (0..parts).map(|rank| InProcess { rank, parts, shared: shared.clone() }).collect()
+    }
+}
+
+impl Transport for InProcess {
+    fn rank(&self) -> usize {
+        self.rank
+    }
+
+    fn parts(&self) -> usize {
+        self.parts
+    }
+
+    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
+        self.shared.gathered.lock().expect("a part panicked")[self.rank] = mine.to_vec();
+        self.shared.barrier.wait();
+        let all = self.shared.gathered.lock().expect("a part panicked").clone();
+        // Nobody writes again before everyone has read.
+        self.shared.barrier.wait();
+        all
+    }
+
+    fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        {
+            let mut mail = self.shared.mail.lock().expect("a part panicked");
+            for (to, message) in outgoing.iter().enumerate() {
+                if to != self.rank {
+                    mail[self.rank][to] = message.clone();
+                }
+            }
+        }
+        self.shared.barrier.wait();
+        let received = {
+            let mail = self.shared.mail.lock().expect("a part panicked");
+            (0..self.parts)
+                .map(|from| if from == self.rank { Vec::new() } else { mail[from][self.rank].clone() })
+                .collect()
+        };
+        self.shared.barrier.wait();
+        received
+    }
+}

@@ -1,0 +1,144 @@
+//! A shear flow decomposed over 2 and 3 parts (threads standing in for MPI ranks) gives the one-part run's
+//! state bit for bit: flexible damped rods, rigid clumps, frictional contacts (tangential history that
+//! must follow the pairs across parts), with refreshes (migrations) along the way and the whole read in
+//! the middle, as a sampling run reads it.
+//!
+//! The cell is that of `shear_flow.rs` (rods of 6 spheres at solid fraction 0.1) made 3 times taller: 2 x 6
+//! x 2 rod lengths, 165 rods, so that each part holds only some of them (a slab of 12 mm or 18 mm, its rods'
+//! overhang and the ghost range, 1.5 mm, out of 36 mm); 600 steps at `dt = 2e-6 s` and 100/s carry the
+//! fastest spheres `1.8 m/s x 1.2 ms = 2 mm`, past the refresh margin (half a sphere radius moved triggers
+//! one), so rods migrate between parts.
+
+use dem_bond::{BondLaw, PotyondyCundall};
+use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
+use dem_core::{BondMaterial, ContactMaterial};
+use dem_integrate::domain::{Distributed, DomainError, InProcess};
+use dem_scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
+use dem_shear::{ShearFrame, rod_stress};
+
+const ROD: RodGeometry = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
+const STEPS: u64 = 600;
+
+fn scene(model: RodModel, friction: f64) -> ShearCellScene {
+    ShearCellScene {
+        rod: ROD,
+        model,
+        bond_law: Default::default(),
+        contact: ContactMaterial::new(1e8, 0.3, friction, 0.010650).unwrap(),
+        contact_law: None,
+        calibrate_cor: None,
+        bond_strength: None,
+        solid_fraction: 0.1,
+        box_edges: BoxEdges::RodLengths(2.0, 6.0, 2.0),
+        shear_rate: 100.0,
+        seed: 3,
+        time_step: dem_integrate::TimeStep::Fixed(2e-6),
+        allow_unstable_time_step: false,
+        total_strain: 1.0,
+        averaging_start_strain: 0.5,
+        sample_interval_strain: 0.01,
+        averaging_blocks: 4,
+        max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
+    }
+}
+
+/// What is compared: the whole checkpoint as text (every state bit), the energy ledger's bits and the
+/// rod stress (from the touching records).
+fn fingerprint<C: ContactLaw, B: BondLaw>(
+    simulation: &dem_scene::shear_cell::ShearSimulation<C, B>,
+    frame: &ShearFrame,
+) -> (String, Vec<u64>) {
+    let text = ron::to_string(&simulation.checkpoint()).unwrap();
+    let e = simulation.energy();
+    let stress = rod_stress(simulation, frame);
+    let mut bits: Vec<u64> = [
+        e.global_kinetic,
+        e.local_kinetic,
+        e.bond_potential,
+        e.contact_elastic,
+        e.dissipated_contact,
+        e.dissipated_bond,
+    ]
+    .iter()
+    .map(|v| v.to_bits())
+    .collect();
+    bits.extend(stress.kinetic.iter().chain(stress.collisional.iter()).map(|v| v.to_bits()));
+    (text, bits)
+}
+
+fn compare<C, B>(scene: &ShearCellScene, make_contact: &(impl Fn(&ContactMaterial) -> C + Sync), bond_law: &B)
+where
+    C: ContactLaw + Clone,
+    B: BondLaw + Clone + Sync,
+{
+    let (mut one, _) = shear_cell_simulation(scene, make_contact, bond_law).unwrap();
+    let frame = ShearFrame::of_box(&one.world.space, scene.shear_rate);
+    one.prepare().unwrap();
+    one.run(STEPS / 2).unwrap();
+    let middle = fingerprint(&one, &frame);
+    one.run(STEPS / 2).unwrap();
+    let end = fingerprint(&one, &frame);
+    for parts in [2, 3] {
+        let results: Vec<_> = std::thread::scope(|scope| {
+            let handles: Vec<_> = InProcess::parts(parts)
+                .into_iter()
+                .map(|transport| {
+                    let frame = &frame;
+                    scope.spawn(move || {
+                        let (simulation, _) = shear_cell_simulation(scene, make_contact, bond_law).unwrap();
+                        let mut part = Distributed::new(simulation, &transport).unwrap();
+                        part.run(STEPS / 2).unwrap();
+                        let middle = fingerprint(part.whole().unwrap(), frame);
+                        part.run(STEPS / 2).unwrap();
+                        let end = fingerprint(part.whole().unwrap(), frame);
+                        (middle, end, part.stats())
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for (rank, (m, e, stats)) in results.iter().enumerate() {
+            assert!(stats.refreshes >= 3, "{parts} parts: too few refreshes to test migration: {stats:?}");
+            let total = one.world.spheres.len();
+            assert!(stats.ghost_spheres > 0 && stats.own_spheres + stats.ghost_spheres < total, "{total}: {stats:?}");
+            assert!(
+                m.0 == middle.0,
+                "{:?}, {parts} parts, rank {rank}: the state differs at step {}",
+                scene.model,
+                STEPS / 2
+            );
+            assert_eq!(m.1, middle.1, "{:?}, {parts} parts, rank {rank}: energies or stress differ", scene.model);
+            assert!(e.0 == end.0, "{:?}, {parts} parts, rank {rank}: the state differs at step {STEPS}", scene.model);
+            assert_eq!(e.1, end.1, "{:?}, {parts} parts, rank {rank}: energies or stress differ", scene.model);
+        }
+    }
+}
+
+#[test]
+fn flexible_damped_rods_on_two_and_three_parts_match_one_bit_for_bit() {
+    let bonds = BondMaterial::new(1e7, 0.3, 0.676).unwrap();
+    compare(&scene(RodModel::Flexible(bonds), 0.0), &frictionless_hertz, &PotyondyCundall);
+}
+
+#[test]
+fn frictional_contacts_keep_their_history_across_parts() {
+    let bonds = BondMaterial::new(1e7, 0.3, 0.0).unwrap();
+    compare(&scene(RodModel::Flexible(bonds), 0.5), &hertz_mindlin, &PotyondyCundall);
+}
+
+#[test]
+fn rigid_clumps_on_two_and_three_parts_match_one_bit_for_bit() {
+    compare(&scene(RodModel::Rigid, 0.3), &hertz_mindlin, &PotyondyCundall);
+}
+
+#[test]
+fn a_domain_too_thin_for_the_parts_is_refused_with_the_most_it_allows() {
+    let scene = scene(RodModel::Rigid, 0.0);
+    let transports = InProcess::parts(25);
+    let (simulation, _) = shear_cell_simulation(&scene, &frictionless_hertz, &PotyondyCundall).unwrap();
+    // The longest edge that may be cut is y, 36 mm; ghost range 2 r + r = 1.5 mm: at most 24 slabs.
+    match Distributed::new(simulation, &transports[0]) {
+        Err(DomainError::TooThin { most, parts, .. }) => assert_eq!((most, parts), (24, 25)),
+        other => panic!("expected TooThin, got {:?}", other.err()),
+    }
+}
