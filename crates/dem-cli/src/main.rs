@@ -10,6 +10,7 @@
 //! - `dem bench`: throughput in sphere-steps per second on named scenes.
 
 mod bench;
+mod ranks;
 mod run;
 mod sweep;
 
@@ -152,6 +153,19 @@ enum SweepCommand {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let ranks = match ranks::Ranks::start() {
+        Ok(ranks) => ranks,
+        Err(error) => {
+            eprintln!("error: {}", message(&error));
+            return ExitCode::FAILURE;
+        }
+    };
+    if ranks.count() > 1 && !matches!(cli.command, Command::Run { .. }) {
+        if ranks.rank() == 0 {
+            eprintln!("error: only `dem run` runs on several MPI ranks; run the other commands without mpirun");
+        }
+        return ExitCode::FAILURE;
+    }
     // Each command checks its input first, then owns its output folder while it writes it (locked, with a
     // manifest; see `output.rs`).
     let outcome = match cli.command {
@@ -165,11 +179,11 @@ fn main() -> ExitCode {
             ..
         } => {
             let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
-            run::resume(&checkpoint, out.as_deref(), flags, force)
+            run::resume(&checkpoint, out.as_deref(), flags, force, &ranks)
         }
         Command::Run { scene, resume: None, out, snapshot_every, snapshot_format, checkpoint_every, force } => {
             let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
-            run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force)
+            run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force, &ranks)
         }
         Command::Sweep { merge: Some(SweepCommand::Merge { sweep, folders, out }), .. } => {
             dem_batch::merge::merge(&sweep, &folders, &out).map_err(anyhow::Error::from)
@@ -205,7 +219,12 @@ fn main() -> ExitCode {
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(error) => {
-            eprintln!("error: {}", message(&error));
+            if ranks.count() > 1 {
+                eprintln!("error (rank {} of {}): {}", ranks.rank(), ranks.count(), message(&error));
+            } else {
+                eprintln!("error: {}", message(&error));
+            }
+            ranks.abort_others(1);
             ExitCode::FAILURE
         }
     }

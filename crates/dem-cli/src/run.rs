@@ -1,9 +1,10 @@
 //! `dem run`: one scene (or the resume of a shear flow from its checkpoint) into its output folder, and its
 //! summary printed.
 
+use crate::ranks::Ranks;
 use anyhow::{Context, Result, bail};
 use dem_batch::{collision_run, general_run, shear_run};
-use dem_files::checkpoint::{CheckpointFile, Resumable, RunOptions};
+use dem_files::checkpoint::{CheckpointFile, CheckpointWriter, Resumable, RunOptions};
 use dem_files::laws::ShearStart;
 use dem_files::{DEFAULT_SCENE, SceneFile, parse, read};
 use dem_output::{OutputFolder, Reuse, SnapshotFormat};
@@ -11,9 +12,15 @@ use std::path::Path;
 
 /// Continues the shear flow of the checkpoint file `checkpoint` in its own folder (the folder of the run
 /// that wrote it), with the options that run was started with: an option given again must agree.
-pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: bool) -> Result<()> {
+///
+/// On several MPI ranks the flow is decomposed over them (a checkpoint resumes on any number of ranks); rank
+/// 0 writes, the others compute only.
+pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: bool, ranks: &Ranks) -> Result<()> {
     let text = std::fs::read_to_string(checkpoint).with_context(|| format!("cannot read {}", checkpoint.display()))?;
     let origin = checkpoint.display().to_string();
+    if ranks.rank() > 0 {
+        return compute_only(ShearStart::Checkpoint { text: &text, origin: &origin });
+    }
     let CheckpointFile::ShearFlow(Resumable { options, .. }) =
         dem_files::checkpoint::parse::<serde::de::IgnoredAny>(&text, &origin)?;
     for (flag, given, kept) in [
@@ -50,6 +57,13 @@ pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: 
     Ok(output.complete()?)
 }
 
+/// A shear flow on a rank other than 0: the same steps and collectives as rank 0, nothing written.
+fn compute_only(start: ShearStart<'_>) -> Result<()> {
+    let none = CheckpointWriter { path: Default::default(), options: RunOptions::default() };
+    dem_files::laws::shear(start, &mut |_, _| {}, &none)?;
+    Ok(())
+}
+
 /// `--snapshot-every` and `--checkpoint-every` as given on the command line (`None`: not given).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct OptionFlags {
@@ -63,7 +77,10 @@ pub struct OptionFlags {
 
 /// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow writes
 /// `checkpoint.ron` every `checkpoint_every` samples (0: never).
-pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) -> Result<()> {
+///
+/// On several MPI ranks a shear flow is decomposed over them: rank 0 checks, plans and writes, the others
+/// compute only. A two-rod collision runs on rank 0 alone; a general scene is refused (not decomposed yet).
+pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ranks: &Ranks) -> Result<()> {
     let options = RunOptions {
         snapshot_every: flags.snapshot_every.unwrap_or(10),
         checkpoint_every: flags.checkpoint_every.unwrap_or(0),
@@ -74,6 +91,21 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool) ->
         None => (DEFAULT_SCENE.to_string(), "embedded configs/two_rod_collision.ron".to_string()),
     };
     let file = parse(&text, &origin)?;
+    if ranks.count() > 1 {
+        match &file {
+            SceneFile::ShearFlow(scene) if ranks.rank() > 0 => return compute_only(ShearStart::Scene(scene)),
+            SceneFile::ShearFlow(_) => {}
+            SceneFile::TwoRodCollision(_) if ranks.rank() > 0 => return Ok(()),
+            SceneFile::TwoRodCollision(_) => {
+                eprintln!("a two-rod collision runs on rank 0 alone (two rods: nothing to decompose)")
+            }
+            SceneFile::Scene(_) => bail!(
+                "{origin}: a general scene (walls, gravity, open boundaries) runs on one rank only in this version; \
+                 shear flows run on several"
+            ),
+            SceneFile::Sweep(_) => bail!("{origin} holds a sweep: run it with `dem sweep {origin}` (without mpirun)"),
+        }
+    }
     if file.is_sweep() {
         bail!("{origin} holds a sweep: run it with `dem sweep {origin}`");
     }

@@ -148,7 +148,7 @@ pub fn shear_scene(scene: &ShearCellScene, observe: &mut Observer<'_, ShearedBox
     shear(ShearStart::Scene(scene), observe, &none)
 }
 
-fn shear_with<C: ContactLaw, B: BondLaw + Clone>(
+fn shear_with<C: ContactLaw + Clone, B: BondLaw + Clone>(
     start: ShearStart<'_>,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,

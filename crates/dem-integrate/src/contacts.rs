@@ -88,6 +88,9 @@ pub struct Contacts<C: ContactLaw> {
     /// The walls the spheres touch (none unless attached with [`crate::Simulation::with_walls`]); not part
     /// of a checkpoint: a resumed simulation gets them again from its scene.
     pub(crate) walls: WallSets,
+    /// The touching pairs and history of the checkpoint this was resumed from, until the next evaluation
+    /// (which alone knows which pairs touch): a checkpoint taken before it keeps them.
+    resumed: Option<ContactsCheckpoint<C::History>>,
 }
 
 /// Spheres per chunk of the per-sphere sum of contact loads (a fixed size, so that the energy sums are
@@ -109,6 +112,7 @@ impl<C: ContactLaw> Contacts<C> {
             sphere_pairs: Vec::new(),
             partials: Vec::new(),
             walls: WallSets::default(),
+            resumed: None,
         }
     }
 
@@ -228,7 +232,9 @@ impl<C: ContactLaw> Contacts<C> {
     /// that touched in the last evaluation with their history (every other pair's history is the default).
     pub(crate) fn checkpoint(&self) -> ContactsCheckpoint<C::History> {
         let (mut pairs, mut history) = (Vec::new(), Vec::new());
-        if C::KEEPS_HISTORY {
+        if let Some(resumed) = &self.resumed {
+            (pairs, history) = (resumed.pairs.clone(), resumed.history.clone());
+        } else if C::KEEPS_HISTORY {
             for ((record, h), pair) in self.records.iter().zip(&self.history).zip(self.list.pairs()) {
                 if record.touching {
                     pairs.push(*pair);
@@ -251,8 +257,9 @@ impl<C: ContactLaw> Contacts<C> {
         let mut contacts = Self::new(checkpoint.skin, checkpoint.self_contact);
         contacts.body_mass = world.body_mass_of_spheres();
         if C::KEEPS_HISTORY {
-            contacts.old_pairs = checkpoint.pairs;
-            contacts.old_history = checkpoint.history;
+            contacts.old_pairs = checkpoint.pairs.clone();
+            contacts.old_history = checkpoint.history.clone();
+            contacts.resumed = Some(checkpoint);
         }
         contacts.rebuild(world, bonds)?;
         Ok(contacts)
@@ -271,6 +278,7 @@ impl<C: ContactLaw> Contacts<C> {
         owned: &[bool],
         time_step: f64,
     ) -> (ExactSum, ExactSum) {
+        self.resumed = None;
         {
             let spheres = &world.spheres;
             let space = &world.space;

@@ -16,6 +16,7 @@ use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
+use dem_integrate::domain::{Distributed, Stepper};
 use dem_integrate::{Guard, Simulation, TimeStepAdvice, World, rod_energy};
 use dem_shear::lees_edwards::LeesEdwards;
 use dem_shear::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
@@ -117,7 +118,7 @@ pub fn build_shear_cell(scene: &ShearCellScene) -> Result<World<ShearedBox>, She
 /// Runs a shear cell with the contact law `make_contact(material)` and the bond law `bond_law`;
 /// `observe` is called at every sample with the world and the bond pairs (progress: the strain is
 /// `gamma_dot t`; snapshots).
-pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
+pub fn run_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
     scene: &ShearCellScene,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
@@ -128,7 +129,7 @@ pub fn run_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
 
 /// [`run_shear_cell`], handing a [`ShearCheckpoint`] to `save` every `checkpoint_every` samples (0: never;
 /// the first sample, at strain 0, counts as one). [`crate::resume_shear_cell`] continues from any of them.
-pub fn run_shear_cell_with_checkpoints<C: ContactLaw, B: BondLaw + Clone>(
+pub fn run_shear_cell_with_checkpoints<C: ContactLaw + Clone, B: BondLaw + Clone>(
     scene: &ShearCellScene,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
@@ -195,26 +196,60 @@ pub(crate) struct ShearRun<C: ContactLaw, B: BondLaw> {
     pub stable_time_step: f64,
 }
 
-impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
+impl<C: ContactLaw + Clone, B: BondLaw + Clone> ShearRun<C, B> {
     /// Steps to the scene's total strain, sampling (and checkpointing every `checkpoint_every` samples),
-    /// then averages.
+    /// then averages; on the ranks of an installed transport ([`dem_integrate::domain::install`]), the
+    /// cell decomposed over them (every rank returns the same result).
     pub(crate) fn finish(
-        mut self,
+        self,
         observe: &mut Observer<'_, ShearedBox>,
         checkpoint_every: usize,
         save: &mut SaveCheckpoint<'_, C::History, B::State>,
     ) -> Result<ShearCellResult, ShearCellError> {
-        let (scene, dt) = (&self.scene, self.simulation.time_step());
-        let simulation = &mut self.simulation;
-        let samples = &mut self.samples;
+        let ShearRun { scene, simulation, samples, stable_time_step } = self;
+        let dt = simulation.time_step();
         let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
+        let run = ShearLoop { scene: &scene, samples, stable_time_step, dt, frame };
+        match dem_integrate::domain::installed() {
+            Some(transport) => {
+                let mut parts = Distributed::new(simulation, &*transport)?;
+                run.finish(&mut parts, observe, checkpoint_every, save)
+            }
+            None => {
+                let mut simulation = simulation;
+                run.finish(&mut simulation, observe, checkpoint_every, save)
+            }
+        }
+    }
+}
+
+/// The loop of a shear cell under way, over one simulation or the parts of one.
+struct ShearLoop<'a> {
+    scene: &'a ShearCellScene,
+    samples: Vec<ShearSample>,
+    stable_time_step: f64,
+    dt: f64,
+    frame: ShearFrame,
+}
+
+impl ShearLoop<'_> {
+    fn finish<C: ContactLaw, B: BondLaw>(
+        mut self,
+        stepper: &mut impl Stepper<ShearedBox, C, B, LeesEdwards>,
+        observe: &mut Observer<'_, ShearedBox>,
+        checkpoint_every: usize,
+        save: &mut SaveCheckpoint<'_, C::History, B::State>,
+    ) -> Result<ShearCellResult, ShearCellError> {
+        let (scene, dt, frame) = (self.scene, self.dt, &self.frame);
+        let samples = &mut self.samples;
         let strain_per_step = scene.shear_rate * dt;
         let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
         let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
-        while simulation.world.step < total_steps {
-            simulation.step()?;
-            if simulation.world.step.is_multiple_of(sample_every) {
-                let s = sample(simulation, &frame);
+        while stepper.steps() < total_steps {
+            stepper.step()?;
+            if stepper.steps().is_multiple_of(sample_every) {
+                let simulation = stepper.whole()?;
+                let s = sample(simulation, frame);
                 if let Some(what) = s.non_finite() {
                     return Err(ShearCellError::BlownUp { step: simulation.world.step, strain: s.strain, what });
                 }
@@ -231,10 +266,11 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
                 }
             }
         }
+        let simulation = stepper.whole()?;
         let first = samples.partition_point(|s| s.strain < scene.averaging_start_strain);
         let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
         let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
-        let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
+        let work_balance = work_balance(&samples[first..], frame, scene.averaging_blocks);
         let estimates = [
             ("tau*", averages.shear_stress),
             ("kinetic tau*", averages.shear_stress_kinetic),

@@ -16,7 +16,7 @@ use dem_shear::lees_edwards::LeesEdwards;
 /// Continues the shear cell of `checkpoint` to its total strain with the laws its scene names (the caller
 /// makes them, as for [`crate::run_shear_cell`]); `observe` sees every later sample, and `save` every
 /// `checkpoint_every`-th one, counted from the start of the run.
-pub fn resume_shear_cell<C: ContactLaw, B: BondLaw + Clone>(
+pub fn resume_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
     checkpoint: ShearCheckpoint<C::History, B::State>,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
@@ -64,7 +64,11 @@ fn restore<C: ContactLaw, B: BondLaw + Clone>(
         scene.impact_speed(),
     );
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
-    if dt != simulation.time_step() || advice.stable.limit != stable_time_step {
+    // The limit is recomputed from the present state (a rigid rod's from its spheres' present positions), so
+    // it may differ from the stored one by round-off (2e-15 relative seen): 1e-12 is far below any edit of a
+    // scene, and the run goes on with the stored step.
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    if !close(dt, simulation.time_step()) || !close(advice.stable.limit, stable_time_step) {
         return Err(inconsistent(format!(
             "time step {:e} s (stable limit {stable_time_step:e} s), but the scene gives {dt:e} s (limit {:e} s)",
             simulation.time_step(),

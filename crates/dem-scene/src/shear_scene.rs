@@ -113,6 +113,9 @@ pub enum ShearCellError {
     /// The run blew up.
     #[error(transparent)]
     Step(#[from] StepError),
+    /// The cell cannot be decomposed over the ranks it was started on.
+    #[error(transparent)]
+    Domain(#[from] dem_integrate::domain::DomainError),
     /// A checkpoint cannot be resumed.
     #[error(transparent)]
     Checkpoint(#[from] CheckpointError),
@@ -159,6 +162,7 @@ impl ShearCellError {
             ShearCellError::TimeStep(_) => Some("time_step".into()),
             ShearCellError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
             ShearCellError::Calibration(_) => Some("calibrate_cor".into()),
+            ShearCellError::Domain(_) => Some("box_edges".into()),
             ShearCellError::Step(_)
             | ShearCellError::Checkpoint(_)
             | ShearCellError::Save(_)

@@ -5,16 +5,19 @@
 //! - [`split`]: a part cut out of the whole, in global order;
 //! - [`PartState`] and [`assemble`]: what a part hands the others at a refresh, and the whole rebuilt;
 //! - [`Distributed`]: a part stepping, exchanging ghosts and status, refreshing;
+//! - [`Stepper`]: what a run loop steps, one part or many; [`install`]: the transport of a front end;
 //! - [`Transport`]: the two collective operations it needs ([`InProcess`] threads here, MPI in `dem-mpi`).
 
 mod distributed;
 mod part_state;
 mod slabs;
 mod split;
+mod stepper;
 mod transport;
 
 pub use distributed::{Distributed, DomainStats};
 pub use part_state::{PartState, assemble};
 pub use slabs::{DomainError, Slabs};
 pub use split::{PartMap, split};
+pub use stepper::{Stepper, install, installed};
 pub use transport::{Alone, InProcess, Transport};

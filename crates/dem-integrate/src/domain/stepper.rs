@@ -1,0 +1,74 @@
+//! What a scene's run loop steps: a [`Simulation`] on one part, or a [`Distributed`] part of one, behind one
+//! trait, so that the loops (shear flows, general scenes) are written once; and the transport a front end
+//! installs for the runs of this thread (`mpirun` of a binary built with MPI).
+
+use super::distributed::Distributed;
+use super::transport::Transport;
+use crate::error::StepError;
+use crate::hooks::StepHook;
+use crate::stepper::Simulation;
+use dem_bond::BondLaw;
+use dem_contact::ContactLaw;
+use dem_geometry::Space;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+/// Steps a simulation, and shows the whole of it.
+pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
+    /// One step (collective on a decomposed domain).
+    fn step(&mut self) -> Result<(), StepError>;
+    /// Steps taken.
+    fn steps(&self) -> u64;
+    /// The whole simulation now (collective on a decomposed domain).
+    fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError>;
+}
+
+impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Stepper<S, C, B, H> for Simulation<S, C, B, H> {
+    fn step(&mut self) -> Result<(), StepError> {
+        Simulation::step(self)
+    }
+
+    fn steps(&self) -> u64 {
+        self.world.step
+    }
+
+    fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError> {
+        Ok(self)
+    }
+}
+
+impl<S, C, B, H, T> Stepper<S, C, B, H> for Distributed<'_, S, C, B, H, T>
+where
+    S: Space + Clone,
+    C: ContactLaw + Clone,
+    B: BondLaw + Clone,
+    H: StepHook<S> + Clone,
+    T: Transport + ?Sized,
+{
+    fn step(&mut self) -> Result<(), StepError> {
+        Distributed::step(self)
+    }
+
+    fn steps(&self) -> u64 {
+        Distributed::steps(self)
+    }
+
+    fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError> {
+        Distributed::whole(self)
+    }
+}
+
+thread_local! {
+    static INSTALLED: RefCell<Option<Rc<dyn Transport>>> = const { RefCell::new(None) };
+}
+
+/// Installs `transport` for the runs of this thread: a scene run loop that finds one with more than one part
+/// decomposes its simulation over them.
+pub fn install(transport: Rc<dyn Transport>) {
+    INSTALLED.with(|t| *t.borrow_mut() = Some(transport));
+}
+
+/// The transport installed for this thread, if it has more than one part.
+pub fn installed() -> Option<Rc<dyn Transport>> {
+    INSTALLED.with(|t| t.borrow().clone()).filter(|t| t.parts() > 1)
+}

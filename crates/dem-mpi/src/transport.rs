@@ -1,0 +1,97 @@
+//! `MPI_COMM_WORLD` as a [`Transport`].
+
+use dem_integrate::domain::Transport;
+use mpi::Count;
+use mpi::datatype::{Partition, PartitionMut};
+use mpi::environment::Universe;
+use mpi::topology::SimpleCommunicator;
+use mpi::traits::*;
+
+/// `MPI_COMM_WORLD` of an initialised MPI environment (finalised when dropped).
+pub struct MpiTransport {
+    world: SimpleCommunicator,
+    _universe: Universe,
+}
+
+impl MpiTransport {
+    /// Initialises MPI; `None` if it was initialised already.
+    pub fn initialize() -> Option<MpiTransport> {
+        let universe = mpi::initialize()?;
+        Some(MpiTransport { world: universe.world(), _universe: universe })
+    }
+
+    /// Ends every rank of the job at once with `code` (after a rank's error has been printed), so that no
+    /// rank waits for one that will never come.
+    pub fn abort(&self, code: i32) -> ! {
+        self.world.abort(code)
+    }
+
+    /// The name of the MPI library (e.g. "Open MPI v4.1.4 …").
+    pub fn library_version() -> String {
+        mpi::environment::library_version().unwrap_or_else(|_| "unknown MPI library".into())
+    }
+}
+
+/// Displacements of consecutive blocks of `counts`.
+fn displacements(counts: &[Count]) -> Vec<Count> {
+    counts
+        .iter()
+        .scan(0, |offset, &count| {
+            let at = *offset;
+            *offset += count;
+            Some(at)
+        })
+        .collect()
+}
+
+fn count(len: usize) -> Count {
+    Count::try_from(len).expect("an MPI message above 2^31 elements")
+}
+
+impl Transport for MpiTransport {
+    fn rank(&self) -> usize {
+        self.world.rank() as usize
+    }
+
+    fn parts(&self) -> usize {
+        self.world.size() as usize
+    }
+
+    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
+        let parts = self.parts();
+        let mut counts = vec![0 as Count; parts];
+        self.world.all_gather_into(&count(mine.len()), &mut counts[..]);
+        let displs = displacements(&counts);
+        let total: usize = counts.iter().map(|&c| c as usize).sum();
+        let mut buffer = vec![0u8; total];
+        {
+            let mut partition = PartitionMut::new(&mut buffer[..], &counts[..], &displs[..]);
+            self.world.all_gather_varcount_into(mine, &mut partition);
+        }
+        counts.iter().zip(&displs).map(|(&c, &d)| buffer[d as usize..(d + c) as usize].to_vec()).collect()
+    }
+
+    fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let (parts, rank) = (self.parts(), self.rank());
+        let send_counts: Vec<Count> =
+            outgoing.iter().enumerate().map(|(q, m)| if q == rank { 0 } else { count(m.len()) }).collect();
+        let mut receive_counts = vec![0 as Count; parts];
+        self.world.all_to_all_into(&send_counts[..], &mut receive_counts[..]);
+        let flat: Vec<f64> =
+            outgoing.iter().enumerate().filter(|(q, _)| *q != rank).flat_map(|(_, m)| m.iter().copied()).collect();
+        let send_displs = displacements(&send_counts);
+        let receive_displs = displacements(&receive_counts);
+        let total: usize = receive_counts.iter().map(|&c| c as usize).sum();
+        let mut buffer = vec![0f64; total];
+        {
+            let send = Partition::new(&flat[..], &send_counts[..], &send_displs[..]);
+            let mut receive = PartitionMut::new(&mut buffer[..], &receive_counts[..], &receive_displs[..]);
+            self.world.all_to_all_varcount_into(&send, &mut receive);
+        }
+        receive_counts
+            .iter()
+            .zip(&receive_displs)
+            .map(|(&c, &d)| buffer[d as usize..(d + c) as usize].to_vec())
+            .collect()
+    }
+}

@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# The MPI check of CI: `dem` built with `--features mpi` runs each scene of tests/mpi/ on 1 rank (no
+# launcher), and under `mpirun -np 1`, `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv,
+# stress.svg, summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be
+# the same byte for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
+# uninterrupted run's files. Needs Open MPI (Debian: libopenmpi-dev openmpi-bin libclang-dev).
+#
+#   scripts/mpi_check.sh [--work DIR]
+set -euo pipefail
+repo="$(cd "$(dirname "$0")/.." && pwd)"
+work="$repo/target/mpi-check"
+[[ "${1:-}" == "--work" ]] && work="$2"
+rm -rf "$work" && mkdir -p "$work"
+cd "$repo"
+cargo build --locked -p dem-cli --features mpi
+dem="$repo/target/debug/dem"
+# Open MPI refuses root unless told; more ranks than cores need --oversubscribe.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+export RAYON_NUM_THREADS=1
+mpi() { local n="$1"; shift; mpirun --oversubscribe -np "$n" "$@"; }
+same() { # same DIR_A DIR_B: every file of A is in B with the same bytes (summary.txt without wall time)
+    local a="$1" b="$2" failed=0
+    while IFS= read -r file; do
+        if [[ "$file" == */summary.txt ]]; then
+            cmp -s <(grep -v "wall time" "$a/$file") <(grep -v "wall time" "$b/$file") || { echo "differs: $b/$file"; failed=1; }
+        elif [[ "$file" != *manifest* && "$file" != *.lock ]]; then
+            cmp -s "$a/$file" "$b/$file" || { echo "differs: $b/$file"; failed=1; }
+        fi
+    done < <(cd "$a" && find . -type f | sort)
+    return $failed
+}
+status=0
+for scene in tests/mpi/*.ron; do
+    name="$(basename "$scene" .ron)"
+    echo "== $name"
+    mkdir -p "$work/$name"
+    "$dem" run "$scene" --out "$work/$name/alone" --checkpoint-every 4 --snapshot-every 5 > "$work/$name/alone.out"
+    for n in 1 2 3; do
+        mpi "$n" "$dem" run "$scene" --out "$work/$name/np$n" --checkpoint-every 4 --snapshot-every 5 > "$work/$name/np$n.out"
+        if same "$work/$name/alone" "$work/$name/np$n"; then echo "   $n ranks: the same files"; else status=1; fi
+    done
+    # A checkpoint of 3 ranks (the last one written, at sample 20 of 21) resumed on 2 ranks and on 1.
+    for n in 2 1; do
+        cp -r "$work/$name/np3" "$work/$name/resume$n"
+        rm -f "$work/$name/resume$n"/*.lock
+        mpi "$n" "$dem" run --resume "$work/$name/resume$n/checkpoint.ron" > "$work/$name/resume$n.out"
+        if same "$work/$name/alone" "$work/$name/resume$n"; then echo "   3-rank checkpoint resumed on $n: the same files"; else status=1; fi
+    done
+done
+# A binary built without MPI refuses a launch on several ranks.
+cargo build --locked -p dem-cli
+if mpi 2 "$repo/target/debug/dem" run tests/mpi/shear_rods.ron --out "$work/refused" 2> "$work/refused.err"; then
+    echo "a dem without MPI ran on 2 ranks"; status=1
+elif grep -q "built without MPI" "$work/refused.err"; then
+    echo "== without MPI: a launch on 2 ranks is refused"
+else
+    cat "$work/refused.err"; status=1
+fi
+exit $status
