@@ -108,11 +108,24 @@ pub fn run_in(
         );
     }
     for (name, estimate) in &result.measured {
-        if estimate.error > 0.0 {
-            text += &format!("{name}: {:.4} ± {:.4}\n", estimate.mean, estimate.error);
+        if estimate.effective_samples.is_finite() {
+            let n_eff = estimate.effective_samples;
+            text += &format!("{name}: {:.4} ± {:.4} (n_eff {n_eff:.0})\n", estimate.mean, estimate.error);
         } else {
             text += &format!("{name}: {:.4}\n", estimate.mean);
         }
+    }
+    if result.measured.iter().any(|(_, e)| e.effective_samples.is_finite()) {
+        text += &format!("{}\n", dem_shear::statistics::ESTIMATOR);
+    }
+    let unconverged: Vec<&str> =
+        result.measured.iter().filter(|(_, e)| !e.converged).map(|(name, _)| name.as_str()).collect();
+    if !unconverged.is_empty() {
+        text += &format!(
+            "warning: the error of {} has not converged: the series is too short for its correlation time, and \
+             the error is likely too small (measure over a longer time, or run replicas)\n",
+            unconverged.join(", ")
+        );
     }
     text += &format!("wall time: {wall:.2} s\n");
     write_atomically(&out.join("summary.txt"), |o| o.write_all(text.as_bytes()))?;

@@ -23,6 +23,56 @@ fn estimate(e: &Estimate) -> String {
     format!("{:.4} ± {:.4}", e.mean, e.error)
 }
 
+/// The lines on the error bars: each one's effective samples, the estimator, and warnings where an error has
+/// not converged or the window's halves differ.
+fn error_lines(result: &ShearCellResult) -> String {
+    let a = &result.averages;
+    let named = [
+        ("tau*", a.shear_stress),
+        ("kinetic", a.shear_stress_kinetic),
+        ("collisional", a.shear_stress_collisional),
+        ("-P_yx*", a.shear_stress_yx),
+        ("virial", a.virial_shear_stress),
+        ("P_xx*", a.normal_stress[0]),
+        ("P_yy*", a.normal_stress[1]),
+        ("P_zz*", a.normal_stress[2]),
+    ];
+    let counts: Vec<String> = named.iter().map(|(n, e)| format!("{n} {:.0}", e.effective_samples)).collect();
+    let mut text = format!(
+        "effective independent samples: {}
+{}
+",
+        counts.join(", "),
+        dem_shear::statistics::ESTIMATOR
+    );
+    let unconverged: Vec<&str> = named.iter().filter(|(_, e)| !e.converged).map(|(n, _)| *n).collect();
+    if !unconverged.is_empty() {
+        text += &format!(
+            "warning: the error of {} has not converged: the averaging window is too short for the series' \
+             correlation time, and the error is likely too small (average over more strain, or run replicas)\n",
+            unconverged.join(", ")
+        );
+    }
+    let st = &result.steadiness;
+    for (name, halves) in [("tau*", st.shear_stress), ("kinetic tau*", st.shear_stress_kinetic)] {
+        let z = halves.difference_in_sigmas();
+        text += &format!(
+            "{name} over the halves of the averaging window: {} then {} ({z:+.1} sigma)\n",
+            estimate(&halves.first),
+            estimate(&halves.second)
+        );
+        if halves.drifts() {
+            text += &format!(
+                "warning: {name} differs between the halves of the averaging window by more than {} sigma: the \
+                 start-up may not be over (the most effective samples come from strain {:.3} on)\n",
+                dem_shear::stationarity::DRIFT_SIGMAS,
+                st.most_samples_start_strain
+            );
+        }
+    }
+    text
+}
+
 fn summary(result: &ShearCellResult, wall: f64) -> String {
     let a = &result.averages;
     let w = &result.work_balance;
@@ -37,6 +87,7 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
          -P_yx* = {} (symmetry check), per-sphere virial tau* = {}\n\
          P_xx* = {}, P_yy* = {}, P_zz* = {}\n\
          work balance over the averaging window: work {:.4e} ± {:.1e} J = dissipated {:.4e} J + energy change {:.4e} J\n\
+         {}\
          wall time: {wall:.1} s\n",
             result.rods,
             result.box_lengths.x * 1e3,
@@ -57,6 +108,7 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
             w.work.error,
             w.dissipated,
             w.energy_change,
+            error_lines(result),
         )
 }
 

@@ -107,9 +107,13 @@ fn collision_outputs(r: &CollisionResult) -> CaseOutputs {
 fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     let a = &r.averages;
     let mut outputs = Vec::new();
+    let mut unconverged = 0;
     let mut estimate = |name: &'static str, e: Estimate| {
+        let (_, error, n_eff) = ERROR_NAMES.iter().find(|(n, _, _)| *n == name).expect("named");
         outputs.push((name, e.mean));
-        outputs.push((ERROR_NAMES.iter().find(|(n, _)| *n == name).expect("named").1, e.error));
+        outputs.push((*error, e.error));
+        outputs.push((*n_eff, e.effective_samples));
+        unconverged += usize::from(!e.converged);
     };
     estimate("tau_star", a.shear_stress);
     estimate("tau_star_kinetic", a.shear_stress_kinetic);
@@ -117,13 +121,10 @@ fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     estimate("p_xx_star", a.normal_stress[0]);
     estimate("p_yy_star", a.normal_stress[1]);
     estimate("p_zz_star", a.normal_stress[2]);
-    // The mean of the three normal stresses; its error is the mean of theirs, the bound for any
-    // correlation between them.
-    let pressure = Estimate {
-        mean: a.normal_stress.iter().map(|e| e.mean).sum::<f64>() / 3.0,
-        error: a.normal_stress.iter().map(|e| e.error).sum::<f64>() / 3.0,
-    };
-    estimate("pressure_star", pressure);
+    estimate("pressure_star", a.pressure);
+    outputs.push(("unconverged_errors", unconverged as f64));
+    outputs.push(("tau_star_halves_sigmas", r.steadiness.shear_stress.difference_in_sigmas()));
+    outputs.push(("tau_star_kinetic_halves_sigmas", r.steadiness.shear_stress_kinetic.difference_in_sigmas()));
     if let Some(theory) = scene.kinetic_theory() {
         outputs.push(("lun_tau_star", theory.shear_stress));
         outputs.push(("lun_pressure_star", theory.pressure));
@@ -140,14 +141,14 @@ fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     finite(outputs)
 }
 
-const ERROR_NAMES: [(&str, &str); 7] = [
-    ("tau_star", "tau_star_error"),
-    ("tau_star_kinetic", "tau_star_kinetic_error"),
-    ("tau_star_collisional", "tau_star_collisional_error"),
-    ("p_xx_star", "p_xx_star_error"),
-    ("p_yy_star", "p_yy_star_error"),
-    ("p_zz_star", "p_zz_star_error"),
-    ("pressure_star", "pressure_star_error"),
+const ERROR_NAMES: [(&str, &str, &str); 7] = [
+    ("tau_star", "tau_star_error", "tau_star_n_eff"),
+    ("tau_star_kinetic", "tau_star_kinetic_error", "tau_star_kinetic_n_eff"),
+    ("tau_star_collisional", "tau_star_collisional_error", "tau_star_collisional_n_eff"),
+    ("p_xx_star", "p_xx_star_error", "p_xx_star_n_eff"),
+    ("p_yy_star", "p_yy_star_error", "p_yy_star_n_eff"),
+    ("p_zz_star", "p_zz_star_error", "p_zz_star_n_eff"),
+    ("pressure_star", "pressure_star_error", "pressure_star_n_eff"),
 ];
 
 /// The name of a general scene's measurement as an output (`packing fraction` → `packing_fraction`).
@@ -157,10 +158,16 @@ pub fn output_name(measurement: &str) -> String {
 
 fn general_outputs(r: &GeneralResult) -> CaseOutputs {
     let mut outputs: CaseOutputs = Vec::new();
+    let mut unconverged = 0;
     for (name, e) in &r.measured {
         outputs.push((output_name(name), e.mean));
         outputs.push((format!("{}_error", output_name(name)), e.error));
+        if e.effective_samples.is_finite() {
+            outputs.push((format!("{}_n_eff", output_name(name)), e.effective_samples));
+        }
+        unconverged += usize::from(!e.converged);
     }
+    outputs.push(("unconverged_errors".to_string(), unconverged as f64));
     outputs.extend([
         ("spheres".to_string(), r.spheres as f64),
         ("bodies".to_string(), r.bodies as f64),
@@ -262,7 +269,10 @@ pub fn results(
             },
             Err(e) => format!("FAILED: {}", message(e)),
         };
-        text += &format!("  {k:03} {}: {shown}\n", case.label);
+        text += &format!("  {k:03} {}: {shown}{}\n", case.label, case_warnings(&|name| value(k, name)));
+    }
+    if names.iter().any(|n| n.ends_with("_n_eff")) {
+        text += &format!("{}\n", dem_shear::statistics::ESTIMATOR);
     }
     if !drawn.is_empty() {
         text += &format!("charts: {}\n", drawn.join(", "));
@@ -272,6 +282,22 @@ pub fn results(
     print!("{text}");
     println!("results in {}", out.display());
     outcomes.failures()
+}
+
+/// The warnings of one case's outputs: errors that have not converged, and an averaging window whose halves
+/// differ by more than [`dem_shear::stationarity::DRIFT_SIGMAS`].
+fn case_warnings(value: &dyn Fn(&str) -> Option<f64>) -> String {
+    let mut text = String::new();
+    if let Some(n) = value("unconverged_errors").filter(|n| *n > 0.0) {
+        text += &format!(" [warning: {n} errors not converged, likely too small]");
+    }
+    for name in ["tau_star_halves_sigmas", "tau_star_kinetic_halves_sigmas"] {
+        if let Some(z) = value(name).filter(|z| z.abs() > dem_shear::stationarity::DRIFT_SIGMAS) {
+            let output = name.trim_end_matches("_halves_sigmas");
+            text += &format!(" [warning: {output} differs between the window's halves by {z:+.1} sigma]");
+        }
+    }
+    text
 }
 
 /// A chart to draw, owning its texts.

@@ -438,6 +438,8 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
             samples.push(sample);
         }
     }
+    // Five blocks, the block average's count before the blocking analysis, now its coarsest level.
+    const MEASUREMENT_MIN_BLOCKS: usize = 5;
     let mut measured = Vec::new();
     for (index, m) in scene.measurements.iter().enumerate() {
         // A second measurement of a kind gets names of its own (`packing fraction 2`).
@@ -447,12 +449,12 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
             let k = measured.len();
             let estimate = match m {
                 Measurement::PackingFraction { .. } => {
-                    Estimate { mean: samples.last().map_or(f64::NAN, |s| s.measurements[k]), error: 0.0 }
+                    Estimate::exact(samples.last().map_or(f64::NAN, |s| s.measurements[k]))
                 }
                 Measurement::AngleOfRepose { from_time, .. } | Measurement::Stress { from_time } => {
                     let values: Vec<f64> =
                         samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
-                    Estimate::block_average(&values, 5)
+                    Estimate::of_series(&values, MEASUREMENT_MIN_BLOCKS)
                 }
             };
             let name = if ordinal == 0 { name.to_string() } else { format!("{name} {}", ordinal + 1) };

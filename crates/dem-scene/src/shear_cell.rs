@@ -18,7 +18,7 @@ use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::{Guard, Simulation, TimeStepAdvice, World, rod_energy};
 use dem_shear::lees_edwards::LeesEdwards;
-use dem_shear::shear_averages::{ShearAverages, ShearSample, WorkBalance, averages, work_balance};
+use dem_shear::shear_averages::{ShearAverages, ShearSample, Steadiness, WorkBalance, averages, work_balance};
 use dem_shear::stress::{ShearFrame, rod_stress, sphere_virial};
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +49,9 @@ pub struct ShearCellResult {
     pub averages: ShearAverages,
     /// The work balance over the same window.
     pub work_balance: WorkBalance,
+    /// The window's halves compared and the start with the most effective samples.
+    #[serde(default)]
+    pub steadiness: Steadiness,
 }
 
 impl ShearCellScene {
@@ -235,6 +238,7 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
         let stress_scale = scene.rod.density * scene.rod.volume_diameter().powi(2) * scene.shear_rate.powi(2);
         let averages = averages(&samples[first..], stress_scale, scene.averaging_blocks);
         let work_balance = work_balance(&samples[first..], &frame, scene.averaging_blocks);
+        let steadiness = Steadiness::of(&samples[first..], stress_scale, scene.averaging_blocks);
         let estimates = [
             ("tau*", averages.shear_stress),
             ("kinetic tau*", averages.shear_stress_kinetic),
@@ -258,6 +262,7 @@ impl<C: ContactLaw, B: BondLaw> ShearRun<C, B> {
             samples: self.samples,
             averages,
             work_balance,
+            steadiness,
         })
     }
 }

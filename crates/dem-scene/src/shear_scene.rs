@@ -79,7 +79,8 @@ pub struct ShearCellScene {
     pub averaging_start_strain: f64,
     /// Strain between stress samples.
     pub sample_interval_strain: f64,
-    /// Blocks of the block average (error bars).
+    /// The fewest blocks the blocking analysis of the error bars may end on (its coarsest level; the error
+    /// itself comes from the plateau the data show, [`dem_shear::statistics`]).
     #[serde(default = "default_blocks")]
     pub averaging_blocks: usize,
     /// A run estimated to take longer than this on 2 cores is refused, h.

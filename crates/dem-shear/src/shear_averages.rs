@@ -1,7 +1,8 @@
-//! What a shear cell measures: stress samples, their steady-state averages (block averaging, normalised
-//! by `rho_p d_v^2 gamma_dot^2`) and the work balance of docs/physics.md §6, `work = dissipated + change of
+//! What a shear cell measures: stress samples, their steady-state averages (normalised by
+//! `rho_p d_v^2 gamma_dot^2`, with blocking errors of every sample, [`crate::statistics`]) and the work balance of docs/physics.md §6, `work = dissipated + change of
 //! energy`, with the exact Lees–Edwards power `-(P^kin_xy + P^col_yx) gamma_dot V`.
 
+use crate::stationarity::{Halves, start_of_most_samples};
 use crate::statistics::Estimate;
 use crate::stress::{ShearFrame, SphereVirial, StressTensor};
 use serde::{Deserialize, Serialize};
@@ -65,6 +66,38 @@ pub struct ShearAverages {
     pub normal_stress_kinetic: [Estimate; 3],
     /// Collisional parts of the normal stresses.
     pub normal_stress_collisional: [Estimate; 3],
+    /// The pressure `(P_xx + P_yy + P_zz) / 3`, normalised, its error from its own series (the three are
+    /// correlated).
+    #[serde(default)]
+    pub pressure: Estimate,
+}
+
+/// Whether the averaging window of `tau*` is steady ([`crate::stationarity`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Steadiness {
+    /// `tau*` over the first and the second half of the window.
+    pub shear_stress: Halves,
+    /// Its kinetic part over the halves (the slowest to settle: the granular temperature).
+    pub shear_stress_kinetic: Halves,
+    /// The strain, of the starts at 0, 1/8, …, 1/2 of the window, from which `tau*` has the most effective
+    /// samples (a transient still in the window moves it later).
+    pub most_samples_start_strain: f64,
+}
+
+impl Steadiness {
+    /// The samples of `window` (normalised by `stress_scale`), blocking down to `min_blocks` blocks.
+    pub fn of(window: &[ShearSample], stress_scale: f64, min_blocks: usize) -> Self {
+        let series =
+            |f: &dyn Fn(&ShearSample) -> f64| -> Vec<f64> { window.iter().map(|s| f(s) / stress_scale).collect() };
+        let tau = series(&|s| -s.stress.total()[(0, 1)]);
+        let kinetic = series(&|s| -s.stress.kinetic[(0, 1)]);
+        let (start, _) = start_of_most_samples(&tau, min_blocks);
+        Self {
+            shear_stress: Halves::of_series(&tau, min_blocks),
+            shear_stress_kinetic: Halves::of_series(&kinetic, min_blocks),
+            most_samples_start_strain: window.get(start).map_or(f64::NAN, |s| s.strain),
+        }
+    }
 }
 
 /// The work balance over the averaging window (docs/physics.md §6): `work = change of energy + dissipated`.
@@ -73,7 +106,7 @@ pub struct WorkBalance {
     /// Window length, s.
     pub duration: f64,
     /// Work done by the shear, `-(P^kin_xy + P^col_yx) gamma_dot V duration` (the exact power of a
-    /// Lees–Edwards cell; its mean is `tau gamma_dot V duration`), with its block error, J.
+    /// Lees–Edwards cell; its mean is `tau gamma_dot V duration`), with its blocking error, J.
     pub work: Estimate,
     /// Work dissipated by contact and bond dampers in the window (energy ledger), J.
     pub dissipated: f64,
@@ -81,10 +114,12 @@ pub struct WorkBalance {
     pub energy_change: f64,
 }
 
-pub fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> ShearAverages {
+/// The steady-state averages of the samples of `window`, divided by `stress_scale`; the blocking of each
+/// series stops at `min_blocks` blocks.
+pub fn averages(window: &[ShearSample], stress_scale: f64, min_blocks: usize) -> ShearAverages {
     let estimate = |f: &dyn Fn(&ShearSample) -> f64| {
         let values: Vec<f64> = window.iter().map(|s| f(s) / stress_scale).collect();
-        Estimate::block_average(&values, blocks)
+        Estimate::of_series(&values, min_blocks)
     };
     let diagonal = |part: fn(&StressTensor) -> dem_core::Mat3| {
         [0, 1, 2].map(|k| estimate(&|s: &ShearSample| part(&s.stress)[(k, k)]))
@@ -98,10 +133,12 @@ pub fn averages(window: &[ShearSample], stress_scale: f64, blocks: usize) -> She
         normal_stress: diagonal(StressTensor::total),
         normal_stress_kinetic: diagonal(|t| t.kinetic),
         normal_stress_collisional: diagonal(|t| t.collisional),
+        pressure: estimate(&|s| s.stress.total().trace() / 3.0),
     }
 }
 
-pub fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -> WorkBalance {
+/// The work balance over `window`; the power's blocking stops at `min_blocks` blocks.
+pub fn work_balance(window: &[ShearSample], frame: &ShearFrame, min_blocks: usize) -> WorkBalance {
     let (Some(first), Some(last)) = (window.first(), window.last()) else {
         return WorkBalance::default();
     };
@@ -110,10 +147,9 @@ pub fn work_balance(window: &[ShearSample], frame: &ShearFrame, blocks: usize) -
         .iter()
         .map(|s| -(s.stress.kinetic[(0, 1)] + s.stress.collisional[(1, 0)]) * frame.shear_rate * frame.volume)
         .collect();
-    let power = Estimate::block_average(&power, blocks);
     WorkBalance {
         duration,
-        work: Estimate { mean: power.mean * duration, error: power.error * duration },
+        work: Estimate::of_series(&power, min_blocks).scaled(duration),
         dissipated: last.dissipated - first.dissipated,
         energy_change: (last.fluctuation_energy + last.stored_energy)
             - (first.fluctuation_energy + first.stored_energy),
