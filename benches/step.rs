@@ -38,6 +38,7 @@ fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene
         averaging_start_strain: 0.05,
         sample_interval_strain: 0.01,
         averaging_blocks: 2,
+        replicas: 1,
         max_estimated_hours: 24.0,
     }
 }

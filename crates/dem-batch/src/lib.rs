@@ -1,6 +1,6 @@
 //! Running scene files, as a library: one scene to its output folder (a two-rod collision, a shear flow,
 //! a general scene), or a sweep's cases side by side, each kept on disk the moment it finishes
-//! ([`cases`]), in cost-balanced shards ([`shard`]) merged afterwards ([`merge`]) or submitted as a SLURM
+//! ([`cases`]), a shear flow's replicas ([`replica_run`]), in cost-balanced shards ([`shard`]) merged afterwards ([`merge`]) or submitted as a SLURM
 //! job array ([`slurm`]), and the sweep's results table, charts and summary ([`sweep_results`]). The files
 //! are read and planned by `dem-files`; what is written goes through `dem-output`.
 //!
@@ -28,6 +28,7 @@ pub mod collision_run;
 mod error;
 pub mod general_run;
 pub mod merge;
+pub mod replica_run;
 pub mod shard;
 pub mod shear_run;
 pub mod slurm;

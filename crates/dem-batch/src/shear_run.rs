@@ -112,12 +112,25 @@ fn summary(result: &ShearCellResult, wall: f64) -> String {
         )
 }
 
-/// Runs one shear flow from `start` and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots
+/// Runs one shear flow from `start` (a scene with `replicas`: [`crate::replica_run`]) and writes `stress.csv`, `stress.svg`, `summary.txt` and VTK snapshots
 /// (every `snapshot_every`-th sample) under `out`, and `checkpoint.ron` every `checkpoint_every` samples.
 /// A resumed run goes on with the options it was started with (kept in its checkpoint) and writes what the
 /// uninterrupted run writes (the wall time of `summary.txt` aside: it counts this process only). Returns the
 /// summary.
 pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Result<String> {
+    if let ShearStart::Scene(scene) = start
+        && scene.replicas > 1
+    {
+        if options.checkpoint_every > 0 {
+            return Err(crate::BatchError::Refused(
+                "`--checkpoint-every` is for one run: a scene with `replicas` runs its replicas without \
+                 checkpoints (run a replica alone, with its seed, to checkpoint it)"
+                    .into(),
+            ));
+        }
+        let report = |line: String| eprintln!("{line}");
+        return Ok(crate::replica_run::run_shear_replicas(scene, out, &report)?.0);
+    }
     let (total_strain, shear_rate, samples_done) = match start {
         ShearStart::Scene(scene) => (scene.total_strain, scene.shear_rate, 0),
         ShearStart::Checkpoint { text, origin } => {

@@ -73,6 +73,12 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) +
                     next_tenth = (10.0 * done).floor() as u32 + 1;
                 }
             };
+            if scene.replicas > 1 {
+                let (_, replicas) = crate::replica_run::run_shear_replicas(scene, &folder, &|line| {
+                    report(format!("case {k:03}: {line}"));
+                })?;
+                return Ok(replica_outputs(scene, &replicas));
+            }
             let result = shear_scene(scene, observe)?;
             crate::shear_run::write_shear(&folder, &result, start.elapsed().as_secs_f64())?;
             Ok(shear_outputs(scene, &result))
@@ -107,13 +113,11 @@ fn collision_outputs(r: &CollisionResult) -> CaseOutputs {
 fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     let a = &r.averages;
     let mut outputs = Vec::new();
-    let mut unconverged = 0;
     let mut estimate = |name: &'static str, e: Estimate| {
         let (_, error, n_eff) = ERROR_NAMES.iter().find(|(n, _, _)| *n == name).expect("named");
         outputs.push((name, e.mean));
         outputs.push((*error, e.error));
         outputs.push((*n_eff, e.effective_samples));
-        unconverged += usize::from(!e.converged);
     };
     estimate("tau_star", a.shear_stress);
     estimate("tau_star_kinetic", a.shear_stress_kinetic);
@@ -122,7 +126,7 @@ fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
     estimate("p_yy_star", a.normal_stress[1]);
     estimate("p_zz_star", a.normal_stress[2]);
     estimate("pressure_star", a.pressure);
-    outputs.push(("unconverged_errors", unconverged as f64));
+    outputs.push(("unconverged_errors", shear_unconverged(r) as f64));
     outputs.push(("tau_star_halves_sigmas", r.steadiness.shear_stress.difference_in_sigmas()));
     outputs.push(("tau_star_kinetic_halves_sigmas", r.steadiness.shear_stress_kinetic.difference_in_sigmas()));
     if let Some(theory) = scene.kinetic_theory() {
@@ -139,6 +143,34 @@ fn shear_outputs(scene: &ShearCellScene, r: &ShearCellResult) -> CaseOutputs {
         ("steps", r.steps as f64),
     ]);
     finite(outputs)
+}
+
+/// The outputs of a case with replicas: per output its ensemble mean, standard error (`_error`, the one the
+/// charts draw), spread and `chi^2/dof`; then the replica count and replica 0's other outputs.
+fn replica_outputs(scene: &ShearCellScene, replicas: &crate::replica_run::ShearReplicas) -> CaseOutputs {
+    let mut outputs: Vec<(String, f64)> = vec![("replicas".into(), replicas.runs.len() as f64)];
+    for ((name, _, _), e) in crate::replica_run::OUTPUTS.iter().zip(&replicas.ensembles) {
+        outputs.extend([
+            (name.to_string(), e.mean),
+            (format!("{name}_error"), e.error),
+            (format!("{name}_spread"), e.spread),
+            (format!("{name}_chi2_dof"), e.chi_square_per_dof),
+        ]);
+    }
+    let unconverged: usize = replicas.runs.iter().map(|(_, r)| shear_unconverged(r)).sum();
+    outputs.push(("unconverged_errors".into(), unconverged as f64));
+    let (_, first) = &replicas.runs[0];
+    let per_run = shear_outputs(scene, first);
+    let taken = |n: &str| outputs.iter().any(|(o, _)| o == n) || n.ends_with("_n_eff") || n.contains("_halves_");
+    let rest: Vec<(String, f64)> = per_run.into_iter().filter(|(n, _)| !taken(n)).collect();
+    outputs.extend(rest);
+    outputs.retain(|(_, v)| v.is_finite());
+    outputs
+}
+
+/// How many of a run's estimates have errors that did not converge.
+fn shear_unconverged(r: &ShearCellResult) -> usize {
+    crate::replica_run::OUTPUTS.iter().filter(|(_, _, of)| !of(&r.averages).converged).count()
 }
 
 const ERROR_NAMES: [(&str, &str, &str); 7] = [
@@ -290,6 +322,15 @@ fn case_warnings(value: &dyn Fn(&str) -> Option<f64>) -> String {
     let mut text = String::new();
     if let Some(n) = value("unconverged_errors").filter(|n| *n > 0.0) {
         text += &format!(" [warning: {n} errors not converged, likely too small]");
+    }
+    if let Some(replicas) = value("replicas").filter(|r| *r >= 2.0) {
+        let dof = replicas as usize - 1;
+        let limit = dem_shear::blocking::chi_square_quantile_99(dof) / dof as f64;
+        for name in ["tau_star", "tau_star_kinetic"] {
+            if let Some(chi) = value(&format!("{name}_chi2_dof")).filter(|c| *c > limit) {
+                text += &format!(" [warning: {name}'s replicas scatter beyond their own errors, chi2/dof {chi:.2}]");
+            }
+        }
     }
     for name in ["tau_star_halves_sigmas", "tau_star_kinetic_halves_sigmas"] {
         if let Some(z) = value(name).filter(|z| z.abs() > dem_shear::stationarity::DRIFT_SIGMAS) {

@@ -10,7 +10,7 @@
 //!   shear flow in a Lees–Edwards cell ([`shear_scene`], [`shear_cell`], checkpoints in [`shear_state`] and
 //!   [`shear_checkpoint`], the benchmark scene in [`shear_bench`]), and the stability map of a free
 //!   vibrating rod ([`stability_map`]).
-//! - What every scene kind shares: rods ([`rods`], [`rod_model`]), the contact law a file composes
+//! - What every scene kind shares: rods ([`rods`], [`rod_model`]), the seeds of replicas ([`replicas`]), the contact law a file composes
 //!   ([`law_choice`]), the cost estimate and plan ([`budget`]) and the errors ([`scene_error`]).
 //!
 //! Scene descriptions are plain serde data; building and running one is generic over the contact and bond
@@ -22,6 +22,7 @@ pub mod collision;
 pub mod law_choice;
 pub mod measure;
 pub mod placement;
+pub mod replicas;
 pub mod restitution;
 pub mod rod_model;
 pub mod rods;

@@ -86,6 +86,14 @@ pub struct ShearCellScene {
     /// A run estimated to take longer than this on 2 cores is refused, h.
     #[serde(default = "default_max_hours")]
     pub max_estimated_hours: f64,
+    /// Runs of the scene from independent seeds ([`crate::replicas::replica_seed`]), reported each and as an
+    /// ensemble (default 1: the scene alone).
+    #[serde(default = "one_replica")]
+    pub replicas: usize,
+}
+
+fn one_replica() -> usize {
+    1
 }
 
 /// Why a shear cell could not be built or run.
@@ -253,6 +261,11 @@ impl ShearCellScene {
         if smooth { lun_simple_shear(self.solid_fraction, restitution) } else { None }
     }
 
+    /// Replica `r` of the scene: its seed [`crate::replicas::replica_seed`]`(seed, r)`, one replica.
+    pub fn replica(&self, r: usize) -> Self {
+        Self { seed: crate::replicas::replica_seed(self.seed, r), replicas: 1, ..self.clone() }
+    }
+
     /// Steps to the total strain at the time step `dt`.
     pub fn steps(&self, dt: f64) -> f64 {
         (self.total_strain / (self.shear_rate * dt)).ceil()
@@ -308,6 +321,10 @@ impl ShearCellScene {
         let blocks = self.averaging_blocks;
         if blocks < 2 {
             return Err(invalid("averaging_blocks", blocks as f64, "at least 2").into());
+        }
+        if !(1..=crate::replicas::MAX_REPLICAS).contains(&self.replicas) {
+            let allowed = format!("from 1 (the scene alone) to {}", crate::replicas::MAX_REPLICAS);
+            return Err(invalid("replicas", self.replicas as f64, &allowed).into());
         }
         let samples = ((self.total_strain - start) / self.sample_interval_strain).floor();
         if samples < blocks as f64 {

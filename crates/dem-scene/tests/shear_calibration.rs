@@ -31,6 +31,7 @@ fn spheres(restitution: f64) -> ShearCellScene {
         averaging_start_strain: 0.1,
         sample_interval_strain: 0.01,
         averaging_blocks: 4,
+        replicas: 1,
         max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }

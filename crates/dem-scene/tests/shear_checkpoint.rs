@@ -30,6 +30,7 @@ fn scene(model: RodModel, friction: f64) -> ShearCellScene {
         averaging_start_strain: 0.05,
         sample_interval_strain: 0.01,
         averaging_blocks: 5,
+        replicas: 1,
         max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }

@@ -39,6 +39,7 @@ fn scene(model: RodModel, total_strain: f64, averaging_start_strain: f64) -> She
         averaging_start_strain,
         sample_interval_strain: 0.01,
         averaging_blocks: 10,
+        replicas: 1,
         max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
     }
 }
@@ -194,6 +195,10 @@ fn invalid_scenes_are_refused_with_the_field_named() {
     assert_eq!(
         message(ShearCellScene { averaging_start_strain: 1.0, ..base.clone() }),
         "`averaging_start_strain` is 1, but it must be in [0, total_strain)"
+    );
+    assert_eq!(
+        message(ShearCellScene { replicas: 0, ..base.clone() }),
+        "`replicas` is 0, but it must be from 1 (the scene alone) to 1000"
     );
     assert!(message(ShearCellScene { shear_rate: -1.0, ..base }).starts_with("`shear_rate` is -1"));
 }
