@@ -92,6 +92,13 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
     };
     let file = parse(&text, &origin)?;
     if ranks.count() > 1 {
+        if let SceneFile::ShearFlow(scene) = &file
+            && scene.replicas > 1
+        {
+            bail!(
+                "{origin}: replicas run side by side on one rank each; run them without mpirun (or a sweep of seeds)"
+            );
+        }
         match &file {
             SceneFile::ShearFlow(scene) if ranks.rank() > 0 => return compute_only(ShearStart::Scene(scene)),
             SceneFile::ShearFlow(_) => {}

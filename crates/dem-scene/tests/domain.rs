@@ -39,6 +39,7 @@ fn scene(model: RodModel, friction: f64) -> ShearCellScene {
         sample_interval_strain: 0.01,
         averaging_blocks: 4,
         max_estimated_hours: dem_scene::budget::DEFAULT_MAX_HOURS,
+        replicas: 1,
     }
 }
 
