@@ -8,12 +8,13 @@
 #   scripts/mpi_check.sh [--work DIR]
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
-work="$repo/target/mpi-check"
+target="${CARGO_TARGET_DIR:-$repo/target}"
+work="$target/mpi-check"
 [[ "${1:-}" == "--work" ]] && work="$2"
 rm -rf "$work" && mkdir -p "$work"
 cd "$repo"
 cargo build --locked -p dem-cli --features mpi
-dem="$repo/target/debug/dem"
+dem="$target/debug/dem"
 # Open MPI refuses root unless told; more ranks than cores need --oversubscribe.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 export RAYON_NUM_THREADS=1
@@ -49,7 +50,7 @@ for scene in tests/mpi/*.ron; do
 done
 # A binary built without MPI refuses a launch on several ranks.
 cargo build --locked -p dem-cli
-if mpi 2 "$repo/target/debug/dem" run tests/mpi/shear_rods.ron --out "$work/refused" 2> "$work/refused.err"; then
+if mpi 2 "$target/debug/dem" run tests/mpi/shear_rods.ron --out "$work/refused" 2> "$work/refused.err"; then
     echo "a dem without MPI ran on 2 ranks"; status=1
 elif grep -q "built without MPI" "$work/refused.err"; then
     echo "== without MPI: a launch on 2 ranks is refused"
