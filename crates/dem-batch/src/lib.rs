@@ -30,6 +30,7 @@ pub mod general_run;
 pub mod merge;
 pub mod replica_run;
 pub mod shard;
+pub mod shear_files;
 pub mod shear_run;
 pub mod slurm;
 pub mod stability_run;

@@ -57,7 +57,7 @@ pub fn run_shear_replicas(
             std::fs::create_dir_all(&folder).map_err(dem_output::OutputError::io("create", &folder))?;
             let began = Instant::now();
             let result = shear_scene(&replica, &mut |_, _| {})?;
-            crate::shear_run::write_shear(&folder, &result, began.elapsed().as_secs_f64())?;
+            crate::shear_files::write_shear(&folder, &result, began.elapsed().as_secs_f64())?;
             report(format!(
                 "replica {r:02} (seed {}) finished in {:.1} s",
                 replica.seed,

@@ -80,7 +80,7 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) +
                 return Ok(replica_outputs(scene, &replicas));
             }
             let result = shear_scene(scene, observe)?;
-            crate::shear_run::write_shear(&folder, &result, start.elapsed().as_secs_f64())?;
+            crate::shear_files::write_shear(&folder, &result, start.elapsed().as_secs_f64())?;
             Ok(shear_outputs(scene, &result))
         }
         SingleScene::Scene(scene) => {

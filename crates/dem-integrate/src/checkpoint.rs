@@ -11,7 +11,7 @@
 use crate::bonds::{Bonds, BondsCheckpoint};
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{Contacts, ContactsCheckpoint};
-use crate::energy::EnergyLedger;
+pub use crate::energy::LedgerSums;
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::StepHook;
@@ -19,47 +19,10 @@ use crate::stepper::{Simulation, integrated_alone, inverse_masses};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{BodyKind, ExactSum};
+use dem_core::BodyKind;
 use dem_geometry::Space;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
-
-/// The running sums of the energy ledger and the energies of the last evaluation, J, as exact sums (the
-/// order of their terms, and how they were split between threads or ranks, changes no bit).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct LedgerSums {
-    /// Bond potential energy of the last evaluation.
-    pub bond_potential: ExactSum,
-    /// Contact elastic energy of the last evaluation.
-    pub contact_elastic: ExactSum,
-    /// Work dissipated by contact dampers and sliding so far.
-    pub dissipated_contact: ExactSum,
-    /// Work dissipated by bond dampers so far.
-    pub dissipated_bond: ExactSum,
-}
-
-impl LedgerSums {
-    /// Adds another part's sums (a part of a decomposed domain books its own spheres).
-    pub fn merge(&mut self, other: &LedgerSums) {
-        self.bond_potential.merge(&other.bond_potential);
-        self.contact_elastic.merge(&other.contact_elastic);
-        self.dissipated_contact.merge(&other.dissipated_contact);
-        self.dissipated_bond.merge(&other.dissipated_bond);
-    }
-
-    /// The ledger with these sums rounded and the kinetic energies given.
-    pub fn rounded(&self, global_kinetic: f64, local_kinetic: f64) -> EnergyLedger {
-        EnergyLedger {
-            global_kinetic,
-            local_kinetic,
-            bond_potential: self.bond_potential.value(),
-            contact_elastic: self.contact_elastic.value(),
-            dissipated_contact: self.dissipated_contact.value(),
-            dissipated_bond: self.dissipated_bond.value(),
-        }
-    }
-}
 
 /// A simulation between two steps, as data: space `S`, contact history `H`, bond state `B`.
 #[derive(Clone, Debug, Serialize, Deserialize)]

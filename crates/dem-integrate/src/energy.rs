@@ -6,7 +6,7 @@
 //! there; contact dissipation as `P dt` per force evaluation (first order in `dt`). In a closed system
 //! `E_kin + E_pot + E_contact + W_dissipated` is conserved up to the integrator's error.
 
-use dem_core::{Body, Spheres};
+use dem_core::{Body, ExactSum, Spheres};
 use serde::{Deserialize, Serialize};
 
 /// The kinetic energy of one rod split as in Eqs. 13–15.
@@ -63,5 +63,42 @@ impl EnergyLedger {
     /// Mechanical energy plus all that was dissipated: constant in a closed system.
     pub fn total(&self) -> f64 {
         self.mechanical() + self.dissipated_contact + self.dissipated_bond
+    }
+}
+
+/// The running sums of the energy ledger and the energies of the last evaluation, J, as exact sums (the
+/// order of their terms, and how they were split between threads or ranks, changes no bit).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LedgerSums {
+    /// Bond potential energy of the last evaluation.
+    pub bond_potential: ExactSum,
+    /// Contact elastic energy of the last evaluation.
+    pub contact_elastic: ExactSum,
+    /// Work dissipated by contact dampers and sliding so far.
+    pub dissipated_contact: ExactSum,
+    /// Work dissipated by bond dampers so far.
+    pub dissipated_bond: ExactSum,
+}
+
+impl LedgerSums {
+    /// Adds another part's sums (a part of a decomposed domain books its own spheres).
+    pub fn merge(&mut self, other: &LedgerSums) {
+        self.bond_potential.merge(&other.bond_potential);
+        self.contact_elastic.merge(&other.contact_elastic);
+        self.dissipated_contact.merge(&other.dissipated_contact);
+        self.dissipated_bond.merge(&other.dissipated_bond);
+    }
+
+    /// The ledger with these sums rounded and the kinetic energies given.
+    pub fn rounded(&self, global_kinetic: f64, local_kinetic: f64) -> EnergyLedger {
+        EnergyLedger {
+            global_kinetic,
+            local_kinetic,
+            bond_potential: self.bond_potential.value(),
+            contact_elastic: self.contact_elastic.value(),
+            dissipated_contact: self.dissipated_contact.value(),
+            dissipated_bond: self.dissipated_bond.value(),
+        }
     }
 }

@@ -24,9 +24,9 @@
 //! by exactly that much.
 
 use crate::bonds::Bonds;
-use crate::checkpoint::LedgerSums;
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
+use crate::energy::LedgerSums;
 use crate::energy::{EnergyLedger, rod_energy};
 use crate::error::StepError;
 use crate::guard::Guard;

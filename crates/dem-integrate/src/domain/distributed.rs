@@ -16,8 +16,9 @@ use super::part_state::{PartState, assemble};
 use super::slabs::{DomainError, Slabs};
 use super::split::{PartMap, split};
 use super::transport::Transport;
-use crate::checkpoint::{Checkpoint, LedgerSums};
+use crate::checkpoint::Checkpoint;
 use crate::contacts::ContactRecord;
+use crate::energy::LedgerSums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
@@ -136,17 +137,11 @@ where
             simulation.inverse_inertia[k] = 0.0;
         }
         self.reference = simulation.world.spheres.position.clone();
-        let own = map.owned.iter().filter(|&&o| o).count();
-        let (needed, owner) = slabs.assign(&self.whole.world);
-        let mut own_per_part = vec![0usize; self.parts];
-        for (b, body) in self.whole.world.bodies.list.iter().enumerate() {
-            own_per_part[owner[b]] += body.count;
-        }
-        drop(needed);
+        let own = map.own_per_part[self.transport.rank()];
         let mean = self.whole.world.spheres.len() as f64 / self.parts as f64;
         self.stats.own_spheres = own;
         self.stats.ghost_spheres = map.owned.len() - own;
-        self.stats.imbalance = own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
+        self.stats.imbalance = map.own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
         self.part = simulation;
         self.map = map;
         Ok(())

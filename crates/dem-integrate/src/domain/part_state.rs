@@ -4,9 +4,10 @@
 //! bond constants, body ranges) no step changes.
 
 use super::split::PartMap;
-use crate::checkpoint::{Checkpoint, LedgerSums};
+use crate::checkpoint::Checkpoint;
 use crate::clump::{Clump, Clumps};
 use crate::contacts::ContactRecord;
+use crate::energy::LedgerSums;
 use dem_core::{ExactSum, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 

@@ -9,9 +9,10 @@
 
 use super::slabs::Slabs;
 use crate::bonds::BondsCheckpoint;
-use crate::checkpoint::{Checkpoint, LedgerSums};
+use crate::checkpoint::Checkpoint;
 use crate::clump::Clumps;
 use crate::contacts::ContactsCheckpoint;
+use crate::energy::LedgerSums;
 use crate::world::World;
 use dem_core::{Bodies, Body, BodyKind, ExactSum, Spheres};
 use dem_geometry::Space;
@@ -31,6 +32,8 @@ pub struct PartMap {
     pub sends: Vec<Vec<u32>>,
     /// Per part: the local ghosts that part owns, ascending.
     pub receives: Vec<Vec<u32>>,
+    /// Per part: how many spheres it owns (the balance of the cut).
+    pub own_per_part: Vec<usize>,
 }
 
 /// Cuts part `rank` out of `whole` with `slabs`. The running sums of the ledger (and the dampers' pending
@@ -44,10 +47,14 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     let (needed, owner) = slabs.assign(world);
     let parts = needed.len();
     let mine = &needed[rank];
+    let mut own_per_part = vec![0; parts];
+    for (b, body) in world.bodies.list.iter().enumerate() {
+        own_per_part[owner[b]] += body.count;
+    }
     let n = world.spheres.len();
     // Global sphere -> local sphere (u32::MAX: not here).
     let mut local_sphere = vec![u32::MAX; n];
-    let mut map = PartMap::default();
+    let mut map = PartMap { own_per_part, ..PartMap::default() };
     let mut spheres = Spheres::with_capacity(mine.iter().map(|&b| world.bodies.list[b].count).sum());
     let mut bodies = Bodies::default();
     let g = &world.spheres;
