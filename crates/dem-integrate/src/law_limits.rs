@@ -102,6 +102,18 @@ pub fn peak_overlap<L: ContactLaw>(law: &L, effective_radius: f64, effective_mas
     high
 }
 
+/// The impact speed at which the undamped peak overlap of a body of `effective_mass` reaches `overlap`:
+/// `v = sqrt(2 U(overlap) / m*)`, `U` the law's elastic energy at rest (the inverse of [`peak_overlap`]).
+pub fn impact_speed_for_overlap<L: ContactLaw>(
+    law: &L,
+    effective_radius: f64,
+    effective_mass: f64,
+    overlap: f64,
+) -> f64 {
+    let at_rest = fresh(law, &probe_geometry(overlap, effective_radius, effective_mass, Vec3::zeros(), 1.0));
+    (2.0 * at_rest.elastic_energy / effective_mass).sqrt()
+}
+
 /// Stiffnesses and dashpots of `law` at `overlap` (see the module header), with `time_scale` the step over
 /// which the tangential probe is taken (any step of the order of the contact's period).
 pub fn probe_law<L: ContactLaw>(

@@ -38,7 +38,8 @@ pub use error::StepError;
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
 pub use law_limits::{
-    ContactLimits, LawProbe, advise_time_step_for_law, contact_limits, contact_time, peak_overlap, probe_law,
+    ContactLimits, LawProbe, advise_time_step_for_law, contact_limits, contact_time, impact_speed_for_overlap,
+    peak_overlap, probe_law,
 };
 pub use phases::{Phase, PhaseTimes};
 pub use stepper::Simulation;

@@ -254,6 +254,16 @@ pub fn collision_simulation<C: ContactLaw, B: BondLaw + Clone>(
     bond_law: &B,
 ) -> Result<(Simulation<OpenSpace, C, B>, TimeStepAdvice), CollisionError> {
     scene.validate()?;
+    crate::impact_range::check_impact_speed(&make_contact(&scene.contact), &scene.rod, scene.impact_speed).map_err(
+        |fastest| SceneError::Invalid {
+            field: "impact_speed",
+            value: scene.impact_speed,
+            allowed: format!(
+                "below {fastest:.3e} m/s: faster, an undamped impact presses the spheres together by their \
+                 effective radius d_s/4, outside any contact law's range (they would pass through each other)"
+            ),
+        },
+    )?;
     let world = build_collision(scene);
     let bonds = crate::rod_model::rod_bonds(&scene.model, bond_law, &world, scene.bond_strength);
     let advice =

@@ -19,6 +19,7 @@
 pub mod budget;
 pub mod cell_placement;
 pub mod collision;
+pub mod impact_range;
 pub mod law_choice;
 pub mod measure;
 pub mod placement;

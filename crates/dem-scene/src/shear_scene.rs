@@ -241,6 +241,19 @@ impl ShearCellScene {
         make_contact: &impl Fn(&ContactMaterial) -> C,
         bond_law: &B,
     ) -> Result<Self, ShearCellError> {
+        let speed = self.impact_speed();
+        crate::impact_range::check_impact_speed(&make_contact(&self.contact), &self.rod, speed).map_err(|fastest| {
+            let fastest_rate = fastest / (2.0 * self.rod.length());
+            SceneError::Invalid {
+                field: "shear_rate",
+                value: self.shear_rate,
+                allowed: format!(
+                    "below {fastest_rate:.3e} 1/s: faster, rods meeting at the expected 2 gamma_dot n d_s = \
+                     {speed:.3e} m/s press their spheres together by the effective radius d_s/4, outside any \
+                     contact law's range (they would pass through each other)"
+                ),
+            }
+        })?;
         let (Some(collision), Some(target)) = (self.calibration_collision(), self.calibrate_cor) else {
             return Ok(self.clone());
         };
