@@ -91,7 +91,7 @@ pub fn run_collision(
 ) -> Result<String> {
     let mut snapshots = Snapshots::new(out.join("snapshots"), "collision", snapshot_every).format(format);
     let start = Instant::now();
-    let result = collide(scene, &mut |world, bonds| snapshots.observe(world, bonds))?;
+    let result = collide(scene, &mut |world, sample| snapshots.observe(world, sample))?;
     let wall = start.elapsed().as_secs_f64();
     snapshots.finish()?;
     write_collision(out, &result, wall, "Two-rod collision: energy history")

@@ -41,8 +41,8 @@ pub fn run_in(
             bond: &B,
         ) -> Self::Output {
             let (snapshots, progress, last) = (self.snapshots, self.progress, self.last);
-            let observe = &mut |spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64| {
-                snapshots.observe_spheres(spheres, bonds, time);
+            let observe = &mut |spheres: &dem_core::Spheres, sample: &dyn dem_integrate::Sample, time: f64| {
+                snapshots.observe_sample(spheres, sample, time);
                 progress(time);
                 *last = Some((spheres.clone(), time));
             };

@@ -53,7 +53,7 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
     // Not on a terminal (a batch job's log): a plain line every tenth of the run, with the time to go.
     let plain_log = progress.is_hidden();
     let mut next_tenth = 1;
-    let observe = &mut |world: &World<ShearedBox>, bonds: &[(u32, u32)]| {
+    let observe = &mut |world: &World<ShearedBox>, sample: &dyn dem_integrate::Sample| {
         let strain = world.time * shear_rate;
         progress.set_position((strain * 100.0) as u64);
         progress.set_message(format!("{strain:.2}"));
@@ -67,7 +67,7 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
             );
             next_tenth = (10.0 * done).floor() as usize + 1;
         }
-        snapshots.observe(world, bonds);
+        snapshots.observe(world, sample);
     };
     let result = shear(start, observe, &checkpoints)?;
     progress.finish_and_clear();

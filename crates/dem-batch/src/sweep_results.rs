@@ -61,7 +61,8 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) +
             // in a terminal the bar over cases shows the sweep's.
             let plain_log = !std::io::stderr().is_terminal();
             let mut next_tenth = 1;
-            let observe = &mut |world: &dem_integrate::World<dem_geometry::ShearedBox>, _: &[(u32, u32)]| {
+            let observe = &mut |world: &dem_integrate::World<dem_geometry::ShearedBox>,
+                                _: &dyn dem_integrate::Sample| {
                 let done = world.time * scene.shear_rate / scene.total_strain;
                 report(format!("case {k:03} at {:.0} % of its strain", 100.0 * done));
                 if plain_log && done >= 0.1 * f64::from(next_tenth) && next_tenth < 10 {

@@ -17,6 +17,7 @@ pub mod contacts;
 pub mod domain;
 pub mod energy;
 pub mod error;
+pub mod fields;
 pub mod guard;
 pub mod hooks;
 pub mod law_limits;
@@ -35,6 +36,7 @@ pub use clump::{Clump, Clumps};
 pub use contacts::{ContactRecord, Contacts, ContactsCheckpoint, SelfContact};
 pub use energy::{EnergyLedger, RodEnergy, rod_energy};
 pub use error::StepError;
+pub use fields::{Fields, Sample};
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
 pub use law_limits::{

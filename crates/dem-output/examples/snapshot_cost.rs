@@ -1,10 +1,14 @@
-//! The cost of one snapshot at 200,000 spheres (20,000 rods of 10, 180,000 bonds), in each format: the
-//! median wall time of five atomic writes (to a file on disk, synced, as a run writes it) and the file size.
+//! The cost of one snapshot at 200,000 spheres (20,000 rods of 10, 180,000 bonds), in each format, and as a
+//! `.vtp` with a run's fields (contacts, body stress, bond force and tension; their computation is the run's,
+//! not timed here): the median wall time of five atomic writes (to a file on disk, synced, as a run writes
+//! it) and the file size.
 //! The numbers of README's "Snapshots" come from
 //! `cargo run --release -p dem-output --example snapshot_cost`.
 
-use dem_core::{Spheres, Vec3};
+use dem_core::{Mat3, Spheres, Vec3};
+use dem_integrate::{Fields, Sample};
 use dem_output::{SnapshotFormat, Snapshots};
+use std::borrow::Cow;
 use std::time::Instant;
 
 fn main() {
@@ -35,24 +39,53 @@ fn main() {
     }
     let folder = std::env::temp_dir().join(format!("dem-snapshot-cost-{}", std::process::id()));
     println!("{} spheres, {} bonds; median of 5 writes", spheres.len(), bonds.len());
-    for format in [SnapshotFormat::Vtk, SnapshotFormat::Vtp] {
+    let fields = Fields {
+        contacts: (0..spheres.len()).map(|_| (4.0 * (next() + 0.5)) as u32).collect(),
+        bond_force: bonds.iter().map(|_| Vec3::new(next(), next(), next())).collect(),
+        bond_tension: bonds.iter().map(|_| next()).collect(),
+        body_stress: (0..rods).map(|_| Mat3::from_fn(|_, _| next() * 1e3)).collect(),
+    };
+    let shown = Shown { bonds: bonds.clone(), fields };
+    for (format, with_fields) in
+        [(SnapshotFormat::Vtk, false), (SnapshotFormat::Vtp, false), (SnapshotFormat::Vtp, true)]
+    {
         let mut times = Vec::new();
         let mut series = Snapshots::new(folder.clone(), "cost", 1).format(format);
         for k in 0..5 {
             let start = Instant::now();
-            series.observe_spheres(&spheres, &bonds, 1e-3 * k as f64);
+            if with_fields {
+                series.observe_sample(&spheres, &shown, 1e-3 * k as f64);
+            } else {
+                series.observe_spheres(&spheres, &bonds, 1e-3 * k as f64);
+            }
             times.push(start.elapsed().as_secs_f64());
         }
         series.finish().expect("the snapshots are written");
         times.sort_by(f64::total_cmp);
         let file = folder.join(format!("cost_00000.{}", format.extension()));
         let bytes = std::fs::metadata(&file).expect("a snapshot").len();
+        let with = if with_fields { " with fields" } else { "" };
         println!(
-            "{format}: {:.1} MB per snapshot ({:.1} bytes per sphere), {:.3} s per write",
+            "{format}{with}: {:.1} MB per snapshot ({:.1} bytes per sphere), {:.3} s per write",
             bytes as f64 / 1e6,
             bytes as f64 / spheres.len() as f64,
             times[2]
         );
     }
     std::fs::remove_dir_all(&folder).expect("the scratch folder is removed");
+}
+
+/// A state's bonds and fields, as a run shows them.
+struct Shown {
+    bonds: Vec<(u32, u32)>,
+    fields: Fields,
+}
+
+impl Sample for Shown {
+    fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
+        Cow::Borrowed(&self.bonds)
+    }
+    fn fields(&self) -> Fields {
+        self.fields.clone()
+    }
 }

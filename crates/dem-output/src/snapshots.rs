@@ -6,7 +6,7 @@
 use crate::error::OutputError;
 use crate::output::write_atomically;
 use crate::pvd::Collection;
-use dem_integrate::World;
+use dem_integrate::{Fields, Sample, World};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
@@ -84,29 +84,46 @@ impl Snapshots {
         self
     }
 
-    /// Called at every sample of the run.
-    pub fn observe<S>(&mut self, world: &World<S>, bonds: &[(u32, u32)]) {
-        self.observe_spheres(&world.spheres, bonds, world.time);
+    /// Called at every sample of the run, with what else the run shows of its state: the bonds, and the
+    /// fields of a `.vtp` snapshot (computed only when one is written).
+    pub fn observe<S>(&mut self, world: &World<S>, sample: &dyn Sample) {
+        self.observe_sample(&world.spheres, sample, world.time);
     }
 
-    /// Called at every sample of the run, with the spheres, the bond pairs and the time.
-    pub fn observe_spheres(&mut self, spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64) {
-        if self.every > 0 && self.seen.is_multiple_of(self.every) && self.error.is_none() {
-            let index = self.seen / self.every;
-            let file = format!("{}_{index:05}.{}", self.name, self.format.extension());
-            let path = self.folder.join(&file);
-            let written = match self.format {
-                SnapshotFormat::Vtk => {
-                    write_atomically(&path, |out| crate::vtk::write_snapshot(out, spheres, bonds, time))
-                }
-                SnapshotFormat::Vtp => {
-                    write_atomically(&path, |out| crate::vtp::write_snapshot(out, spheres, bonds, time))
-                        .and_then(|()| self.list(index, time, file))
-                }
-            };
-            self.error = written.err();
+    /// [`Snapshots::observe`] with the spheres and the time.
+    pub fn observe_sample(&mut self, spheres: &dem_core::Spheres, sample: &dyn Sample, time: f64) {
+        if self.due() {
+            let fields = (self.format == SnapshotFormat::Vtp).then(|| sample.fields());
+            self.write(spheres, &sample.bond_pairs(), fields.as_ref(), time);
         }
         self.seen += 1;
+    }
+
+    /// Called at every sample of the run, with the spheres, the bond pairs and the time (no fields).
+    pub fn observe_spheres(&mut self, spheres: &dem_core::Spheres, bonds: &[(u32, u32)], time: f64) {
+        if self.due() {
+            self.write(spheres, bonds, None, time);
+        }
+        self.seen += 1;
+    }
+
+    /// Whether the state seen now is written.
+    fn due(&self) -> bool {
+        self.every > 0 && self.seen.is_multiple_of(self.every) && self.error.is_none()
+    }
+
+    fn write(&mut self, spheres: &dem_core::Spheres, bonds: &[(u32, u32)], fields: Option<&Fields>, time: f64) {
+        let index = self.seen / self.every;
+        let file = format!("{}_{index:05}.{}", self.name, self.format.extension());
+        let path = self.folder.join(&file);
+        let written = match self.format {
+            SnapshotFormat::Vtk => write_atomically(&path, |out| crate::vtk::write_snapshot(out, spheres, bonds, time)),
+            SnapshotFormat::Vtp => {
+                write_atomically(&path, |out| crate::vtp::write_snapshot(out, spheres, bonds, fields, time))
+                    .and_then(|()| self.list(index, time, file))
+            }
+        };
+        self.error = written.err();
     }
 
     /// Adds snapshot `index` to the collection and rewrites it (a resumed run first reads the snapshots

@@ -1,9 +1,11 @@
 //! `.vtp` snapshots and their `.pvd` collection read back by a small reader of their own (the XML tags and
 //! the raw appended arrays), every array against the state it was written from, bit for bit.
 
-use dem_core::{Spheres, Vec3};
+use dem_core::{Mat3, Spheres, Vec3};
+use dem_integrate::{Fields, Sample};
 use dem_output::Snapshots;
 use dem_output::pvd::Collection;
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -109,7 +111,84 @@ fn check_against(vtp: &Vtp, spheres: &Spheres, bonds: &[(u32, u32)], time: f64) 
     let pairs: Vec<i64> = bonds.iter().flat_map(|&(i, j)| [i64::from(i), i64::from(j)]).collect();
     assert_eq!(vtp.i64s("Lines", "connectivity"), pairs);
     assert_eq!(vtp.i64s("Lines", "offsets"), (1..=bonds.len() as i64).map(|k| 2 * k).collect::<Vec<_>>());
-    assert_eq!(vtp.arrays.len(), 12, "{:?}", vtp.arrays.keys().collect::<Vec<_>>());
+    let with_fields = vtp.arrays.contains_key(&("PointData".to_string(), "contacts".to_string()));
+    let expected = if with_fields { 16 } else { 12 };
+    assert_eq!(vtp.arrays.len(), expected, "{:?}", vtp.arrays.keys().collect::<Vec<_>>());
+}
+
+/// The arrays of the run's fields: per sphere its contacts and its body's stress (row by row), per cell (the
+/// vertices, then the lines) the bond force and tension, zero on the vertices.
+fn check_fields(vtp: &Vtp, spheres: &Spheres, fields: &Fields) {
+    let n = spheres.len();
+    let contacts = vtp.array("PointData", "contacts", "UInt32", 1);
+    let contacts: Vec<u32> = contacts.chunks_exact(4).map(|c| u32::from_le_bytes(c.try_into().unwrap())).collect();
+    assert_eq!(contacts, fields.contacts);
+    let stress: Vec<f64> = spheres
+        .body
+        .iter()
+        .flat_map(|&b| {
+            let m = fields.body_stress[b as usize];
+            [0, 1, 2].into_iter().flat_map(move |r| [m[(r, 0)], m[(r, 1)], m[(r, 2)]])
+        })
+        .collect();
+    assert_eq!(vtp.f64s("PointData", "body_stress", 9), stress);
+    let mut force = vec![Vec3::zeros(); n];
+    force.extend(&fields.bond_force);
+    assert_eq!(vtp.f64s("CellData", "bond_force", 3), flat(&force));
+    let mut tension = vec![0.0; n];
+    tension.extend(&fields.bond_tension);
+    assert_eq!(vtp.f64s("CellData", "bond_tension", 1), tension);
+}
+
+/// A state's bonds and fields, as a run shows them.
+struct Shown {
+    bonds: Vec<(u32, u32)>,
+    fields: Fields,
+}
+
+impl Sample for Shown {
+    fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
+        Cow::Borrowed(&self.bonds)
+    }
+    fn fields(&self) -> Fields {
+        self.fields.clone()
+    }
+}
+
+/// Fields whose every value differs (7 spheres in bodies of 3, so bodies 0, 1, 2; four bonds).
+fn shown() -> Shown {
+    let bonds = vec![(0, 1), (1, 2), (3, 4), (5, 6)];
+    let stress = |b: f64| Mat3::from_fn(|r, c| b * 10.0 + r as f64 * 3.0 + c as f64 + 0.5);
+    let fields = Fields {
+        contacts: vec![0, 3, 1, 4, 1, 5, 9],
+        bond_force: (0..4).map(|k| Vec3::new(k as f64, -2.0 * k as f64 - 1.0, 0.125)).collect(),
+        bond_tension: vec![1.5, -2.5, 3.5, -4.5],
+        body_stress: (0..3).map(|b| stress(b as f64)).collect(),
+    };
+    Shown { bonds, fields }
+}
+
+#[test]
+fn the_fields_of_a_run_read_back_as_written_and_are_computed_only_for_a_vtp() {
+    let spheres = spheres(7);
+    let shown = shown();
+    let folder = scratch("fields");
+    let mut series = Snapshots::new(folder.clone(), "scene", 2);
+    for _ in 0..3 {
+        series.observe_sample(&spheres, &shown, 0.5);
+    }
+    series.finish().unwrap();
+    for k in 0..2 {
+        let vtp = read_vtp(&std::fs::read(folder.join(format!("scene_{k:05}.vtp"))).unwrap());
+        check_against(&vtp, &spheres, &shown.bonds, 0.5);
+        check_fields(&vtp, &spheres, &shown.fields);
+    }
+    std::fs::remove_dir_all(&folder).unwrap();
+    // Fields that do not match the spheres or bonds are an error, not a file ParaView would misread.
+    let mut wrong = shown.fields.clone();
+    wrong.contacts.pop();
+    let mut bytes = Vec::new();
+    assert!(dem_output::vtp::write_snapshot(&mut bytes, &spheres, &shown.bonds, Some(&wrong), 0.0).is_err());
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -123,14 +202,14 @@ fn every_array_of_a_snapshot_reads_back_as_the_state_it_was_written_from() {
     let spheres = spheres(7);
     let bonds = [(0, 1), (1, 2), (3, 4), (5, 6)];
     let mut bytes = Vec::new();
-    dem_output::vtp::write_snapshot(&mut bytes, &spheres, &bonds, 1.25e-3).unwrap();
+    dem_output::vtp::write_snapshot(&mut bytes, &spheres, &bonds, None, 1.25e-3).unwrap();
     check_against(&read_vtp(&bytes), &spheres, &bonds, 1.25e-3);
 }
 
 #[test]
 fn a_snapshot_without_spheres_or_bonds_is_a_valid_empty_piece() {
     let mut bytes = Vec::new();
-    dem_output::vtp::write_snapshot(&mut bytes, &Spheres::default(), &[], 0.0).unwrap();
+    dem_output::vtp::write_snapshot(&mut bytes, &Spheres::default(), &[], None, 0.0).unwrap();
     check_against(&read_vtp(&bytes), &Spheres::default(), &[], 0.0);
 }
 

@@ -343,7 +343,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         });
     };
     sample(&simulation, &mut series);
-    observe(&simulation.world, &simulation.bonds.intact_pairs());
+    observe(&simulation.world, &simulation);
     while !meter.finished() {
         if simulation.world.time > scene.max_time {
             return Err(CollisionError::Unfinished { max_time: scene.max_time, episodes: meter.episodes });
@@ -357,7 +357,7 @@ pub fn run_collision<C: ContactLaw, B: BondLaw + Clone>(
         meter.record(touching, velocity_b.x - velocity_a.x, dt);
         if simulation.world.step.is_multiple_of(sample_every) {
             sample(&simulation, &mut series);
-            observe(&simulation.world, &simulation.bonds.intact_pairs());
+            observe(&simulation.world, &simulation);
         }
     }
     sample(&simulation, &mut series);

@@ -5,12 +5,13 @@
 use crate::scene_error::SceneError;
 use dem_bond::{BondLaw, BondStrength};
 use dem_core::BondMaterial;
-use dem_integrate::Bonds;
 use dem_integrate::World;
+use dem_integrate::{Bonds, Sample};
 use serde::{Deserialize, Serialize};
 
-/// Called at every sample of a run with the world and the bond pairs (progress, snapshots).
-pub type Observer<'a, S> = dyn FnMut(&World<S>, &[(u32, u32)]) + 'a;
+/// Called at every sample of a run with the world and what else it may ask of the state: the bond pairs, the
+/// fields for snapshots (progress, snapshots).
+pub type Observer<'a, S> = dyn FnMut(&World<S>, &dyn Sample) + 'a;
 
 /// How the rods are modelled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -129,8 +129,9 @@ pub struct GeneralResult {
     pub measured: Vec<(String, Estimate)>,
 }
 
-/// Observes the spheres and bond pairs at every sample (snapshots), with the time.
-pub type SphereObserver<'a> = dyn FnMut(&Spheres, &[(u32, u32)], f64) + 'a;
+/// Observes the spheres at every sample (snapshots), with what else it may ask of the state (the bond pairs,
+/// the fields) and the time.
+pub type SphereObserver<'a> = dyn FnMut(&Spheres, &dyn dem_integrate::Sample, f64) + 'a;
 
 /// The built world's parts: spheres, bodies, and what the advisor designs for.
 struct Built {
@@ -423,13 +424,13 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
     let total_steps = (scene.duration / dt).ceil() as u64;
     let mut samples = vec![sample_of(scene, &simulation)];
-    observe(&simulation.world.spheres, &simulation.bonds.intact_pairs(), simulation.world.time);
+    observe(&simulation.world.spheres, &simulation, simulation.world.time);
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
     while simulation.world.step < total_steps && !at_rest {
         simulation.step()?;
         if simulation.world.step.is_multiple_of(sample_every) {
             let sample = sample_of(scene, &simulation);
-            observe(&simulation.world.spheres, &simulation.bonds.intact_pairs(), simulation.world.time);
+            observe(&simulation.world.spheres, &simulation, simulation.world.time);
             most_kinetic = most_kinetic.max(sample.kinetic);
             if let Some(fraction) = scene.stop_when_at_rest {
                 quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };

@@ -145,7 +145,7 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw + Clone, B: BondLaw + Clone
     let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
     simulation.prepare()?;
     let samples = vec![sample(&simulation, &frame)];
-    observe(&simulation.world, &simulation.bonds.intact_pairs());
+    observe(&simulation.world, &simulation);
     let run = ShearRun { scene: scene.clone(), simulation, samples, stable_time_step };
     run.finish(observe, checkpoint_every, save)
 }
@@ -256,7 +256,7 @@ impl ShearLoop<'_> {
                 if let Some(what) = s.non_finite() {
                     return Err(ShearCellError::BlownUp { step: simulation.world.step, strain: s.strain, what });
                 }
-                observe(&simulation.world, &simulation.bonds.intact_pairs());
+                observe(&simulation.world, simulation);
                 samples.push(s);
                 if checkpoint_every > 0 && samples.len().is_multiple_of(checkpoint_every) {
                     let checkpoint = ShearCheckpoint {

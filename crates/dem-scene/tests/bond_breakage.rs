@@ -46,8 +46,8 @@ fn weak_bonds_break_in_the_impact_and_are_no_longer_drawn() {
     // not drawn: the observer's bond list shrinks below the 10 bonds. The fragments of a broken rod touch
     // each other, so the collision never counts as over: the run ends at `max_time`, saying so.
     let mut drawn = Vec::new();
-    let outcome = run_collision(&scene(strength(3e5)), &frictionless_hertz, &PotyondyCundall, &mut |_, bonds| {
-        drawn.push(bonds.len())
+    let outcome = run_collision(&scene(strength(3e5)), &frictionless_hertz, &PotyondyCundall, &mut |_, sample| {
+        drawn.push(sample.bond_pairs().len())
     });
     assert_eq!(drawn[0], 10, "every bond is drawn before the impact");
     let last = *drawn.last().unwrap();
