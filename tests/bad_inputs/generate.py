@@ -90,6 +90,7 @@ emit('shear_box_metres_nan', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'Metres(NaN, 0.
 emit('shear_box_memory', sub(s, 'RodLengths(2.0, 2.0, 2.0)', 'Metres(1.0, 1.0, 1.0)'), 'memory', located=True)
 emit('shear_rate_1e6', sub(s, 'shear_rate: 100.0', 'shear_rate: 1.0e6'), 'outside any contact law')
 emit('shear_sample_interval_below_step', sub(s, 'sample_interval_strain: 0.05', 'sample_interval_strain: 1.0e-9'), 'sample_interval_strain')
+emit('shear_replicas_zero', sub(s, '    averaging_blocks: 2,\n', '    averaging_blocks: 2,\n    replicas: 0,\n'), 'replicas')
 emit('shear_rate_negative', sub(s, 'shear_rate: 100.0', 'shear_rate: -100.0'), 'shear_rate')
 emit('shear_seed_negative', sub(s, 'seed: 1', 'seed: -1'), 'seed')
 emit('shear_total_strain_1e300', sub(s, 'total_strain: 1.0', 'total_strain: 1.0e300'), 'max_estimated_hours', located=False)
