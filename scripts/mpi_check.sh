@@ -5,7 +5,7 @@
 # the same byte for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
 # uninterrupted run's files. Needs Open MPI (Debian: libopenmpi-dev openmpi-bin libclang-dev).
 #
-#   scripts/mpi_check.sh [--work DIR]
+#   [DEM_WITHOUT_MPI=BIN] scripts/mpi_check.sh [--work DIR]
 set -euo pipefail
 repo="$(cd "$(dirname "$0")/.." && pwd)"
 target="${CARGO_TARGET_DIR:-$repo/target}"
@@ -48,9 +48,14 @@ for scene in tests/mpi/*.ron; do
         if same "$work/$name/alone" "$work/$name/resume$n"; then echo "   3-rank checkpoint resumed on $n: the same files"; else status=1; fi
     done
 done
-# A binary built without MPI refuses a launch on several ranks.
-cargo build --locked -p dem-cli
-if mpi 2 "$target/debug/dem" run tests/mpi/shear_rods.ron --out "$work/refused" 2> "$work/refused.err"; then
+# A binary built without MPI refuses a launch on several ranks: DEM_WITHOUT_MPI if given (CI passes the one
+# its test command built, saving a rebuild of the whole chain with the other feature set), else built here.
+plain="${DEM_WITHOUT_MPI:-}"
+if [[ -z "$plain" ]]; then
+    cargo build --locked -p dem-cli
+    plain="$target/debug/dem"
+fi
+if mpi 2 "$plain" run tests/mpi/shear_rods.ron --out "$work/refused" 2> "$work/refused.err"; then
     echo "a dem without MPI ran on 2 ranks"; status=1
 elif grep -q "built without MPI" "$work/refused.err"; then
     echo "== without MPI: a launch on 2 ranks is refused"
