@@ -42,6 +42,26 @@ pub trait Sample {
     fn fields(&self) -> Fields;
 }
 
+/// A sample whose bonds and fields are given, not computed from a simulation (a state read from elsewhere,
+/// written as snapshots; tests).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GivenSample {
+    /// The sphere pairs of the intact bonds.
+    pub bonds: Vec<(u32, u32)>,
+    /// The fields, in the order of `bonds`.
+    pub fields: Fields,
+}
+
+impl Sample for GivenSample {
+    fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
+        Cow::Borrowed(&self.bonds)
+    }
+
+    fn fields(&self) -> Fields {
+        self.fields.clone()
+    }
+}
+
 impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Sample for Simulation<S, C, B, H> {
     fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
         self.bonds.intact_pairs()

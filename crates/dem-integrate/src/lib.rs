@@ -36,7 +36,7 @@ pub use clump::{Clump, Clumps};
 pub use contacts::{ContactRecord, Contacts, ContactsCheckpoint, SelfContact};
 pub use energy::{EnergyLedger, RodEnergy, rod_energy};
 pub use error::StepError;
-pub use fields::{Fields, Sample};
+pub use fields::{Fields, GivenSample, Sample};
 pub use guard::Guard;
 pub use hooks::{NoHook, StepHook};
 pub use law_limits::{

@@ -6,9 +6,8 @@
 //! `cargo run --release -p dem-output --example snapshot_cost`.
 
 use dem_core::{Mat3, Spheres, Vec3};
-use dem_integrate::{Fields, Sample};
+use dem_integrate::{Fields, GivenSample};
 use dem_output::{SnapshotFormat, Snapshots};
-use std::borrow::Cow;
 use std::time::Instant;
 
 fn main() {
@@ -45,7 +44,7 @@ fn main() {
         bond_tension: bonds.iter().map(|_| next()).collect(),
         body_stress: (0..rods).map(|_| Mat3::from_fn(|_, _| next() * 1e3)).collect(),
     };
-    let shown = Shown { bonds: bonds.clone(), fields };
+    let shown = GivenSample { bonds: bonds.clone(), fields };
     for (format, with_fields) in
         [(SnapshotFormat::Vtk, false), (SnapshotFormat::Vtp, false), (SnapshotFormat::Vtp, true)]
     {
@@ -73,19 +72,4 @@ fn main() {
         );
     }
     std::fs::remove_dir_all(&folder).expect("the scratch folder is removed");
-}
-
-/// A state's bonds and fields, as a run shows them.
-struct Shown {
-    bonds: Vec<(u32, u32)>,
-    fields: Fields,
-}
-
-impl Sample for Shown {
-    fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
-        Cow::Borrowed(&self.bonds)
-    }
-    fn fields(&self) -> Fields {
-        self.fields.clone()
-    }
 }

@@ -2,10 +2,9 @@
 //! the raw appended arrays), every array against the state it was written from, bit for bit.
 
 use dem_core::{Mat3, Spheres, Vec3};
-use dem_integrate::{Fields, Sample};
+use dem_integrate::{Fields, GivenSample};
 use dem_output::Snapshots;
 use dem_output::pvd::Collection;
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -140,23 +139,8 @@ fn check_fields(vtp: &Vtp, spheres: &Spheres, fields: &Fields) {
     assert_eq!(vtp.f64s("CellData", "bond_tension", 1), tension);
 }
 
-/// A state's bonds and fields, as a run shows them.
-struct Shown {
-    bonds: Vec<(u32, u32)>,
-    fields: Fields,
-}
-
-impl Sample for Shown {
-    fn bond_pairs(&self) -> Cow<'_, [(u32, u32)]> {
-        Cow::Borrowed(&self.bonds)
-    }
-    fn fields(&self) -> Fields {
-        self.fields.clone()
-    }
-}
-
 /// Fields whose every value differs (7 spheres in bodies of 3, so bodies 0, 1, 2; four bonds).
-fn shown() -> Shown {
+fn shown() -> GivenSample {
     let bonds = vec![(0, 1), (1, 2), (3, 4), (5, 6)];
     let stress = |b: f64| Mat3::from_fn(|r, c| b * 10.0 + r as f64 * 3.0 + c as f64 + 0.5);
     let fields = Fields {
@@ -165,7 +149,7 @@ fn shown() -> Shown {
         bond_tension: vec![1.5, -2.5, 3.5, -4.5],
         body_stress: (0..3).map(|b| stress(b as f64)).collect(),
     };
-    Shown { bonds, fields }
+    GivenSample { bonds, fields }
 }
 
 #[test]
