@@ -160,11 +160,7 @@ fn write_outputs(scene: &GeneralScene, result: &GeneralResult, out: &Path) -> de
         })
         .collect();
     write_csv(&out.join("energy.csv"), &header, &rows)?;
-    let curve = |label: &str, column: usize| Curve {
-        label: label.into(),
-        points: rows.iter().map(|r| (r[0], r[column])).collect(),
-        errors: None,
-    };
+    let curve = |label: &str, column: usize| Curve::of_column(label, &rows, column);
     draw(
         &out.join("energy.svg"),
         &Chart {

@@ -133,11 +133,7 @@ pub fn write_shear(out: &Path, result: &ShearCellResult, wall: f64) -> Result<St
         "contacts",
     ];
     write_csv(&out.join("stress.csv"), &header, &rows)?;
-    let curve = |label: &str, column: usize| Curve {
-        label: label.to_string(),
-        points: rows.iter().map(|r| (r[0], r[column])).collect(),
-        errors: None,
-    };
+    let curve = |label: &str, column: usize| Curve::of_column(label, &rows, column);
     draw(
         &out.join("stress.svg"),
         &Chart {

@@ -33,11 +33,7 @@ pub fn stability(out: &Path) -> Result<String> {
         "general_measured_over_advisor",
     ];
     write_csv(&out.join("stability.csv"), &header, &rows)?;
-    let curve = |label: &str, column: usize| Curve {
-        label: label.to_string(),
-        points: rows.iter().map(|r| (r[0], r[column])).collect(),
-        errors: None,
-    };
+    let curve = |label: &str, column: usize| Curve::of_column(label, &rows, column);
     draw(
         &out.join("stability.svg"),
         &Chart {

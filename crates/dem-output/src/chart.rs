@@ -21,6 +21,11 @@ pub struct Curve {
 }
 
 impl Curve {
+    /// Column `column` of a table's `rows` against its first column, without error bars.
+    pub fn of_column(label: &str, rows: &[Vec<f64>], column: usize) -> Self {
+        Self { label: label.to_string(), points: rows.iter().map(|r| (r[0], r[column])).collect(), errors: None }
+    }
+
     /// Each point's error bar, `(x, y - error, y + error)` (none without errors).
     fn bars(&self) -> impl Iterator<Item = (f64, f64, f64)> + '_ {
         let errors = self.errors.iter().flatten();
