@@ -67,11 +67,14 @@ impl ContactLaw for LinearViscous {
         let speed = v_t.norm();
         let tangential = (self.viscosity * speed).min(self.friction * elastic.max(0.0));
         let friction = if speed > 0.0 { -v_t * (tangential / speed) } else { Vec3::zeros() };
+        // Dashpot and viscous friction are both velocity forces: the engine books their work over the kicks.
+        let dissipative_force = -geometry.normal * (self.dashpot * v_n) + friction;
         ContactResponse {
             force: geometry.normal * normal + friction,
             couple: Vec3::zeros(),
             elastic_energy: 0.5 * elastic * geometry.overlap,
             dissipation_power: self.dashpot * v_n * v_n + tangential * speed,
+            dissipative_force,
         }
     }
 

@@ -23,14 +23,14 @@ fn a_poured_bed_writes_its_energy_walls_measurements_and_snapshots() {
     assert!(summary.contains("packing fraction: 0."), "{summary}");
     let walls = std::fs::read_to_string(out.join("walls.csv")).unwrap();
     assert_eq!(walls.lines().next().unwrap().split(',').count(), 1 + 5 * 3);
-    // The energy books close to the first-order booking of the contact dampers' work (P dt): the total
-    // (last column) moves by under 3 % of the work dissipated.
+    // The energy books close (the last column, the total, is conserved to the integrator's second order;
+    // `crates/dem-scene/tests/energy_books.rs` measures the order): under 0.5 % of the work dissipated.
     let energy = std::fs::read_to_string(out.join("energy.csv")).unwrap();
     let rows: Vec<Vec<f64>> =
         energy.lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
     let (first, last) = (&rows[0], rows.last().unwrap());
     let dissipated = last[4];
-    assert!(dissipated > 0.0 && (last[7] - first[7]).abs() < 0.03 * dissipated, "{first:?} -> {last:?}");
+    assert!(dissipated > 0.0 && (last[7] - first[7]).abs() < 0.005 * dissipated, "{first:?} -> {last:?}");
     assert!(out.join("measurements.csv").exists() && out.join("snapshots/scene_00000.vtp").exists());
     let series = std::fs::read_to_string(out.join("snapshots/scene.pvd")).unwrap();
     assert!(series.contains("timestep=\"0e0\" group=\"\" part=\"0\" file=\"scene_00000.vtp\""), "{series}");

@@ -15,8 +15,15 @@ pub struct ContactResponse {
     pub couple: Vec3,
     /// Energy stored in the contact springs now, J.
     pub elastic_energy: f64,
-    /// Power removed by dampers and by sliding (>= 0), W.
+    /// Power removed by dampers, sliding and the springs' losses at these velocities, W:
+    /// `-dissipative_force . v_rel` plus the decrease of the stored energy that is not elastic work (it can
+    /// be negative: an incremental spring that stiffens at a fixed displacement gains energy).
     pub dissipation_power: f64,
+    /// The share of `force` that does no elastic work (the dashpots', and a sliding or micro-slipping
+    /// tangential force), N; zero for a purely elastic law. The engine books the work of this force over the
+    /// kicks that apply it (exact for velocity Verlet) instead of its power at the evaluation's velocities,
+    /// and the rest of `dissipation_power` at the evaluation.
+    pub dissipative_force: Vec3,
 }
 
 impl ContactResponse {
@@ -48,4 +55,10 @@ pub trait ContactLaw: Send + Sync {
     /// Tangent normal stiffness `K_n = dF_n/d delta` at overlap `overlap` and effective radius `R*`, N/m: what
     /// a time-step advisor needs (the largest expected overlap gives the largest stiffness).
     fn normal_stiffness(&self, overlap: f64, effective_radius: f64) -> f64;
+
+    /// Whether the law may return a non-zero [`ContactResponse::dissipative_force`]; `false` lets the engine
+    /// skip the bookkeeping of its work.
+    fn has_dissipative_forces(&self) -> bool {
+        true
+    }
 }

@@ -3,17 +3,21 @@
 //! The spring displacement `xi` integrates the tangential relative velocity at the contact point,
 //! `xi += v_t dt`, after being turned with the contact frame (tumbling and spin about `n`). Each step:
 //! 1. unloading (`a < a_prev`): `xi *= a / a_prev`, so that unloading releases no spurious energy; the
-//!    stored energy lost, `(K_t,prev |xi_prev|^2 - K_t |xi|^2)/2`, is reported as dissipated;
-//! 2. sliding (`K_t |xi| > mu F_ne`): `xi` is shortened to the cap, and the sliding dissipation is the
-//!    friction force times the slip, `mu F_ne (|xi| - mu F_ne / K_t)` (booking the trial spring's energy
-//!    above the cap instead overcounts by `K_t (|xi| - mu F_ne/K_t)^2 / 2`, which in steady sliding is
-//!    `K_t |v_t|^2 dt^2 / 2` per step: several times the friction's work at the usual steps); the dashpot
-//!    is idle while sliding;
+//!    stored energy lost, `(K_t,prev |xi_prev|^2 - K_t |xi|^2)/2`, is reported as dissipated (and the energy
+//!    loading gains, the same difference, negative: see below);
+//! 2. sliding (`K_t |xi| > mu F_ne`): `xi` is shortened to the cap, the whole tangential force is friction
+//!    (returned as [`crate::ContactResponse::dissipative_force`], so that the engine books its work over
+//!    the kicks that apply it), and the loss is its work against the motion, `-F_t . v_t dt`, less the
+//!    change of the stored energy: in steady sliding the friction force times the slip (booking the trial
+//!    spring's energy above the cap instead overcounts by `K_t |v_t|^2 dt^2 / 2` per step, several times the
+//!    friction's work at the usual steps); the dashpot is idle while sliding;
 //! 3. sticking: the dashpot `-eta_t v_t` (`eta_t` from the damping law with `K_t`) adds to the spring, as
 //!    much of it as the cap allows.
 //!
 //! Stored energy `K_t |xi|^2 / 2`. Known limitation of the incremental law: when the normal load grows at
-//! fixed `xi`, `K_t` grows and so does the stored energy, with no work done; that gain is not booked.
+//! fixed `xi`, `K_t` grows and so does the stored energy, with no work done. That gain is booked, as a
+//! negative dissipation, so that the energy books close; the reported dissipation of one step can then be
+//! negative (the dashpot's power, `-F_d . v_t`, never is).
 
 use crate::contact_frame::follow_contact_frame;
 use crate::coulomb::damper_fraction_within_cap;
@@ -54,6 +58,10 @@ impl TangentialLaw for Mindlin {
     type History = MindlinHistory;
     const KEEPS_HISTORY: bool = true;
 
+    fn has_friction(&self) -> bool {
+        self.friction > 0.0
+    }
+
     fn evaluate<D: DampingLaw>(
         &self,
         geometry: &ContactGeometry,
@@ -65,13 +73,16 @@ impl TangentialLaw for Mindlin {
         let stiffness = 8.0 * self.effective_shear_modulus * contact_radius;
         let dt = geometry.time_step;
         let mut displacement = follow_contact_frame(history.displacement, history.normal, geometry);
-        let mut dissipated_energy = 0.0;
+        // What the spring stored at the last step, 4 G* a_prev |xi|^2. Unloading shrinks `xi` and the energy
+        // lost is dissipated; loading stiffens the spring at a fixed `xi`, and the energy it gains (with no
+        // work done: the incremental law's known defect) is booked as a negative dissipation, so that the
+        // books close.
+        let previous_energy = 4.0 * self.effective_shear_modulus * history.contact_radius * displacement.norm_squared();
         if contact_radius < history.contact_radius {
-            let previous_energy =
-                4.0 * self.effective_shear_modulus * history.contact_radius * displacement.norm_squared();
             displacement *= contact_radius / history.contact_radius;
-            dissipated_energy += previous_energy - 0.5 * stiffness * displacement.norm_squared();
         }
+        let start_energy = 0.5 * stiffness * displacement.norm_squared();
+        let mut dissipated_energy = previous_energy - start_energy;
         let tangential_velocity = geometry.tangential_velocity();
         displacement += tangential_velocity * dt;
 
@@ -79,23 +90,24 @@ impl TangentialLaw for Mindlin {
         let spring = -stiffness * displacement;
         let spring_magnitude = spring.norm();
         let force = if spring_magnitude > cap {
-            // The spring slides back to the cap by (1 - scale) |xi|, against the friction force `cap`.
-            let scale = cap / spring_magnitude;
-            dissipated_energy += cap * (1.0 - scale) * displacement.norm();
-            displacement *= scale;
-            spring * scale
+            // Sliding: the spring is shortened to the cap, the dashpot idle.
+            displacement *= cap / spring_magnitude;
+            -stiffness * displacement
         } else {
             let eta = damping.coefficient(geometry.effective_mass, stiffness);
             let damper = -eta * tangential_velocity;
-            let fraction = damper_fraction_within_cap(spring, damper, cap);
-            dissipated_energy += fraction * eta * tangential_velocity.norm_squared() * dt;
-            spring + fraction * damper
+            spring + damper_fraction_within_cap(spring, damper, cap) * damper
         };
+        // The force is the spring's history, not a potential's gradient: all of it is booked as dissipative,
+        // its loss its work against the motion less what the spring stores more.
+        let end_energy = 0.5 * stiffness * displacement.norm_squared();
+        dissipated_energy += -force.dot(&tangential_velocity) * dt - (end_energy - start_energy);
         *history = MindlinHistory { displacement, normal: geometry.normal, contact_radius };
         TangentialResponse {
             force,
-            elastic_energy: 0.5 * stiffness * displacement.norm_squared(),
+            elastic_energy: end_energy,
             dissipation_power: dissipated_energy / dt,
+            dissipative_force: force,
         }
     }
 }

@@ -35,6 +35,9 @@ pub trait DampingLaw: Send + Sync {
     /// Dashpot coefficient `eta` (force `-eta v`), N s/m, for bodies of reduced mass `m*` and a spring of
     /// tangent stiffness `K`. Never negative.
     fn coefficient(&self, effective_mass: f64, stiffness: f64) -> f64;
+
+    /// Whether any coefficient can be non-zero.
+    fn damps(&self) -> bool;
 }
 
 /// The tangential force of one evaluation.
@@ -44,8 +47,10 @@ pub struct TangentialResponse {
     pub force: Vec3,
     /// Energy stored in the tangential spring, J.
     pub elastic_energy: f64,
-    /// Power removed by the tangential dashpot and by sliding (>= 0), W.
+    /// Power removed by the tangential dashpot and by sliding, W.
     pub dissipation_power: f64,
+    /// The share of `force` that does no elastic work (the dashpot's; all of it while sliding), N.
+    pub dissipative_force: Vec3,
 }
 
 /// A law for the tangential direction, with the history it keeps per contact.
@@ -54,6 +59,9 @@ pub trait TangentialLaw: Send + Sync {
     type History: Copy + Default + Send + Sync + std::fmt::Debug + serde::Serialize + serde::de::DeserializeOwned;
     /// `false`: the engine need store nothing per contact.
     const KEEPS_HISTORY: bool;
+
+    /// Whether the law has friction (so its force may be dissipative without a dashpot).
+    fn has_friction(&self) -> bool;
 
     /// Tangential force for this step; the elastic normal response sets the Coulomb cap.
     fn evaluate<D: DampingLaw>(
@@ -73,6 +81,10 @@ pub struct NoTangential;
 impl TangentialLaw for NoTangential {
     type History = ();
     const KEEPS_HISTORY: bool = false;
+
+    fn has_friction(&self) -> bool {
+        false
+    }
 
     #[inline]
     fn evaluate<D: DampingLaw>(
@@ -111,14 +123,19 @@ impl<N: NormalLaw, D: DampingLaw, T: TangentialLaw> ContactLaw for ContactModel<
         let normal = self.normal.evaluate(geometry.overlap, geometry.effective_radius);
         let normal_velocity = geometry.normal_velocity();
         let normal_damping = self.damping.coefficient(geometry.effective_mass, normal.stiffness);
-        let normal_force = normal.force - normal_damping * normal_velocity;
+        let normal_damper = -normal_damping * normal_velocity;
         let tangential = self.tangential.evaluate(geometry, &normal, &self.damping, history);
         ContactResponse {
-            force: geometry.normal * normal_force + tangential.force,
+            force: geometry.normal * (normal.force + normal_damper) + tangential.force,
             couple: Vec3::zeros(),
             elastic_energy: normal.elastic_energy + tangential.elastic_energy,
             dissipation_power: normal_damping * normal_velocity * normal_velocity + tangential.dissipation_power,
+            dissipative_force: geometry.normal * normal_damper + tangential.dissipative_force,
         }
+    }
+
+    fn has_dissipative_forces(&self) -> bool {
+        self.damping.damps() || self.tangential.has_friction()
     }
 
     fn normal_stiffness(&self, overlap: f64, effective_radius: f64) -> f64 {

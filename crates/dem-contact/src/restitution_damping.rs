@@ -58,6 +58,10 @@ impl DampingLaw for RestitutionDamping {
     fn coefficient(&self, effective_mass: f64, stiffness: f64) -> f64 {
         self.damping_ratio() * (4.0 * effective_mass * stiffness).sqrt()
     }
+
+    fn damps(&self) -> bool {
+        self.damping_ratio() > 0.0
+    }
 }
 
 #[cfg(test)]

@@ -12,8 +12,13 @@
 //! Gross sliding caps `|T| <= mu F_ne` and restarts loading along the sliding direction.
 //! Normal unloading (`a < a_prev`) scales the stored load and turning points by `(a/a_prev)^2`, as Mindlin's
 //! `xi *= a/a_prev` does; the Thornton–Yin `mu dF_n` terms are not included.
-//! Stored energy `|T|^2 / (2 * 8 G* a)` (the recoverable part at the no-slip stiffness); the reported
-//! dissipation counts the dashpot, gross sliding and normal unloading, not micro-slip.
+//! Stored energy `E = |T|^2 / (2 K_0)`, `K_0 = 8 G* a` (the recoverable part at the no-slip stiffness). Below
+//! the cap the spring is softer than `K_0` (micro-slip), so the whole tangential force is dissipative
+//! ([`crate::ContactResponse::dissipative_force`]: the engine books its work over the kicks): a step's loss
+//! is its work against the motion less what the spring stores more, `-F_t . v_t dt - (E - E_prev)`,
+//! dashpot, micro-slip, gross sliding and the change of `E` with the contact radius included. It is positive
+//! along a loading branch and can be negative along an unloading one (which returns more than `E` says it
+//! holds); over a closed loop it is the Mindlin–Deresiewicz hysteresis.
 
 use crate::contact_frame::follow_contact_frame;
 use crate::coulomb::damper_fraction_within_cap;
@@ -67,6 +72,10 @@ impl TangentialLaw for ThorntonYin {
     type History = ThorntonYinHistory;
     const KEEPS_HISTORY: bool = true;
 
+    fn has_friction(&self) -> bool {
+        self.friction > 0.0
+    }
+
     fn evaluate<D: DampingLaw>(
         &self,
         geometry: &ContactGeometry,
@@ -80,15 +89,17 @@ impl TangentialLaw for ThorntonYin {
         let mut state = *history;
         state.load = follow_contact_frame(history.load, history.normal, geometry);
         state.axis = follow_contact_frame(history.axis, history.normal, geometry);
-        let mut dissipated_energy = 0.0;
+        // What the contact stored at the last step, |T|^2 / (2 K_0,prev).
+        let previous_energy = if history.contact_radius > 0.0 {
+            history.load.norm_squared() / (16.0 * self.effective_shear_modulus * history.contact_radius)
+        } else {
+            0.0
+        };
         if contact_radius < history.contact_radius {
-            let previous_energy =
-                state.load.norm_squared() / (16.0 * self.effective_shear_modulus * history.contact_radius);
             let scale = (contact_radius / history.contact_radius).powi(2);
             state.load *= scale;
             state.unloading_from *= scale;
             state.reloading_from *= scale;
-            dissipated_energy += previous_energy - state.load.norm_squared() / (2.0 * no_slip_stiffness);
         }
 
         let cap = self.friction * normal.force.max(0.0);
@@ -129,9 +140,7 @@ impl TangentialLaw for ThorntonYin {
 
         let load_magnitude = state.load.norm();
         let force = if load_magnitude > cap {
-            let trial_energy = load_magnitude * load_magnitude / (2.0 * no_slip_stiffness);
             state.load *= if load_magnitude > 0.0 { cap / load_magnitude } else { 0.0 };
-            dissipated_energy += trial_energy - cap * cap / (2.0 * no_slip_stiffness);
             state.axis = if cap > 0.0 { state.load / cap } else { Vec3::zeros() };
             state.regime = TangentialRegime::Loading;
             -state.load
@@ -139,16 +148,20 @@ impl TangentialLaw for ThorntonYin {
             let eta = damping.coefficient(geometry.effective_mass, stiffness);
             let damper = -eta * tangential_velocity;
             let fraction = damper_fraction_within_cap(-state.load, damper, cap);
-            dissipated_energy += fraction * eta * tangential_velocity.norm_squared() * dt;
             fraction * damper - state.load
         };
+        // The whole force is dissipative (micro-slip, sliding, dashpot): its loss is its work against the
+        // motion less what the spring stores more.
+        let end_energy = state.load.norm_squared() / (2.0 * no_slip_stiffness);
+        let dissipated_energy = -force.dot(&tangential_velocity) * dt + previous_energy - end_energy;
         state.normal = geometry.normal;
         state.contact_radius = contact_radius;
         *history = state;
         TangentialResponse {
             force,
-            elastic_energy: state.load.norm_squared() / (2.0 * no_slip_stiffness),
+            elastic_energy: end_energy,
             dissipation_power: dissipated_energy / dt,
+            dissipative_force: force,
         }
     }
 }

@@ -22,4 +22,8 @@ impl DampingLaw for ViscousDamping {
     fn coefficient(&self, effective_mass: f64, stiffness: f64) -> f64 {
         self.damping_ratio * (4.0 * effective_mass * stiffness).sqrt()
     }
+
+    fn damps(&self) -> bool {
+        self.damping_ratio > 0.0
+    }
 }

@@ -210,16 +210,33 @@ fn frame_invariance<C: ContactLaw>(law: &C, pair: Pair, rotation: Quat, shift: V
     Ok(())
 }
 
-/// Dissipated power is never negative, and the normal dashpot opposes the normal motion.
+/// The normal dashpot opposes the normal motion, and so does the normal part of the dissipative force (the
+/// dashpot's); with `pointwise`, the dissipated power is never negative. A tangential spring with history
+/// (Mindlin, Thornton–Yin) is not checked pointwise: it may give back more than its elastic energy in one
+/// step (Mindlin's spring stiffening at a fixed displacement, Thornton–Yin's unloading branch), and its loss
+/// over a closed cycle is checked against Masing's loop in `tangential.rs`.
 fn dampers_take_energy<N: NormalLaw, D: DampingLaw, T: dem_contact::TangentialLaw>(
     law: &ContactModel<N, D, T>,
     pair: Pair,
+    pointwise: bool,
 ) -> Result<(), TestCaseError> {
     run_both_sides(law, pair, 8, |_, g, f, _, _| {
-        prop_assert!(f.dissipation_power >= 0.0, "negative dissipation {}", f.dissipation_power);
+        if pointwise {
+            prop_assert!(f.dissipation_power >= 0.0, "negative dissipation {}", f.dissipation_power);
+        }
         let elastic = law.normal.evaluate(g.overlap, g.effective_radius).force;
         let normal_damping_force = f.force.dot(&g.normal) - elastic;
-        prop_assert!(normal_damping_force * g.normal_velocity() <= 0.0, "dashpot pushes along the motion");
+        // To rounding: `F . n - F_ne` is a difference of terms of size |F| and |F_ne| (a tangential force's
+        // projection on the normal is a few ulps of |F|, not zero).
+        let scale = 1e-12 * (f.force.norm() + elastic.abs());
+        let rounding = scale * g.normal_velocity().abs();
+        prop_assert!(normal_damping_force * g.normal_velocity() <= rounding, "dashpot pushes along the motion");
+        // The same force, returned apart (to the rounding of the difference above).
+        let returned = f.dissipative_force.dot(&g.normal);
+        prop_assert!(
+            (returned - normal_damping_force).abs() <= scale,
+            "dissipative normal force {returned}, dashpot {normal_damping_force}"
+        );
         Ok(())
     })
 }
@@ -312,13 +329,13 @@ proptest! {
         coulomb_cap(&thornton_yin(beta, mu), mu, pair)?;
     }
 
-    /// Dampers and sliding only ever take energy out.
+    /// Dashpots only ever take energy out, and laws without a tangential spring never report a gain.
     #[test]
     fn dampers_never_add_energy(pair in pair(), beta in 0.0..1.0, mu in 0.0..1.0, stiffness in 0.0..1e9, mass in 1e-9..1.0) {
-        dampers_take_energy(&hertz(beta), pair)?;
-        dampers_take_energy(&mindlin(beta, mu), pair)?;
-        dampers_take_energy(&thornton_yin(beta, mu), pair)?;
-        dampers_take_energy(&hooke(beta), pair)?;
+        dampers_take_energy(&hertz(beta), pair, true)?;
+        dampers_take_energy(&mindlin(beta, mu), pair, false)?;
+        dampers_take_energy(&thornton_yin(beta, mu), pair, false)?;
+        dampers_take_energy(&hooke(beta), pair, true)?;
         let viscous = ViscousDamping { damping_ratio: beta };
         prop_assert!(viscous.coefficient(mass, stiffness) >= 0.0);
         prop_assert!(hooke(beta).damping.coefficient(mass, stiffness) >= 0.0);

@@ -175,3 +175,72 @@ fn frictionless_tangential_laws_keep_no_spring() {
     assert_eq!(mindlin_history.displacement, Vec3::zeros());
     assert_eq!(thornton_yin_history.load, Vec3::zeros());
 }
+
+/// The area of Masing's loop between `T*` and `-T*` on Mindlin's curve, `int (u_unload - u_reload) dT`,
+/// by Simpson's rule on the closed-form branches (`u_v(T) = (3 cap / (2 K_0)) [1 - (1 - T/cap)^(2/3)]`, the
+/// unloading branch `u* - 2 u_v((T* - T)/2)`, the reloading one its mirror).
+fn masing_loop_area(turning_load: f64) -> f64 {
+    let cap = MU * normal_force(OVERLAP);
+    let virgin = |t: f64| 1.5 * cap / no_slip_stiffness() * (1.0 - (1.0 - t / cap).powf(2.0 / 3.0));
+    let width = |t: f64| {
+        let unloading = virgin(turning_load) - 2.0 * virgin(0.5 * (turning_load - t));
+        let reloading = -virgin(turning_load) + 2.0 * virgin(0.5 * (turning_load + t));
+        unloading - reloading
+    };
+    let n = 2000;
+    let h = 2.0 * turning_load / n as f64;
+    let sum: f64 = (0..=n)
+        .map(|k| {
+            let weight = if k == 0 || k == n {
+                1.0
+            } else if k % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            weight * width(-turning_load + k as f64 * h)
+        })
+        .sum();
+    sum * h / 3.0
+}
+
+#[test]
+fn thornton_yin_dissipates_the_mindlin_deresiewicz_loop_over_a_closed_cycle() {
+    let law = model(ThorntonYin { effective_shear_modulus: SHEAR_MODULUS, friction: MU });
+    let cap = MU * normal_force(OVERLAP);
+    // Loaded to 0.8 of the slip displacement (T* about 0.99 cap), then unloaded by twice that to -T* and
+    // reloaded to T*: a closed loop, over which the spring's stored energy comes back to its value.
+    let amplitude = 0.8 * 1.5 * cap / no_slip_stiffness();
+    let steps = 20_000;
+    let dt = 1e-6;
+    let speed = amplitude / (steps as f64 * dt);
+    let mut history = Default::default();
+    let mut turning_load = 0.0;
+    let mut loading_loss = 0.0;
+    for _ in 0..steps {
+        let response = law.evaluate(&sliding(OVERLAP, speed, dt), &mut history);
+        loading_loss += response.dissipation_power * dt;
+        turning_load = -response.force.y;
+    }
+    // Micro-slip on the virgin curve: what the motion did, int T du, less what is stored, T*^2 / (2 K_0).
+    assert!(loading_loss > 0.0, "loading dissipated {loading_loss}");
+    let (mut loop_loss, mut unloading_loss) = (0.0, 0.0);
+    for direction in [-1.0, 1.0] {
+        for _ in 0..2 * steps {
+            let response = law.evaluate(&sliding(OVERLAP, direction * speed, dt), &mut history);
+            loop_loss += response.dissipation_power * dt;
+            if direction < 0.0 {
+                unloading_loss += response.dissipation_power * dt;
+            }
+        }
+    }
+    let end_load = -law.evaluate(&sliding(OVERLAP, 0.0, dt), &mut history).force.y;
+    assert!((end_load / turning_load - 1.0).abs() < 2e-3, "the loop did not close: {end_load} vs {turning_load}");
+    let area = masing_loop_area(turning_load);
+    // The explicit stiffness update has a first-order error ~ 1/steps in the load near slip (1e-3 at 20 000
+    // steps, as on the loading curve); the loop's area, an integral of it, is held to 1 %.
+    assert!((loop_loss / area - 1.0).abs() < 1e-2, "loop dissipated {loop_loss:e} J, Masing's loop {area:e} J");
+    // From T* to -T* the stored energy comes back to its value too, so the unloading branch alone loses
+    // half the loop (the loop is symmetric), though step by step its loss is negative near -T*.
+    assert!((unloading_loss / loop_loss - 0.5).abs() < 1e-2, "unloading {unloading_loss:e}, loop {loop_loss:e}");
+}

@@ -41,9 +41,38 @@ pub struct ContactRecord {
     pub torque_j: Vec3,
     /// Elastic energy stored in the contact, J.
     pub elastic_energy: f64,
-    /// Power dissipated in the contact, W.
+    /// Power dissipated in the contact, W, as the law reported it (its dashpots' at the half-step velocities).
     pub dissipation_power: f64,
+    /// The part of the dissipation booked at the evaluation, W: all of it for a law without dampers; with
+    /// them, the springs' loss and the dampers' work against the velocity jump of a sheared image, since
+    /// the dampers' work on the spheres is booked over the kicks ([`ContactDampers`]).
+    booked_power: f64,
     touching: bool,
+}
+
+/// The dashpot part of one touching pair's loads (written only for a law with dampers).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct DamperRecord {
+    force: Vec3,
+    torque_i: Vec3,
+    torque_j: Vec3,
+}
+
+/// The contact dampers' loads on each sphere in the last evaluation (pairs and walls), for the booking of
+/// their work over the kicks that apply them: empty for a law without dampers.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ContactDampers {
+    /// Dashpot force on each sphere, N.
+    pub force: Vec<Vec3>,
+    /// Dashpot moment on each sphere about its centre, N m.
+    pub torque: Vec<Vec3>,
+}
+
+impl ContactDampers {
+    /// Whether there are dampers' loads to book.
+    pub fn is_active(&self) -> bool {
+        !self.force.is_empty()
+    }
 }
 
 impl ContactRecord {
@@ -73,6 +102,10 @@ pub struct Contacts<C: ContactLaw> {
     list: VerletList,
     history: Vec<C::History>,
     records: Vec<ContactRecord>,
+    /// The dashpot loads of `records` (written for touching pairs, and only with dampers).
+    damper_records: Vec<DamperRecord>,
+    /// The dashpot loads summed per sphere (empty without dampers).
+    pub(crate) dampers: ContactDampers,
     old_pairs: Vec<(u32, u32)>,
     old_history: Vec<C::History>,
     /// Body mass of each sphere (for the contact's effective body mass).
@@ -104,6 +137,8 @@ impl<C: ContactLaw> Contacts<C> {
             list: VerletList::new(skin),
             history: Vec::new(),
             records: Vec::new(),
+            damper_records: Vec::new(),
+            dampers: ContactDampers::default(),
             old_pairs: Vec::new(),
             old_history: Vec::new(),
             body_mass: Vec::new(),
@@ -266,78 +301,127 @@ impl<C: ContactLaw> Contacts<C> {
     }
 
     /// Evaluates every candidate pair and sets each sphere's load to the sum over its touching pairs, in
-    /// pair order (what a serial pass adding pair after pair would give, bit for bit). Returns the
-    /// contact elastic energy and the work dissipated in contacts over the step (`P dt`), each an exact sum
-    /// over the spheres marked `owned` of their pairs' (a pair is booked with its sphere `i`), so that the
-    /// totals do not depend on how the spheres are split between threads or ranks. [`Contacts::update`] must
-    /// have run.
+    /// pair order (what a serial pass adding pair after pair would give, bit for bit), and with
+    /// `book_dampers` its dashpot loads ([`Contacts::dampers`], zero for a law without). Returns the
+    /// contact elastic energy and the dissipation booked at this evaluation (for a law with dampers, all but
+    /// the dampers' work on the spheres, which the kicks book from [`Contacts::dampers`]; without, `P dt`),
+    /// each an exact sum over the spheres marked `owned` of their pairs' (a pair is booked with its sphere
+    /// `i`), so that the totals do not depend on how the spheres are split between threads or ranks.
+    /// [`Contacts::update`] must have run.
     pub(crate) fn apply<S: Space>(
         &mut self,
         law: &C,
         world: &mut World<S>,
         owned: &[bool],
         time_step: f64,
+        book_dampers: bool,
     ) -> (ExactSum, ExactSum) {
         self.resumed = None;
+        let damped = law.has_dissipative_forces();
+        if damped {
+            self.damper_records.resize(self.records.len(), DamperRecord::default());
+        }
+        if book_dampers {
+            self.dampers.force.resize(world.spheres.len(), Vec3::zeros());
+            self.dampers.torque.resize(world.spheres.len(), Vec3::zeros());
+        } else if self.dampers.is_active() {
+            self.dampers = ContactDampers::default();
+        }
         {
             let spheres = &world.spheres;
             let space = &world.space;
             let body_mass = &self.body_mass;
-            self.records
-                .par_iter_mut()
-                .zip(self.history.par_iter_mut())
-                .zip(self.list.pairs().par_iter())
-                .with_min_len(256)
-                .for_each(|((record, history), &(i, j))| {
-                    let (i, j) = (i as usize, j as usize);
-                    let image = space.minimum_image(&spheres.position[i], &spheres.position[j]);
-                    let effective_mass = dem_core::reduced(body_mass[i], body_mass[j]);
-                    let geometry = ContactGeometry::new(
-                        image.displacement,
-                        spheres.radius[i],
-                        spheres.radius[j],
-                        effective_mass,
-                        spheres.velocity[i],
-                        spheres.angular_velocity[i],
-                        spheres.velocity[j] + space.velocity_jump(image.image),
-                        spheres.angular_velocity[j],
-                        time_step,
-                    );
-                    let Some(geometry) = geometry else {
-                        *history = C::History::default();
-                        record.touching = false;
-                        return;
-                    };
-                    let response = law.evaluate(&geometry, history);
-                    *record = ContactRecord {
-                        i: i as u32,
-                        j: j as u32,
-                        displacement: image.displacement,
-                        force: response.force,
-                        torque_i: response.torque_i(&geometry),
-                        torque_j: response.torque_j(&geometry),
-                        elastic_energy: response.elastic_energy,
-                        dissipation_power: response.dissipation_power,
-                        touching: true,
-                    };
-                });
+            // Zipped only with dampers (an empty slice otherwise: `zip` stops at the shorter side).
+            let damper_records: &mut [DamperRecord] = if damped { &mut self.damper_records[..] } else { &mut [] };
+            let work = |record: &mut ContactRecord, history: &mut C::History, (i, j): (u32, u32)| {
+                let (i, j) = (i as usize, j as usize);
+                let image = space.minimum_image(&spheres.position[i], &spheres.position[j]);
+                let effective_mass = dem_core::reduced(body_mass[i], body_mass[j]);
+                let jump = space.velocity_jump(image.image);
+                let geometry = ContactGeometry::new(
+                    image.displacement,
+                    spheres.radius[i],
+                    spheres.radius[j],
+                    effective_mass,
+                    spheres.velocity[i],
+                    spheres.angular_velocity[i],
+                    spheres.velocity[j] + jump,
+                    spheres.angular_velocity[j],
+                    time_step,
+                );
+                let Some(geometry) = geometry else {
+                    *history = C::History::default();
+                    record.touching = false;
+                    return None;
+                };
+                let response = law.evaluate(&geometry, history);
+                // With dampers, their power at these velocities, `-F_d . v_rel`, is taken out: the kicks book
+                // the work `F_d` does on the spheres, to which the damper across a sheared image adds
+                // `F_d . J` (it sees `v_j + J`).
+                let booked_power = if damped {
+                    response.dissipation_power + response.dissipative_force.dot(&(geometry.relative_velocity + jump))
+                } else {
+                    response.dissipation_power
+                };
+                *record = ContactRecord {
+                    i: i as u32,
+                    j: j as u32,
+                    displacement: image.displacement,
+                    force: response.force,
+                    torque_i: response.torque_i(&geometry),
+                    torque_j: response.torque_j(&geometry),
+                    elastic_energy: response.elastic_energy,
+                    dissipation_power: response.dissipation_power,
+                    booked_power,
+                    touching: true,
+                };
+                Some((geometry, response))
+            };
+            if damped {
+                self.records
+                    .par_iter_mut()
+                    .zip(self.history.par_iter_mut())
+                    .zip(self.list.pairs().par_iter())
+                    .zip(damper_records.par_iter_mut())
+                    .with_min_len(256)
+                    .for_each(|(((record, history), &pair), damper)| {
+                        if let Some((geometry, response)) = work(record, history, pair) {
+                            let force = response.dissipative_force;
+                            *damper = DamperRecord {
+                                force,
+                                torque_i: geometry.branch_i.cross(&force),
+                                torque_j: geometry.branch_j.cross(&(-force)),
+                            };
+                        }
+                    });
+            } else {
+                self.records
+                    .par_iter_mut()
+                    .zip(self.history.par_iter_mut())
+                    .zip(self.list.pairs().par_iter())
+                    .with_min_len(256)
+                    .for_each(|((record, history), &pair)| {
+                        work(record, history, pair);
+                    });
+            }
         }
         let (records, rows, entries) = (&self.records, &self.sphere_rows, &self.sphere_pairs);
+        let damper_records = &self.damper_records;
         let spheres = &mut world.spheres;
-        spheres
-            .force
-            .par_chunks_mut(SPHERE_CHUNK)
-            .zip(spheres.torque.par_chunks_mut(SPHERE_CHUNK))
-            .enumerate()
-            .map(|(chunk, (forces, torques))| {
+        // One chunk of spheres: their loads, and with dampers (`Some`) their dashpot loads.
+        let sum_chunk =
+            |chunk: usize, forces: &mut [Vec3], torques: &mut [Vec3], dampers: Option<(&mut [Vec3], &mut [Vec3])>| {
                 let (mut elastic, mut dissipated) = (ExactAccumulator::new(), ExactAccumulator::new());
+                let (mut damper_forces, mut damper_torques) = dampers.unzip();
                 for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
                     let k = chunk * SPHERE_CHUNK + offset;
                     let (mut f, mut t) = (Vec3::zeros(), Vec3::zeros());
+                    let (mut f_d, mut t_d) = (Vec3::zeros(), Vec3::zeros());
                     // The energies of the pairs whose `i` this sphere is, in pair order.
                     let (mut sphere_elastic, mut sphere_power) = (0.0, 0.0);
                     for &entry in &entries[rows[k] as usize..rows[k + 1] as usize] {
-                        let record = &records[(entry >> 1) as usize];
+                        let p = (entry >> 1) as usize;
+                        let record = &records[p];
                         if !record.touching {
                             continue;
                         }
@@ -345,22 +429,48 @@ impl<C: ContactLaw> Contacts<C> {
                             f += record.force;
                             t += record.torque_i;
                             sphere_elastic += record.elastic_energy;
-                            sphere_power += record.dissipation_power;
+                            sphere_power += record.booked_power;
+                            if damped {
+                                f_d += damper_records[p].force;
+                                t_d += damper_records[p].torque_i;
+                            }
                         } else {
                             f -= record.force;
                             t += record.torque_j;
+                            if damped {
+                                f_d -= damper_records[p].force;
+                                t_d += damper_records[p].torque_j;
+                            }
                         }
                     }
                     *force = f;
                     *torque = t;
+                    if let (Some(damper_force), Some(damper_torque)) = (&mut damper_forces, &mut damper_torques) {
+                        damper_force[offset] = f_d;
+                        damper_torque[offset] = t_d;
+                    }
                     if owned[k] {
                         elastic.add(sphere_elastic);
                         dissipated.add(sphere_power * time_step);
                     }
                 }
                 (elastic.sum(), dissipated.sum())
-            })
-            .collect_into_vec(&mut self.partials);
+            };
+        let loads = spheres.force.par_chunks_mut(SPHERE_CHUNK).zip(spheres.torque.par_chunks_mut(SPHERE_CHUNK));
+        if book_dampers {
+            let dampers =
+                self.dampers.force.par_chunks_mut(SPHERE_CHUNK).zip(self.dampers.torque.par_chunks_mut(SPHERE_CHUNK));
+            loads
+                .zip(dampers)
+                .enumerate()
+                .map(|(chunk, ((forces, torques), dampers))| sum_chunk(chunk, forces, torques, Some(dampers)))
+                .collect_into_vec(&mut self.partials);
+        } else {
+            loads
+                .enumerate()
+                .map(|(chunk, (forces, torques))| sum_chunk(chunk, forces, torques, None))
+                .collect_into_vec(&mut self.partials);
+        }
         let (mut elastic, mut dissipated) = (ExactSum::new(), ExactSum::new());
         for (e, d) in &self.partials {
             elastic.merge(e);

@@ -3,8 +3,9 @@
 //!
 //! `E_kin^glo = 1/2 m_p v_O^2` (Eq. 14), `E_kin^loc = sum 1/2 m_s |v_s - v_O|^2 + sum 1/2 J_s |w_s|^2`
 //! (Eq. 15). The bond dampers' work is booked in every kick, as the kinetic energy their force changes
-//! there; contact dissipation as `P dt` per force evaluation (first order in `dt`). In a closed system
-//! `E_kin + E_pot + E_contact + W_dissipated` is conserved up to the integrator's error.
+//! there; the contacts' dissipative forces' work over the kicks likewise (once per step), what their springs
+//! lose at each evaluation. In a closed system `E_kin + E_pot + E_contact + W_dissipated` is conserved up to
+//! the integrator's second-order error.
 
 use dem_core::{Body, ExactSum, Spheres};
 use serde::{Deserialize, Serialize};

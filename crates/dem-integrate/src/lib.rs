@@ -14,6 +14,7 @@ pub mod bonds;
 pub mod checkpoint;
 pub mod clump;
 pub mod contacts;
+mod damper_work;
 pub mod domain;
 pub mod energy;
 pub mod error;

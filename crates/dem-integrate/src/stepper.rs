@@ -17,15 +17,20 @@
 //! there, `F_d . (v_old + v_new)/2 h + T_d . (w_old + w_new)/2 h` per sphere, so that `E_kin + E_pot +
 //! W_dissipated` is kept to the same second order as an undamped run's `E_kin + E_pot`. (Booking `P dt`,
 //! the dampers' power at the half-step velocity, missed the kicks' work by a relative `zeta omega dt`.)
-//! Contact dissipation is booked as `P dt` (the contact law does not return its damping force apart), and
-//! so are bonds to a sphere of a rigid clump. Wall contacts are booked with the contacts (their elastic
-//! energy in `contact_elastic`, their dissipation in `dissipated_contact`); the work moving walls do on the
-//! spheres, `P dt` likewise, is kept apart ([`Simulation::wall_work`]), since the ledger's total then grows
-//! by exactly that much.
+//! The contacts' dissipative forces (dashpots, and the tangential force, a history of the motion rather
+//! than a potential's gradient) are booked likewise (`damper_work.rs`): once per step, after the
+//! second kick, for that kick and the next step's first, which apply the same loads; what the contact
+//! springs store more or less is booked at each evaluation. So the contacts' books close to the same second
+//! order, walls included (a damper against a moving wall adds its work against the wall's surface
+//! velocity). Bonds to a sphere of a rigid clump are still booked as `P dt`. Wall contacts are booked with
+//! the contacts (their elastic energy in `contact_elastic`, their dissipation in `dissipated_contact`); the
+//! work moving walls do on the spheres, `P dt`, is kept apart ([`Simulation::wall_work`]), since the
+//! ledger's total then grows by exactly that much.
 
 use crate::bonds::Bonds;
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
+use crate::damper_work::{DamperWork, book_contact_dampers};
 use crate::energy::LedgerSums;
 use crate::energy::{EnergyLedger, rod_energy};
 use crate::error::StepError;
@@ -37,7 +42,7 @@ use crate::walls::{WallLoad, WallSet};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{Body, BodyKind, ExactAccumulator, ExactSum, Vec3};
+use dem_core::{BodyKind, ExactSum, Vec3};
 use dem_geometry::{Space, Wall};
 use rayon::prelude::*;
 
@@ -82,39 +87,8 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     /// Scratch of a kick pass with bond dampers: each sphere's damper work over the kick, J, then the exact
     /// sums of chunks of bodies.
     pub(crate) damper_work: DamperWork,
-}
-
-/// The bond dampers' work over a kick, booked per body: each sphere's work is written in the kick, then
-/// summed over the spheres of each owned body in sphere order, and the body totals added exactly. A body's
-/// spheres are contiguous and in the same order in every part of a decomposed domain, so the sum has the
-/// same bits for any split between threads or ranks, at one exact addition per body instead of per sphere.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct DamperWork {
-    per_sphere: Vec<f64>,
-    per_chunk: Vec<ExactSum>,
-}
-
-/// Bodies per task of the per-body sum of the dampers' work.
-const BODY_GRAIN: usize = 256;
-
-impl DamperWork {
-    /// The exact sum over the owned flexible bodies of their spheres' work (in sphere order).
-    fn total(&mut self, bodies: &[Body], owned: &[bool]) -> ExactSum {
-        let per_sphere = &self.per_sphere;
-        bodies
-            .par_chunks(BODY_GRAIN)
-            .map(|bodies| {
-                let mut sum = ExactAccumulator::new();
-                for body in bodies.iter().filter(|b| b.kind == BodyKind::Flexible && owned[b.first]) {
-                    sum.add(per_sphere[body.spheres()].iter().fold(0.0, |total, w| total + w));
-                }
-                sum.sum()
-            })
-            .collect_into_vec(&mut self.per_chunk);
-        let mut total = ExactSum::new();
-        self.per_chunk.iter().for_each(|chunk| total.merge(chunk));
-        total
-    }
+    /// The same for the contact dampers' work, booked after each step's second kick.
+    pub(crate) contact_damper_work: DamperWork,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -176,6 +150,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             phase_times: PhaseTimes::default(),
             partials: Vec::new(),
             damper_work: DamperWork::default(),
+            contact_damper_work: DamperWork::default(),
         }
     }
 
@@ -279,6 +254,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             self.contacts.walls.place(self.world.time);
             self.compute_forces(&mut PhaseClock::start(&mut times))?;
             self.clumps.gather(&self.world);
+            // The first step's first kick (the others are booked with the step before them).
+            self.book_contact_dampers(0.5 * self.time_step);
             self.forces_ready = true;
             self.initial_total = Some(self.energy().total());
         }
@@ -330,6 +307,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
         self.ledger.dissipated_contact.merge(&contact_work);
+        self.book_contact_dampers(dt);
+        clock.charge(Phase::Integration);
         self.contacts.walls.work += self.contacts.walls.power * dt;
         let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
         clock.charge(Phase::Integration);
@@ -412,11 +391,31 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             .collect_into_vec(&mut self.partials);
         if damped {
             let mut work = dampers.jump_work.clone();
-            work.merge(&self.damper_work.total(&self.world.bodies.list, &self.owned));
+            work.merge(&self.damper_work.total(&self.world.bodies.list, &self.owned, Some(BodyKind::Flexible)));
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
             self.ledger.dissipated_bond.merge(&work.negated());
         }
         self.partials.iter().all(|&finite| finite)
+    }
+
+    /// Books the contact dampers' work on the spheres over `span` of the velocities now: after a step's
+    /// second kick, `span = dt` covers that kick and the next step's first, which apply the same loads (for
+    /// velocity Verlet, `F_d . (v_old + v_new)/2 h` summed over the two kicks is `F_d . v dt` with `v`
+    /// between them; so for a clump, `F_d . V + T_d . w`, which its spheres' velocities sum to).
+    fn book_contact_dampers(&mut self, span: f64) {
+        if !self.contacts.dampers.is_active() {
+            return;
+        }
+        let work = book_contact_dampers(
+            &mut self.contact_damper_work,
+            &self.contacts.dampers,
+            &self.world.spheres,
+            &self.world.bodies.list,
+            &self.owned,
+            span,
+        );
+        // The dampers' work on the spheres is negative; what they dissipate is its opposite.
+        self.ledger.dissipated_contact.merge(&work.negated());
     }
 
     /// Whether the spheres' orientations are integrated: only when the bond law reads them (contacts
@@ -440,12 +439,18 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.update(&self.world, &self.bonds)?;
         clock.charge(Phase::Neighbours);
         // The contact sum sets every sphere's load; bonds and body forces add to it.
+        let book_dampers = self.contact_law.has_dissipative_forces() || self.contacts.walls.has_dissipative_forces();
         let (mut elastic, mut contact_work) =
-            self.contacts.apply(&self.contact_law, &mut self.world, &self.owned, self.time_step);
+            self.contacts.apply(&self.contact_law, &mut self.world, &self.owned, self.time_step, book_dampers);
         if !self.contacts.walls.groups.is_empty() {
-            let walls = self.contacts.walls.apply(&mut self.world.spheres, &self.world.bodies, self.time_step);
+            let walls = self.contacts.walls.apply(
+                &mut self.world.spheres,
+                &self.world.bodies,
+                self.time_step,
+                &mut self.contacts.dampers,
+            );
             elastic.add(walls.elastic_energy);
-            contact_work.add(walls.dissipation_power * self.time_step);
+            contact_work.add(walls.booked_power * self.time_step);
         }
         clock.charge(Phase::Contacts);
         let bond_totals = if self.bonds.is_empty() {

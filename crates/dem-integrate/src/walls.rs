@@ -8,7 +8,9 @@
 //! wall's reference point, the origin of its pose now), relative velocity `v + w x b_i - u_W(c)` with
 //! `u_W` the wall's surface velocity, relative spin `w - w_W`, mean spin `(w + w_W)/2`. The law's force
 //! `F` acts on the sphere; the wall receives `-F` at `c`, so its torque about `p_W` is the law's
-//! `b_W x (-F) - C`. A moving wall does work on the spheres at the rate `F . u_W(c) + C . w_W`.
+//! `b_W x (-F) - C`. A moving wall does work on the spheres at the rate `F . u_W(c) + C . w_W`. The law's
+//! dissipative force is added to the sphere's dashpot loads, whose work the stepper books over the kicks;
+//! the evaluation books the rest of the loss and that force's work against the surface, `F_d . u_W(c)`.
 //!
 //! Each wall has its own law value (its own material), all of one type `L`, monomorphised; a scene with
 //! laws of several types attaches several sets. Tangential history is kept per (sphere, wall) pair, in a
@@ -35,6 +37,9 @@ pub struct WallLoad {
     pub elastic_energy: f64,
     /// Power dissipated in its contacts, W.
     pub dissipation_power: f64,
+    /// The part of it booked at the evaluation, W: all of it, or, when the dampers' work on the spheres is
+    /// booked over the kicks, the rest and their work against the wall's surface velocity, `F_d . u_W`.
+    pub booked_power: f64,
     /// Rate at which it does work on the spheres (0 for a fixed wall), W.
     pub power: f64,
     /// Number of spheres touching it.
@@ -47,6 +52,7 @@ impl WallLoad {
         self.torque += other.torque;
         self.elastic_energy += other.elastic_energy;
         self.dissipation_power += other.dissipation_power;
+        self.booked_power += other.booked_power;
         self.power += other.power;
         self.touching += other.touching;
     }
@@ -129,9 +135,16 @@ impl<L: ContactLaw> WallSet<L> {
         self.walls.iter_mut().for_each(|wall| wall.place(time));
     }
 
-    /// Adds every wall's loads to the spheres' forces and torques (`bodies` give each sphere's body mass);
-    /// returns the sums over the walls.
-    pub fn apply(&mut self, spheres: &mut Spheres, bodies: &Bodies, time_step: f64) -> WallLoad {
+    /// Adds every wall's loads to the spheres' forces and torques (`bodies` give each sphere's body mass),
+    /// and their dashpot loads to `dampers` (each sphere's force and moment) when given; returns the sums
+    /// over the walls.
+    pub fn apply(
+        &mut self,
+        spheres: &mut Spheres,
+        bodies: &Bodies,
+        time_step: f64,
+        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+    ) -> WallLoad {
         let (n, count) = (spheres.len(), self.walls.len());
         if count == 0 || n == 0 {
             return WallLoad::default();
@@ -152,51 +165,83 @@ impl<L: ContactLaw> WallSet<L> {
         let (walls, laws, body_mass) = (&self.walls, &self.laws, &self.body_mass);
         let s = spheres;
         let (position, velocity, angular_velocity, radius) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
-        s.force
+        // Only a law with dissipative forces adds to the dampers' loads.
+        let dampers = dampers.filter(|_| laws.iter().any(|law| law.has_dissipative_forces()));
+        let chunk_loads = |chunk: usize,
+                           forces: &mut [Vec3],
+                           torques: &mut [Vec3],
+                           history: &mut [L::History],
+                           sums: &mut [WallLoad],
+                           dampers: Option<(&mut [Vec3], &mut [Vec3])>| {
+            sums.fill(WallLoad::default());
+            let (mut damper_forces, mut damper_torques) = dampers.unzip();
+            for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
+                let k = chunk * SPHERE_CHUNK + offset;
+                let pairs = history[offset * count..(offset + 1) * count].iter_mut();
+                for (((wall, law), pair_history), sum) in walls.iter().zip(laws).zip(pairs).zip(sums.iter_mut()) {
+                    let Some(contact) = wall.contact(&position[k], radius[k]) else {
+                        *pair_history = L::History::default();
+                        continue;
+                    };
+                    let surface_velocity = wall.surface_velocity(&contact.contact_point);
+                    let wall_spin = wall.angular_velocity();
+                    let branch_i = contact.contact_point - position[k];
+                    let geometry = ContactGeometry {
+                        overlap: contact.overlap,
+                        normal: contact.normal,
+                        branch_i,
+                        branch_j: contact.contact_point - wall.pose().position,
+                        effective_radius: contact.effective_radius,
+                        effective_mass: body_mass[k],
+                        relative_velocity: velocity[k] + angular_velocity[k].cross(&branch_i) - surface_velocity,
+                        relative_angular_velocity: angular_velocity[k] - wall_spin,
+                        mean_angular_velocity: 0.5 * (angular_velocity[k] + wall_spin),
+                        time_step,
+                    };
+                    let response = law.evaluate(&geometry, pair_history);
+                    *force += response.force;
+                    *torque += response.torque_i(&geometry);
+                    // With the dampers' work on the sphere booked over the kicks, the evaluation books the
+                    // rest: `P + F_d . v_rel` (the springs' loss) plus `F_d . u_W`, the damper's work
+                    // against the wall's surface, which the sphere's velocity does not show.
+                    let booked_power =
+                        if let (Some(damper_force), Some(damper_torque)) = (&mut damper_forces, &mut damper_torques) {
+                            damper_force[offset] += response.dissipative_force;
+                            damper_torque[offset] += branch_i.cross(&response.dissipative_force);
+                            response.dissipation_power
+                                + response.dissipative_force.dot(&(geometry.relative_velocity + surface_velocity))
+                        } else {
+                            response.dissipation_power
+                        };
+                    sum.add(&WallLoad {
+                        force: -response.force,
+                        torque: response.torque_j(&geometry),
+                        elastic_energy: response.elastic_energy,
+                        dissipation_power: response.dissipation_power,
+                        booked_power,
+                        power: response.force.dot(&surface_velocity) + response.couple.dot(&wall_spin),
+                        touching: 1,
+                    });
+                }
+            }
+        };
+        let passes = s
+            .force
             .par_chunks_mut(SPHERE_CHUNK)
             .zip(s.torque.par_chunks_mut(SPHERE_CHUNK))
             .zip(self.history.par_chunks_mut(SPHERE_CHUNK * count))
             .zip(self.partials.par_chunks_mut(count))
-            .enumerate()
-            .for_each(|(chunk, (((forces, torques), history), sums))| {
-                sums.fill(WallLoad::default());
-                for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
-                    let k = chunk * SPHERE_CHUNK + offset;
-                    let pairs = history[offset * count..(offset + 1) * count].iter_mut();
-                    for (((wall, law), pair_history), sum) in walls.iter().zip(laws).zip(pairs).zip(sums.iter_mut()) {
-                        let Some(contact) = wall.contact(&position[k], radius[k]) else {
-                            *pair_history = L::History::default();
-                            continue;
-                        };
-                        let surface_velocity = wall.surface_velocity(&contact.contact_point);
-                        let wall_spin = wall.angular_velocity();
-                        let branch_i = contact.contact_point - position[k];
-                        let geometry = ContactGeometry {
-                            overlap: contact.overlap,
-                            normal: contact.normal,
-                            branch_i,
-                            branch_j: contact.contact_point - wall.pose().position,
-                            effective_radius: contact.effective_radius,
-                            effective_mass: body_mass[k],
-                            relative_velocity: velocity[k] + angular_velocity[k].cross(&branch_i) - surface_velocity,
-                            relative_angular_velocity: angular_velocity[k] - wall_spin,
-                            mean_angular_velocity: 0.5 * (angular_velocity[k] + wall_spin),
-                            time_step,
-                        };
-                        let response = law.evaluate(&geometry, pair_history);
-                        *force += response.force;
-                        *torque += response.torque_i(&geometry);
-                        sum.add(&WallLoad {
-                            force: -response.force,
-                            torque: response.torque_j(&geometry),
-                            elastic_energy: response.elastic_energy,
-                            dissipation_power: response.dissipation_power,
-                            power: response.force.dot(&surface_velocity) + response.couple.dot(&wall_spin),
-                            touching: 1,
-                        });
-                    }
-                }
-            });
+            .enumerate();
+        match dampers {
+            Some((damper_forces, damper_torques)) => passes
+                .zip(damper_forces.par_chunks_mut(SPHERE_CHUNK).zip(damper_torques.par_chunks_mut(SPHERE_CHUNK)))
+                .for_each(|((chunk, (((forces, torques), history), sums)), dampers)| {
+                    chunk_loads(chunk, forces, torques, history, sums, Some(dampers))
+                }),
+            None => passes.for_each(|(chunk, (((forces, torques), history), sums))| {
+                chunk_loads(chunk, forces, torques, history, sums, None)
+            }),
+        }
         let mut total = WallLoad::default();
         for (w, load) in self.loads.iter_mut().enumerate() {
             *load = WallLoad::default();
@@ -214,8 +259,17 @@ impl<L: ContactLaw> WallSet<L> {
 pub trait WallGroup: Send + Sync {
     /// Places the walls at `time`.
     fn place(&mut self, time: f64);
-    /// Adds the walls' loads to the spheres (as [`WallSet::apply`]); returns their sums.
-    fn apply(&mut self, spheres: &mut Spheres, bodies: &Bodies, time_step: f64) -> WallLoad;
+    /// Adds the walls' loads to the spheres, and their dashpot loads to `dampers` when given (as
+    /// [`WallSet::apply`]); returns their sums.
+    fn apply(
+        &mut self,
+        spheres: &mut Spheres,
+        bodies: &Bodies,
+        time_step: f64,
+        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+    ) -> WallLoad;
+    /// Whether any wall's law has dampers.
+    fn has_dissipative_forces(&self) -> bool;
     /// The walls.
     fn walls(&self) -> &[Wall];
     /// Their loads in the last evaluation.
@@ -229,8 +283,18 @@ impl<L: ContactLaw + Clone + 'static> WallGroup for WallSet<L> {
         WallSet::place(self, time);
     }
 
-    fn apply(&mut self, spheres: &mut Spheres, bodies: &Bodies, time_step: f64) -> WallLoad {
-        WallSet::apply(self, spheres, bodies, time_step)
+    fn apply(
+        &mut self,
+        spheres: &mut Spheres,
+        bodies: &Bodies,
+        time_step: f64,
+        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+    ) -> WallLoad {
+        WallSet::apply(self, spheres, bodies, time_step, dampers)
+    }
+
+    fn has_dissipative_forces(&self) -> bool {
+        self.laws.iter().any(|law| law.has_dissipative_forces())
     }
 
     fn walls(&self) -> &[Wall] {
@@ -276,11 +340,24 @@ impl WallSets {
         self.groups.iter_mut().for_each(|g| g.place(time));
     }
 
-    /// Adds every set's loads to the spheres; returns the sums and keeps the power of the walls' work.
-    pub fn apply(&mut self, spheres: &mut Spheres, bodies: &Bodies, time_step: f64) -> WallLoad {
+    /// Whether any set's law has dampers.
+    pub fn has_dissipative_forces(&self) -> bool {
+        self.groups.iter().any(|g| g.has_dissipative_forces())
+    }
+
+    /// Adds every set's loads to the spheres (their dashpot loads to `dampers`, when active); returns the
+    /// sums and keeps the power of the walls' work.
+    pub fn apply(
+        &mut self,
+        spheres: &mut Spheres,
+        bodies: &Bodies,
+        time_step: f64,
+        dampers: &mut crate::contacts::ContactDampers,
+    ) -> WallLoad {
         let mut total = WallLoad::default();
         for group in &mut self.groups {
-            total.add(&group.apply(spheres, bodies, time_step));
+            let sink = dampers.is_active().then(|| (&mut dampers.force[..], &mut dampers.torque[..]));
+            total.add(&group.apply(spheres, bodies, time_step, sink));
         }
         self.power = total.power;
         total

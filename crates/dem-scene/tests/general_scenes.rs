@@ -102,11 +102,12 @@ fn rods_poured_into_a_box_rest_on_its_walls_with_their_weight() {
         lo.iter().all(|c| *c > 0.9 * radius) && hi.x < 0.01 - 0.9 * radius && hi.y < 0.01 - 0.9 * radius,
         "{lo:?} {hi:?}"
     );
-    // The books close: E_kin + E_contact + W_dissipated + U_gravity is conserved; the contact dampers'
-    // work is booked as P dt per step, first order in dt over a violent pour: 3 % of the energy released.
+    // The books close: E_kin + E_contact + W_dissipated + U_gravity is conserved to the integrator's second
+    // order (the contacts' dissipative forces are booked over the kicks; `energy_books.rs` measures the
+    // order): 4e-4 of the energy released over the first 0.1 s at `Auto`; 1e-3 over the whole pour.
     let released = result.samples[0].gravity_potential - last.gravity_potential;
     let drift = (last.total() - result.samples[0].total()).abs();
-    assert!(drift < 0.03 * released, "energy drift {drift:e} J of {released:e} J released");
+    assert!(drift < 1e-3 * released, "energy drift {drift:e} J of {released:e} J released");
     let phi = result.measured[0].1.mean;
     assert!(phi > 0.1 && phi < 0.64, "packing fraction {phi} in the lowest 2 mm");
 }
