@@ -26,6 +26,7 @@
 pub mod cases;
 pub mod collision_run;
 mod error;
+pub mod general_replicas;
 pub mod general_run;
 pub mod merge;
 pub mod replica_run;

@@ -96,7 +96,7 @@ fn write_table(out: &Path, replicas: &ShearReplicas) -> Result<()> {
 }
 
 /// `chi^2/dof` with the band a correct error bar gives it, `1 ± sqrt(2 / dof)`.
-fn chi_square_text(e: &Ensemble) -> String {
+pub(crate) fn chi_square_text(e: &Ensemble) -> String {
     let dof = e.replicas as f64 - 1.0;
     format!("chi2/dof {:.2} (1 ± {:.2} expected)", e.chi_square_per_dof, (2.0 / dof).sqrt())
 }

@@ -85,6 +85,16 @@ fn run_case(sweep: &FieldSweep, k: usize, out: &Path, report: &(dyn Fn(String) +
             Ok(shear_outputs(scene, &result))
         }
         SingleScene::Scene(scene) => {
+            if scene.replicas > 1 {
+                let (_, replicas) = crate::general_replicas::run_general_replicas(
+                    scene,
+                    &sweep.base_origin,
+                    &folder,
+                    Default::default(),
+                    &|line| report(format!("case {k:03}: {line}")),
+                )?;
+                return Ok(general_replica_outputs(&replicas));
+            }
             let plain_log = !std::io::stderr().is_terminal();
             let (result, _) =
                 crate::general_run::run_in(scene, &sweep.base_origin, &folder, 0, Default::default(), plain_log)?;
@@ -209,6 +219,30 @@ fn general_outputs(r: &GeneralResult) -> CaseOutputs {
         ("stable_time_step_s".to_string(), r.stable_time_step),
         ("steps".to_string(), r.steps as f64),
     ]);
+    outputs.retain(|(_, v)| v.is_finite());
+    outputs
+}
+
+/// A general case run as replicas: per measurement the ensemble mean, `_error` (the ensemble's), `_spread`
+/// and `_chi2_dof`, then the first replica's other outputs.
+fn general_replica_outputs(replicas: &crate::general_replicas::GeneralReplicas) -> CaseOutputs {
+    let mut outputs: CaseOutputs = vec![("replicas".into(), replicas.runs.len() as f64)];
+    for (name, e) in &replicas.ensembles {
+        let name = output_name(name);
+        outputs.extend([
+            (name.clone(), e.mean),
+            (format!("{name}_error"), e.error),
+            (format!("{name}_spread"), e.spread),
+            (format!("{name}_chi2_dof"), e.chi_square_per_dof),
+        ]);
+    }
+    let unconverged: usize =
+        replicas.runs.iter().map(|(_, r)| r.measured.iter().filter(|(_, e)| !e.converged).count()).sum();
+    outputs.push(("unconverged_errors".into(), unconverged as f64));
+    let per_run = general_outputs(&replicas.runs[0].1);
+    let taken = |n: &str| outputs.iter().any(|(o, _)| o == n) || n.ends_with("_n_eff");
+    let rest: Vec<(String, f64)> = per_run.into_iter().filter(|(n, _)| !taken(n)).collect();
+    outputs.extend(rest);
     outputs.retain(|(_, v)| v.is_finite());
     outputs
 }

@@ -3,7 +3,7 @@
 
 use crate::ranks::Ranks;
 use anyhow::{Context, Result, bail};
-use dem_batch::{collision_run, general_run, shear_run};
+use dem_batch::{collision_run, general_replicas, general_run, shear_run};
 use dem_files::checkpoint::{CheckpointFile, CheckpointWriter, Resumable, RunOptions};
 use dem_files::laws::ShearStart;
 use dem_files::{DEFAULT_SCENE, SceneFile, parse, read};
@@ -127,6 +127,10 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
             collision_run::run_collision(&scene, out, options.snapshot_every, options.snapshot_format)?
         }
         SceneFile::ShearFlow(scene) => shear_run::run_shear(ShearStart::Scene(&scene), out, options)?,
+        SceneFile::Scene(scene) if scene.replicas > 1 => {
+            let report = |line: String| eprintln!("{line}");
+            general_replicas::run_general_replicas(&scene, &origin, out, options.snapshot_format, &report)?.0
+        }
         SceneFile::Scene(scene) => {
             general_run::run_in(&scene, &origin, out, options.snapshot_every, options.snapshot_format, true)?.1
         }

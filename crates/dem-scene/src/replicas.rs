@@ -18,6 +18,11 @@ pub fn replica_seed(seed: u64, replica: usize) -> u64 {
 /// The most replicas a scene may ask for (each is a whole run).
 pub const MAX_REPLICAS: usize = 1000;
 
+/// The default number of replicas: the scene alone.
+pub(crate) fn one_replica() -> usize {
+    1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

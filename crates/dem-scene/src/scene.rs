@@ -271,9 +271,18 @@ pub struct GeneralScene {
     /// A run estimated to take longer than this on 2 cores is refused, h.
     #[serde(default = "default_max_hours")]
     pub max_estimated_hours: f64,
+    /// Runs of the scene from independent seeds ([`crate::replicas::replica_seed`]), each reported and the
+    /// measurements as an ensemble (default 1: the scene alone).
+    #[serde(default = "crate::replicas::one_replica")]
+    pub replicas: usize,
 }
 
 impl GeneralScene {
+    /// Replica `r` of the scene: its seed [`crate::replicas::replica_seed`]`(seed, r)`, one replica.
+    pub fn replica(&self, r: usize) -> Self {
+        Self { seed: crate::replicas::replica_seed(self.seed, r), replicas: 1, ..self.clone() }
+    }
+
     /// The scene with its material's friction and damping set from its `contact_law` (if any).
     pub fn normalized(self) -> Self {
         // A wall's own material keeps its own friction and damping ratio.
@@ -317,6 +326,10 @@ impl GeneralScene {
             SceneError::positive("impact_speed", v)?;
         }
         SceneError::positive("duration", self.duration)?;
+        if !(1..=crate::replicas::MAX_REPLICAS).contains(&self.replicas) {
+            let allowed = format!("from 1 (the scene alone) to {}", crate::replicas::MAX_REPLICAS);
+            return Err(invalid("replicas", self.replicas as f64, &allowed));
+        }
         SceneError::positive("sample_interval", self.sample_interval)?;
         if self.sample_interval > self.duration {
             return Err(invalid("sample_interval", self.sample_interval, "at most `duration`"));

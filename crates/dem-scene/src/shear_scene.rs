@@ -88,12 +88,8 @@ pub struct ShearCellScene {
     pub max_estimated_hours: f64,
     /// Runs of the scene from independent seeds ([`crate::replicas::replica_seed`]), reported each and as an
     /// ensemble (default 1: the scene alone).
-    #[serde(default = "one_replica")]
+    #[serde(default = "crate::replicas::one_replica")]
     pub replicas: usize,
-}
-
-fn one_replica() -> usize {
-    1
 }
 
 /// Why a shear cell could not be built or run.

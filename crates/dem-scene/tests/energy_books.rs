@@ -53,6 +53,7 @@ fn pour(kind: ParticleKind) -> GeneralScene {
         stop_when_at_rest: None,
         measurements: Vec::new(),
         max_estimated_hours: 24.0,
+        replicas: 1,
     }
 }
 

@@ -35,6 +35,7 @@ fn scene(particles: Vec<ParticleKind>, walls: Vec<WallSpec>, gravity: Vec3, dura
         stop_when_at_rest: None,
         measurements: Vec::new(),
         max_estimated_hours: 24.0,
+        replicas: 1,
     }
 }
 

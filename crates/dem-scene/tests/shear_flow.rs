@@ -302,6 +302,7 @@ fn the_shear_flow_study_is_a_general_scene_to_the_last_bit() {
         stop_when_at_rest: None,
         measurements: vec![dem_scene::Measurement::Stress { from_time: 0.0 }],
         max_estimated_hours: 1.0,
+        replicas: 1,
     };
     let measured = dem_scene::run_general(
         &general,
