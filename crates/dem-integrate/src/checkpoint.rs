@@ -220,7 +220,6 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             phase_times: Default::default(),
             partials: Vec::new(),
             damper_work: Default::default(),
-            contact_damper_work: Default::default(),
         })
     }
 }

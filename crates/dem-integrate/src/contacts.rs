@@ -58,20 +58,34 @@ struct DamperRecord {
     torque_j: Vec3,
 }
 
-/// The contact dampers' loads on each sphere in the last evaluation (pairs and walls), for the booking of
-/// their work over the kicks that apply them: empty for a law without dampers.
+/// The dissipative load on one sphere in the last evaluation (the sum over its touching pairs, or over one
+/// wall set's contacts).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DissipativeLoad {
+    /// The sphere.
+    pub sphere: u32,
+    /// Force, N.
+    pub force: Vec3,
+    /// Moment about the sphere's centre, N m.
+    pub torque: Vec3,
+}
+
+/// The contacts' dissipative loads of the last evaluation, kept sparse (only the spheres that touch
+/// something), for the booking of their work over the kicks: per chunk of the contact pass, and per wall
+/// set and chunk of its pass. Inactive (and empty) when no law has dissipative forces.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ContactDampers {
-    /// Dashpot force on each sphere, N.
-    pub force: Vec<Vec3>,
-    /// Dashpot moment on each sphere about its centre, N m.
-    pub torque: Vec<Vec3>,
+    /// Per chunk of spheres, the loads from pairs.
+    pub pairs: Vec<Vec<DissipativeLoad>>,
+    /// Per wall set, per chunk of spheres, the loads from its walls.
+    pub walls: Vec<Vec<Vec<DissipativeLoad>>>,
+    active: bool,
 }
 
 impl ContactDampers {
-    /// Whether there are dampers' loads to book.
+    /// Whether there are dissipative loads to book.
     pub fn is_active(&self) -> bool {
-        !self.force.is_empty()
+        self.active
     }
 }
 
@@ -322,8 +336,8 @@ impl<C: ContactLaw> Contacts<C> {
             self.damper_records.resize(self.records.len(), DamperRecord::default());
         }
         if book_dampers {
-            self.dampers.force.resize(world.spheres.len(), Vec3::zeros());
-            self.dampers.torque.resize(world.spheres.len(), Vec3::zeros());
+            self.dampers.active = true;
+            self.dampers.pairs.resize_with(world.spheres.len().div_ceil(SPHERE_CHUNK), Vec::new);
         } else if self.dampers.is_active() {
             self.dampers = ContactDampers::default();
         }
@@ -408,62 +422,69 @@ impl<C: ContactLaw> Contacts<C> {
         let (records, rows, entries) = (&self.records, &self.sphere_rows, &self.sphere_pairs);
         let damper_records = &self.damper_records;
         let spheres = &mut world.spheres;
-        // One chunk of spheres: their loads, and with dampers (`Some`) their dashpot loads.
-        let sum_chunk =
-            |chunk: usize, forces: &mut [Vec3], torques: &mut [Vec3], dampers: Option<(&mut [Vec3], &mut [Vec3])>| {
-                let (mut elastic, mut dissipated) = (ExactAccumulator::new(), ExactAccumulator::new());
-                let (mut damper_forces, mut damper_torques) = dampers.unzip();
-                for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
-                    let k = chunk * SPHERE_CHUNK + offset;
-                    let (mut f, mut t) = (Vec3::zeros(), Vec3::zeros());
-                    let (mut f_d, mut t_d) = (Vec3::zeros(), Vec3::zeros());
-                    // The energies of the pairs whose `i` this sphere is, in pair order.
-                    let (mut sphere_elastic, mut sphere_power) = (0.0, 0.0);
-                    for &entry in &entries[rows[k] as usize..rows[k + 1] as usize] {
-                        let p = (entry >> 1) as usize;
-                        let record = &records[p];
-                        if !record.touching {
-                            continue;
-                        }
-                        if entry & 1 == 0 {
-                            f += record.force;
-                            t += record.torque_i;
-                            sphere_elastic += record.elastic_energy;
-                            sphere_power += record.booked_power;
-                            if damped {
-                                f_d += damper_records[p].force;
-                                t_d += damper_records[p].torque_i;
-                            }
-                        } else {
-                            f -= record.force;
-                            t += record.torque_j;
-                            if damped {
-                                f_d -= damper_records[p].force;
-                                t_d += damper_records[p].torque_j;
-                            }
-                        }
+        // One chunk of spheres: their loads, and with `dissipative` (`Some`) the dissipative loads of those
+        // that touch something.
+        let sum_chunk = |chunk: usize,
+                         forces: &mut [Vec3],
+                         torques: &mut [Vec3],
+                         mut dissipative: Option<&mut Vec<DissipativeLoad>>| {
+            let (mut elastic, mut dissipated) = (ExactAccumulator::new(), ExactAccumulator::new());
+            if let Some(list) = &mut dissipative {
+                list.clear();
+            }
+            for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
+                let k = chunk * SPHERE_CHUNK + offset;
+                let (mut f, mut t) = (Vec3::zeros(), Vec3::zeros());
+                let (mut f_d, mut t_d) = (Vec3::zeros(), Vec3::zeros());
+                let mut touched = false;
+                // The energies of the pairs whose `i` this sphere is, in pair order.
+                let (mut sphere_elastic, mut sphere_power) = (0.0, 0.0);
+                for &entry in &entries[rows[k] as usize..rows[k + 1] as usize] {
+                    let p = (entry >> 1) as usize;
+                    let record = &records[p];
+                    if !record.touching {
+                        continue;
                     }
-                    *force = f;
-                    *torque = t;
-                    if let (Some(damper_force), Some(damper_torque)) = (&mut damper_forces, &mut damper_torques) {
-                        damper_force[offset] = f_d;
-                        damper_torque[offset] = t_d;
-                    }
-                    if owned[k] {
-                        elastic.add(sphere_elastic);
-                        dissipated.add(sphere_power * time_step);
+                    touched = true;
+                    if entry & 1 == 0 {
+                        f += record.force;
+                        t += record.torque_i;
+                        sphere_elastic += record.elastic_energy;
+                        sphere_power += record.booked_power;
+                        if damped {
+                            f_d += damper_records[p].force;
+                            t_d += damper_records[p].torque_i;
+                        }
+                    } else {
+                        f -= record.force;
+                        t += record.torque_j;
+                        if damped {
+                            f_d -= damper_records[p].force;
+                            t_d += damper_records[p].torque_j;
+                        }
                     }
                 }
-                (elastic.sum(), dissipated.sum())
-            };
+                *force = f;
+                *torque = t;
+                if damped
+                    && touched
+                    && let Some(list) = &mut dissipative
+                {
+                    list.push(DissipativeLoad { sphere: k as u32, force: f_d, torque: t_d });
+                }
+                if owned[k] {
+                    elastic.add(sphere_elastic);
+                    dissipated.add(sphere_power * time_step);
+                }
+            }
+            (elastic.sum(), dissipated.sum())
+        };
         let loads = spheres.force.par_chunks_mut(SPHERE_CHUNK).zip(spheres.torque.par_chunks_mut(SPHERE_CHUNK));
         if book_dampers {
-            let dampers =
-                self.dampers.force.par_chunks_mut(SPHERE_CHUNK).zip(self.dampers.torque.par_chunks_mut(SPHERE_CHUNK));
             loads
-                .zip(dampers)
+                .zip(self.dampers.pairs.par_iter_mut())
                 .enumerate()
-                .map(|(chunk, ((forces, torques), dampers))| sum_chunk(chunk, forces, torques, Some(dampers)))
+                .map(|(chunk, ((forces, torques), list))| sum_chunk(chunk, forces, torques, Some(list)))
                 .collect_into_vec(&mut self.partials);
         } else {
             loads

@@ -8,20 +8,18 @@
 //! (its spheres move as `v_s = V + w x b_s`, `w_s = w`), the work of the clump's kicks (its angular velocity
 //! `I^-1 L` between them). The bond dampers' work is booked kick by kick (in the stepper).
 //!
-//! Each sphere's work is written, then summed over the spheres of each owned body in sphere order, and the
-//! body totals added exactly. A body's spheres are contiguous and in the same order in every part of a
-//! decomposed domain, so the sum has the same bits for any split between threads or ranks, at one exact
-//! addition per body instead of per sphere.
+//! The bond dampers' work: each sphere's is written, then summed over the spheres of each owned body in
+//! sphere order, and the body totals added exactly. A body's spheres are contiguous and in the same order in
+//! every part of a decomposed domain, so the sum has the same bits for any split between threads or ranks,
+//! at one exact addition per body instead of per sphere. The contacts' loads are sparse (the spheres that
+//! touch something) and their work is added exactly term by term.
 
-use crate::contacts::ContactDampers;
+use crate::contacts::{ContactDampers, DissipativeLoad};
 use dem_core::{Body, BodyKind, ExactAccumulator, ExactSum, Spheres};
 use rayon::prelude::*;
 
 /// Bodies per task of the per-body sum of the dampers' work.
 const BODY_GRAIN: usize = 256;
-
-/// Spheres per task of the per-sphere work.
-const SPHERE_GRAIN: usize = 1024;
 
 /// Each sphere's damper work, J, and the exact sums of chunks of bodies (scratch, so a step allocates
 /// nothing).
@@ -52,24 +50,23 @@ impl DamperWork {
     }
 }
 
-/// The contact dampers' work on the spheres over `span` at their velocities now, `sum (F_d . v + T_d . w)
-/// span` over the owned bodies' spheres, J (negative: the dampers take energy out).
-pub(crate) fn book_contact_dampers(
-    work: &mut DamperWork,
-    dampers: &ContactDampers,
-    spheres: &Spheres,
-    bodies: &[Body],
-    owned: &[bool],
-    span: f64,
-) -> ExactSum {
-    work.per_sphere.resize(spheres.len(), 0.0);
-    work.per_sphere.par_chunks_mut(SPHERE_GRAIN).enumerate().for_each(|(chunk, out)| {
-        let start = chunk * SPHERE_GRAIN;
-        for (offset, w) in out.iter_mut().enumerate() {
-            let k = start + offset;
-            *w = (dampers.force[k].dot(&spheres.velocity[k]) + dampers.torque[k].dot(&spheres.angular_velocity[k]))
-                * span;
+/// The contacts' dissipative loads' work on the spheres over `span` at their velocities now, `sum (F_d . v +
+/// T_d . w) span` over the owned spheres that touch something, J (negative: the loads take energy out). An
+/// exact sum of one term per load, so its bits do not depend on how the loads are split between lists,
+/// threads or ranks.
+pub(crate) fn book_contact_dampers(dampers: &ContactDampers, spheres: &Spheres, owned: &[bool], span: f64) -> ExactSum {
+    let list_work = |list: &Vec<DissipativeLoad>| {
+        let mut sum = ExactAccumulator::new();
+        for load in list.iter().filter(|load| owned[load.sphere as usize]) {
+            let k = load.sphere as usize;
+            sum.add((load.force.dot(&spheres.velocity[k]) + load.torque.dot(&spheres.angular_velocity[k])) * span);
         }
-    });
-    work.total(bodies, owned, None)
+        sum.sum()
+    };
+    let merged = |mut total: ExactSum, part: ExactSum| {
+        total.merge(&part);
+        total
+    };
+    let pairs = dampers.pairs.par_iter().map(list_work).reduce(ExactSum::new, merged);
+    dampers.walls.iter().flatten().map(list_work).fold(pairs, merged)
 }

@@ -87,8 +87,6 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     /// Scratch of a kick pass with bond dampers: each sphere's damper work over the kick, J, then the exact
     /// sums of chunks of bodies.
     pub(crate) damper_work: DamperWork,
-    /// The same for the contact dampers' work, booked after each step's second kick.
-    pub(crate) contact_damper_work: DamperWork,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -150,7 +148,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             phase_times: PhaseTimes::default(),
             partials: Vec::new(),
             damper_work: DamperWork::default(),
-            contact_damper_work: DamperWork::default(),
         }
     }
 
@@ -406,14 +403,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         if !self.contacts.dampers.is_active() {
             return;
         }
-        let work = book_contact_dampers(
-            &mut self.contact_damper_work,
-            &self.contacts.dampers,
-            &self.world.spheres,
-            &self.world.bodies.list,
-            &self.owned,
-            span,
-        );
+        let work = book_contact_dampers(&self.contacts.dampers, &self.world.spheres, &self.owned, span);
         // The dampers' work on the spheres is negative; what they dissipate is its opposite.
         self.ledger.dissipated_contact.merge(&work.negated());
     }

@@ -18,6 +18,7 @@
 //! nothing). The spheres are visited in parallel in fixed chunks; each sphere adds its walls' loads in
 //! wall order, and the per-wall sums are reduced in chunk order: bit-identical for any thread count.
 
+use crate::contacts::DissipativeLoad;
 use dem_contact::{ContactGeometry, ContactLaw};
 use dem_core::{Bodies, Spheres, Vec3};
 use dem_geometry::Wall;
@@ -143,7 +144,7 @@ impl<L: ContactLaw> WallSet<L> {
         spheres: &mut Spheres,
         bodies: &Bodies,
         time_step: f64,
-        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+        dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
     ) -> WallLoad {
         let (n, count) = (spheres.len(), self.walls.len());
         if count == 0 || n == 0 {
@@ -166,15 +167,20 @@ impl<L: ContactLaw> WallSet<L> {
         let s = spheres;
         let (position, velocity, angular_velocity, radius) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
         // Only a law with dissipative forces adds to the dampers' loads.
-        let dampers = dampers.filter(|_| laws.iter().any(|law| law.has_dissipative_forces()));
+        let mut dampers = dampers.filter(|_| laws.iter().any(|law| law.has_dissipative_forces()));
+        if let Some(lists) = &mut dampers {
+            lists.resize_with(chunks, Vec::new);
+        }
         let chunk_loads = |chunk: usize,
                            forces: &mut [Vec3],
                            torques: &mut [Vec3],
                            history: &mut [L::History],
                            sums: &mut [WallLoad],
-                           dampers: Option<(&mut [Vec3], &mut [Vec3])>| {
+                           mut dissipative: Option<&mut Vec<DissipativeLoad>>| {
             sums.fill(WallLoad::default());
-            let (mut damper_forces, mut damper_torques) = dampers.unzip();
+            if let Some(list) = &mut dissipative {
+                list.clear();
+            }
             for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
                 let k = chunk * SPHERE_CHUNK + offset;
                 let pairs = history[offset * count..(offset + 1) * count].iter_mut();
@@ -204,15 +210,17 @@ impl<L: ContactLaw> WallSet<L> {
                     // With the dampers' work on the sphere booked over the kicks, the evaluation books the
                     // rest: `P + F_d . v_rel` (the springs' loss) plus `F_d . u_W`, the damper's work
                     // against the wall's surface, which the sphere's velocity does not show.
-                    let booked_power =
-                        if let (Some(damper_force), Some(damper_torque)) = (&mut damper_forces, &mut damper_torques) {
-                            damper_force[offset] += response.dissipative_force;
-                            damper_torque[offset] += branch_i.cross(&response.dissipative_force);
-                            response.dissipation_power
-                                + response.dissipative_force.dot(&(geometry.relative_velocity + surface_velocity))
-                        } else {
-                            response.dissipation_power
-                        };
+                    let booked_power = if let Some(list) = &mut dissipative {
+                        list.push(DissipativeLoad {
+                            sphere: k as u32,
+                            force: response.dissipative_force,
+                            torque: branch_i.cross(&response.dissipative_force),
+                        });
+                        response.dissipation_power
+                            + response.dissipative_force.dot(&(geometry.relative_velocity + surface_velocity))
+                    } else {
+                        response.dissipation_power
+                    };
                     sum.add(&WallLoad {
                         force: -response.force,
                         torque: response.torque_j(&geometry),
@@ -233,11 +241,11 @@ impl<L: ContactLaw> WallSet<L> {
             .zip(self.partials.par_chunks_mut(count))
             .enumerate();
         match dampers {
-            Some((damper_forces, damper_torques)) => passes
-                .zip(damper_forces.par_chunks_mut(SPHERE_CHUNK).zip(damper_torques.par_chunks_mut(SPHERE_CHUNK)))
-                .for_each(|((chunk, (((forces, torques), history), sums)), dampers)| {
-                    chunk_loads(chunk, forces, torques, history, sums, Some(dampers))
-                }),
+            Some(lists) => {
+                passes.zip(lists.par_iter_mut()).for_each(|((chunk, (((forces, torques), history), sums)), list)| {
+                    chunk_loads(chunk, forces, torques, history, sums, Some(list))
+                })
+            }
             None => passes.for_each(|(chunk, (((forces, torques), history), sums))| {
                 chunk_loads(chunk, forces, torques, history, sums, None)
             }),
@@ -266,7 +274,7 @@ pub trait WallGroup: Send + Sync {
         spheres: &mut Spheres,
         bodies: &Bodies,
         time_step: f64,
-        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+        dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
     ) -> WallLoad;
     /// Whether any wall's law has dampers.
     fn has_dissipative_forces(&self) -> bool;
@@ -288,7 +296,7 @@ impl<L: ContactLaw + Clone + 'static> WallGroup for WallSet<L> {
         spheres: &mut Spheres,
         bodies: &Bodies,
         time_step: f64,
-        dampers: Option<(&mut [Vec3], &mut [Vec3])>,
+        dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
     ) -> WallLoad {
         WallSet::apply(self, spheres, bodies, time_step, dampers)
     }
@@ -355,9 +363,11 @@ impl WallSets {
         dampers: &mut crate::contacts::ContactDampers,
     ) -> WallLoad {
         let mut total = WallLoad::default();
-        for group in &mut self.groups {
-            let sink = dampers.is_active().then(|| (&mut dampers.force[..], &mut dampers.torque[..]));
-            total.add(&group.apply(spheres, bodies, time_step, sink));
+        let active = dampers.is_active();
+        dampers.walls.resize_with(if active { self.groups.len() } else { 0 }, Vec::new);
+        for (g, group) in self.groups.iter_mut().enumerate() {
+            let lists = if active { Some(&mut dampers.walls[g]) } else { None };
+            total.add(&group.apply(spheres, bodies, time_step, lists));
         }
         self.power = total.power;
         total
