@@ -3,6 +3,7 @@
 //! contacts with walls ([`crate::walls`]) are held here too, so that they go wherever the contacts go.
 
 use crate::bonds::Bonds;
+use crate::damper_work::{ContactDampers, DissipativeLoad};
 use crate::error::StepError;
 use crate::walls::WallSets;
 use crate::world::World;
@@ -56,37 +57,6 @@ struct DamperRecord {
     force: Vec3,
     torque_i: Vec3,
     torque_j: Vec3,
-}
-
-/// The dissipative load on one sphere in the last evaluation (the sum over its touching pairs, or over one
-/// wall set's contacts).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct DissipativeLoad {
-    /// The sphere.
-    pub sphere: u32,
-    /// Force, N.
-    pub force: Vec3,
-    /// Moment about the sphere's centre, N m.
-    pub torque: Vec3,
-}
-
-/// The contacts' dissipative loads of the last evaluation, kept sparse (only the spheres that touch
-/// something), for the booking of their work over the kicks: per chunk of the contact pass, and per wall
-/// set and chunk of its pass. Inactive (and empty) when no law has dissipative forces.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct ContactDampers {
-    /// Per chunk of spheres, the loads from pairs.
-    pub pairs: Vec<Vec<DissipativeLoad>>,
-    /// Per wall set, per chunk of spheres, the loads from its walls.
-    pub walls: Vec<Vec<Vec<DissipativeLoad>>>,
-    active: bool,
-}
-
-impl ContactDampers {
-    /// Whether there are dissipative loads to book.
-    pub fn is_active(&self) -> bool {
-        self.active
-    }
 }
 
 impl ContactRecord {

@@ -14,9 +14,39 @@
 //! at one exact addition per body instead of per sphere. The contacts' loads are sparse (the spheres that
 //! touch something) and their work is added exactly term by term.
 
-use crate::contacts::{ContactDampers, DissipativeLoad};
-use dem_core::{Body, BodyKind, ExactAccumulator, ExactSum, Spheres};
+use dem_core::{Body, BodyKind, ExactAccumulator, ExactSum, Spheres, Vec3};
 use rayon::prelude::*;
+
+/// The dissipative load on one sphere in the last evaluation (the sum over its touching pairs, or over one
+/// wall set's contacts).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DissipativeLoad {
+    /// The sphere.
+    pub sphere: u32,
+    /// Force, N.
+    pub force: Vec3,
+    /// Moment about the sphere's centre, N m.
+    pub torque: Vec3,
+}
+
+/// The contacts' dissipative loads of the last evaluation, kept sparse (only the spheres that touch
+/// something), for the booking of their work over the kicks: per chunk of the contact pass, and per wall
+/// set and chunk of its pass. Inactive (and empty) when no law has dissipative forces.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ContactDampers {
+    /// Per chunk of spheres, the loads from pairs.
+    pub pairs: Vec<Vec<DissipativeLoad>>,
+    /// Per wall set, per chunk of spheres, the loads from its walls.
+    pub walls: Vec<Vec<Vec<DissipativeLoad>>>,
+    pub(crate) active: bool,
+}
+
+impl ContactDampers {
+    /// Whether there are dissipative loads to book.
+    pub fn is_active(&self) -> bool {
+        self.active
+    }
+}
 
 /// Bodies per task of the per-body sum of the dampers' work.
 const BODY_GRAIN: usize = 256;

@@ -18,7 +18,7 @@
 //! nothing). The spheres are visited in parallel in fixed chunks; each sphere adds its walls' loads in
 //! wall order, and the per-wall sums are reduced in chunk order: bit-identical for any thread count.
 
-use crate::contacts::DissipativeLoad;
+use crate::damper_work::{ContactDampers, DissipativeLoad};
 use dem_contact::{ContactGeometry, ContactLaw};
 use dem_core::{Bodies, Spheres, Vec3};
 use dem_geometry::Wall;
@@ -360,7 +360,7 @@ impl WallSets {
         spheres: &mut Spheres,
         bodies: &Bodies,
         time_step: f64,
-        dampers: &mut crate::contacts::ContactDampers,
+        dampers: &mut ContactDampers,
     ) -> WallLoad {
         let mut total = WallLoad::default();
         let active = dampers.is_active();
