@@ -14,7 +14,9 @@ work="$target/mpi-check"
 [[ "${1:-}" == "--work" ]] && work="$2"
 rm -rf "$work" && mkdir -p "$work"
 cd "$repo"
-cargo build --locked -p dem-cli --features mpi
+# Built as the test command builds (the workspace with its tests, so with the same features of every
+# dependency): after `cargo test --workspace` only rsmpi, dem-mpi and dem-cli are compiled again.
+cargo build --locked --workspace --tests --features dem-cli/mpi
 dem="$target/debug/dem"
 # Open MPI refuses root unless told; more ranks than cores need --oversubscribe.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1

@@ -1,5 +1,5 @@
 //! A general scene with `replicas: R`: the scene run from `R` independent seeds
-//! ([`dem_scene::replicas::replica_seed`]) in parallel, each into `OUT/replicas/NN/` (what `dem run` writes
+//! ([`dem_scene::replicas::replica_seed`]) in parallel ([`crate::replica_set`]), each into `OUT/replicas/NN/` (what `dem run` writes
 //! for one run, without snapshots), then `OUT/replicas.csv` (a row per replica: its seed and every
 //! measurement with its error and `n_eff`) and `OUT/summary.txt`: each replica, and per measurement the
 //! ensemble mean ± its standard error `s / sqrt(R)`, the replicas' spread `s` and, for a measurement with an
@@ -7,11 +7,10 @@
 
 use crate::error::Result;
 use crate::general_run::run_in;
-use crate::replica_run::{chi_square_text, replica_folder};
+use crate::replica_set::{self, EnsembleLine, run_each, summary_ensembles, summary_head};
 use dem_output::{SnapshotFormat, write_atomically};
 use dem_scene::{GeneralResult, GeneralScene};
-use dem_shear::Ensemble;
-use rayon::prelude::*;
+use dem_shear::{Ensemble, Estimate};
 use std::path::Path;
 use std::time::Instant;
 
@@ -34,22 +33,11 @@ pub fn run_general_replicas(
     report: &(dyn Fn(String) + Sync),
 ) -> Result<(String, GeneralReplicas)> {
     let start = Instant::now();
-    let runs = (0..scene.replicas)
-        .into_par_iter()
-        .map(|r| {
-            let replica = scene.replica(r);
-            let folder = replica_folder(out, r);
-            std::fs::create_dir_all(&folder).map_err(dem_output::OutputError::io("create", &folder))?;
-            let began = Instant::now();
-            let (result, _) = run_in(&replica, origin, &folder, 0, format, false)?;
-            report(format!(
-                "replica {r:02} (seed {}) finished in {:.1} s",
-                replica.seed,
-                began.elapsed().as_secs_f64()
-            ));
-            Ok((replica.seed, result))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let runs = run_each(scene.replicas, out, report, |r, folder| {
+        let replica = scene.replica(r);
+        let (result, _) = run_in(&replica, origin, folder, 0, format, false)?;
+        Ok((replica.seed, result))
+    })?;
     let names: Vec<String> = runs[0].1.measured.iter().map(|(name, _)| name.clone()).collect();
     let ensembles = names
         .iter()
@@ -70,29 +58,15 @@ fn has_error_bars(replicas: &GeneralReplicas, m: usize) -> bool {
 }
 
 fn write_table(out: &Path, replicas: &GeneralReplicas) -> Result<()> {
-    // Written by hand: a seed is a 64-bit integer, which a float column would round.
-    let mut csv = String::from("replica,seed");
-    for (name, _) in &replicas.ensembles {
-        let column = name.replace([' ', ','], "_");
-        csv += &format!(",{column},{column}_error,{column}_n_eff");
-    }
-    csv.push('\n');
-    for (r, (seed, result)) in replicas.runs.iter().enumerate() {
-        csv += &format!("{r},{seed}");
-        for (_, e) in &result.measured {
-            csv += &format!(",{:e},{:e},{:e}", e.mean, e.error, e.effective_samples);
-        }
-        csv.push('\n');
-    }
-    Ok(write_atomically(&out.join("replicas.csv"), |o| o.write_all(csv.as_bytes()))?)
+    let columns: Vec<String> = replicas.ensembles.iter().map(|(name, _)| name.replace([' ', ','], "_")).collect();
+    let rows: Vec<(u64, Vec<Estimate>)> =
+        replicas.runs.iter().map(|(seed, result)| (*seed, result.measured.iter().map(|(_, e)| *e).collect())).collect();
+    replica_set::write_table(out, &columns, &rows)
 }
 
 fn summary(replicas: &GeneralReplicas, wall: f64) -> String {
     let count = replicas.runs.len();
-    let mut text = format!(
-        "replicas: {count} runs of the scene from independent seeds (replica 0: the scene's seed; replica r: the \
-         r-th SplitMix64 output from it), each in replicas/NN/\n"
-    );
+    let mut text = summary_head(count);
     for (r, (seed, result)) in replicas.runs.iter().enumerate() {
         let values: Vec<String> = result
             .measured
@@ -107,24 +81,11 @@ fn summary(replicas: &GeneralReplicas, wall: f64) -> String {
             .collect();
         text += &format!("  {r:02} (seed {seed}): {}\n", values.join(", "));
     }
-    text += &format!(
-        "ensemble of {count} (mean ± its standard error; spread: one replica's standard deviation; chi2/dof: the \
-         replicas' scatter against their own error bars, for block averages):\n"
-    );
-    for (m, (name, e)) in replicas.ensembles.iter().enumerate() {
-        let chi = if has_error_bars(replicas, m) { format!(", {}", chi_square_text(e)) } else { String::new() };
-        text += &format!("  {name} = {:.4} ± {:.4}, spread {:.4}{chi}\n", e.mean, e.error, e.spread);
-    }
-    for (m, (name, e)) in replicas.ensembles.iter().enumerate() {
-        if has_error_bars(replicas, m) && e.errors_too_small() {
-            text += &format!(
-                "warning: the replicas of {name} scatter more than their own error bars allow ({}, above the 99 % \
-                 point of chi-square): one run's error bar of {name} cannot be trusted; quote the ensemble's\n",
-                chi_square_text(e)
-            );
-        }
-    }
-    text += &format!("{}\n", dem_shear::statistics::ESTIMATOR);
-    text += &format!("wall time: {wall:.1} s\n");
-    text
+    let lines: Vec<EnsembleLine> = replicas
+        .ensembles
+        .iter()
+        .enumerate()
+        .map(|(m, (label, ensemble))| EnsembleLine { label, ensemble, has_error_bars: has_error_bars(replicas, m) })
+        .collect();
+    text + &summary_ensembles(count, ", for block averages", &lines, wall)
 }

@@ -30,6 +30,7 @@ pub mod general_replicas;
 pub mod general_run;
 pub mod merge;
 pub mod replica_run;
+pub mod replica_set;
 pub mod shard;
 pub mod shear_files;
 pub mod shear_run;

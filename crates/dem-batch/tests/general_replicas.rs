@@ -65,8 +65,8 @@ fn general_replicas_run_from_derived_seeds_and_replica_zero_is_the_scene() {
     let single = folder("single");
     dem_batch::general_run::run_in(&alone, "alone.ron", &single, 0, Default::default(), false).unwrap();
     let energy = |dir: &std::path::Path| std::fs::read(dir.join("energy.csv")).unwrap();
-    assert_eq!(energy(&dem_batch::replica_run::replica_folder(&out, 0)), energy(&single));
-    assert_ne!(energy(&dem_batch::replica_run::replica_folder(&out, 1)), energy(&single), "another seed");
+    assert_eq!(energy(&dem_batch::replica_set::replica_folder(&out, 0)), energy(&single));
+    assert_ne!(energy(&dem_batch::replica_set::replica_folder(&out, 1)), energy(&single), "another seed");
     // Each measurement's ensemble: the replicas' mean, with the standard error of their spread.
     for (m, (name, ensemble)) in replicas.ensembles.iter().enumerate() {
         let values: Vec<f64> = replicas.runs.iter().map(|(_, r)| r.measured[m].1.mean).collect();

@@ -57,8 +57,8 @@ fn replicas_run_from_derived_seeds_and_replica_zero_is_the_scene() {
     )
     .unwrap();
     let stress = |dir: &std::path::Path| std::fs::read(dir.join("stress.csv")).unwrap();
-    assert_eq!(stress(&dem_batch::replica_run::replica_folder(&out, 0)), stress(&single));
-    assert_ne!(stress(&dem_batch::replica_run::replica_folder(&out, 1)), stress(&single), "another seed");
+    assert_eq!(stress(&dem_batch::replica_set::replica_folder(&out, 0)), stress(&single));
+    assert_ne!(stress(&dem_batch::replica_set::replica_folder(&out, 1)), stress(&single), "another seed");
     // The ensemble of tau* is the replicas' mean, with the standard error of their spread.
     let taus: Vec<f64> = replicas.runs.iter().map(|(_, r)| r.averages.shear_stress.mean).collect();
     let mean = taus.iter().sum::<f64>() / 3.0;

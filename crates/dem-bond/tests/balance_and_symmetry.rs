@@ -1,8 +1,6 @@
 //! Newton's third law for a bond, and its independence of the order `(i, j)` or `(j, i)`. Each law alone.
 
-mod common;
-
-use common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities};
+use crate::common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities};
 use dem_bond::{BondLaw, BondResponse, PotyondyCundall, TotalRotation};
 use proptest::prelude::*;
 

@@ -1,9 +1,7 @@
 //! Energy of a single bond: elastic (a load–unload cycle returns the work), dampers only dissipate, and the
 //! stored energy is Eq. 16 of the deformation. Each law alone.
 
-mod common;
-
-use common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities};
+use crate::common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities};
 use dem_bond::{BondLaw, BondResponse, PotyondyCundall, TotalRotation};
 use dem_core::Vec3;
 use proptest::prelude::*;

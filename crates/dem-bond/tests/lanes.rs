@@ -3,9 +3,7 @@
 //! break (a strength some loads exceed), spin angles beyond the series of the sine (the library's fallback in
 //! one lane), damped and undamped, and blocks whose length is not a multiple of the lane count.
 
-mod common;
-
-use common::{Pair, Velocities, bonded_pair, unit_vector};
+use crate::common::{Pair, Velocities, bonded_pair, unit_vector};
 use dem_bond::{
     BOND_BLOCK, BondKinematics, BondLaw, BondResponse, BondStrength, KinematicsBlock, PotyondyCundall,
     PotyondyCundallState, ResponseBlock,

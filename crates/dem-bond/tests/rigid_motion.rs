@@ -2,9 +2,7 @@
 //! steps — carries no load if it started unstressed, and carries its initial loads turned with it if it
 //! started prestressed. Each law alone.
 
-mod common;
-
-use common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities, deviation, unit_vector};
+use crate::common::{CASES, Pair, Velocities, bonded_pair, deforming_velocities, deviation, unit_vector};
 use dem_bond::{BondLaw, BondResponse, PotyondyCundall, TotalRotation};
 use dem_core::{Quat, Vec3};
 use proptest::prelude::*;

@@ -6,8 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem() -> Command {
     Command::new(env!("CARGO_BIN_EXE_dem"))

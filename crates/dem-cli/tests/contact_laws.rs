@@ -4,8 +4,7 @@
 
 use std::process::Command;
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 /// Runs a two-sphere collision with `law` and returns `(COR, time step)` from its summary.
 fn collide(name: &str, law: &str) -> (f64, f64) {

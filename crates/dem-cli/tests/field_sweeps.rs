@@ -5,8 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));
@@ -23,7 +22,7 @@ fn stderr(output: &Output) -> String {
 
 /// The base collision of the tests: rigid rods' `beta_c` given (no calibration), `max_time` as asked.
 fn base(max_time: f64) -> String {
-    common::collision_base(max_time, false)
+    crate::common::collision_base(max_time, false)
 }
 
 fn write(folder: &Path, name: &str, text: &str) -> PathBuf {
@@ -227,7 +226,7 @@ fn a_combination_that_makes_no_scene_fails_alone_and_the_other_cases_run() {
     let error = stderr(&output);
     assert!(!output.status.success(), "{error}");
     assert!(error.contains("1 of 4 cases failed"), "{error}");
-    let status: Vec<String> = common::results_without_wall_times(&out)
+    let status: Vec<String> = crate::common::results_without_wall_times(&out)
         .iter()
         .skip(1)
         .map(|l| l.rsplit(',').next().unwrap().to_string())

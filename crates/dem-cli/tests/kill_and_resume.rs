@@ -7,8 +7,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem() -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));

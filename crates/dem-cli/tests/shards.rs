@@ -6,8 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem(args: &[&dyn AsRef<std::ffi::OsStr>]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));
@@ -39,7 +38,7 @@ fn sweep(folder: &Path, name: &str, moduli: &str) -> PathBuf {
     charts: [(file: \"cor\", y: \"cor\", x: \"model.Flexible.youngs_modulus\", curves: \"model.Flexible.damping_ratio\")],
 ))
 ",
-        common::collision_base(0.05, true)
+        crate::common::collision_base(0.05, true)
     );
     let path = folder.join(name);
     std::fs::write(&path, text).unwrap();
@@ -51,7 +50,7 @@ const MODULI: &str = "[1.0e6, 1.0e7, 1.0e8, 1.0e9]";
 /// The files of a collision sweep's results that hold no wall time, compared byte for byte: the chart and
 /// each case's own energy history and its chart.
 fn assert_same_results(merged: &Path, straight: &Path) {
-    assert_eq!(common::results_without_wall_times(merged), common::results_without_wall_times(straight));
+    assert_eq!(crate::common::results_without_wall_times(merged), crate::common::results_without_wall_times(straight));
     let mut names = vec!["cor.svg".to_string()];
     for k in 0..9 {
         names.push(format!("cases/{k:03}/energy.csv"));

@@ -5,8 +5,7 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_dem")).args(args).output().unwrap()

@@ -6,8 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-mod common;
-use common::scratch;
+use crate::common::scratch;
 
 fn dem() -> Command {
     let mut command = Command::new(env!("CARGO_BIN_EXE_dem"));
@@ -24,7 +23,7 @@ fn sweep(folder: &Path, max_time: f64, moduli: &str, ratios: &str) -> PathBuf {
     charts: [(file: \"cor\", y: \"cor\", x: \"model.Flexible.youngs_modulus\", curves: \"model.Flexible.damping_ratio\")],
 ))
 ",
-        common::collision_base(max_time, false)
+        crate::common::collision_base(max_time, false)
     );
     let path = folder.join("sweep.ron");
     std::fs::write(&path, text).unwrap();
@@ -47,7 +46,7 @@ fn a_failing_case_is_reported_and_the_others_are_written() {
         assert!(stderr.contains(&format!("{label}: the rods had not separated")), "{stderr}");
     }
     // Every case has its row, with its axis values; the failed ones without outputs.
-    let rows = common::results_without_wall_times(&out);
+    let rows = crate::common::results_without_wall_times(&out);
     assert_eq!(rows.len(), 5, "{rows:?}");
     assert!(rows[1].starts_with("000,0.0,1.0e4,,") && rows[1].ends_with(",failed"), "{rows:?}");
     assert!(rows[2].starts_with("001,0.0,1.0e8,") && rows[2].ends_with(",done"), "{rows:?}");
@@ -99,7 +98,7 @@ fn a_sweep_interrupted_by_sigint_and_sigkill_keeps_its_finished_cases_and_goes_o
     assert!(output.status.success(), "{stderr}");
     let reused = stderr.matches("kept from an earlier run").count();
     assert_eq!(reused, kept, "{kept} cases were kept, {reused} reused:\n{stderr}");
-    assert_eq!(common::results_without_wall_times(&out), common::results_without_wall_times(&straight));
+    assert_eq!(crate::common::results_without_wall_times(&out), crate::common::results_without_wall_times(&straight));
     for k in 0..40 {
         let history = |folder: &Path| std::fs::read(folder.join(format!("cases/{k:03}/energy.csv"))).unwrap();
         assert_eq!(history(&out), history(&straight), "case {k:03}");

@@ -75,7 +75,7 @@ pub fn seal(text: &str) -> String {
 }
 
 /// Checks the digest line of `text` from `origin`.
-fn verify(text: &str, origin: &str) -> Result<()> {
+pub fn verify(text: &str, origin: &str) -> Result<()> {
     let body = text.strip_suffix('\n').unwrap_or(text);
     let Some((content, digest)) = body.rsplit_once('\n').filter(|(_, last)| last.starts_with(DIGEST)) else {
         return Err(FileError::Digest(format!(
@@ -126,22 +126,5 @@ impl CheckpointWriter {
         let text = seal(&ron::ser::to_string_pretty(&file, config)?);
         write_atomically(&self.path, |out| out.write_all(text.as_bytes()))?;
         Ok(())
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_sealed_text_verifies_and_any_edit_is_refused() {
-        let text = seal("ShearFlow((options: (snapshot_every: 1, checkpoint_every: 2), checkpoint: ()))");
-        verify(&text, "c.ron").unwrap();
-        let edited = text.replace("snapshot_every: 1", "snapshot_every: 2");
-        let error = verify(&edited, "c.ron").unwrap_err().to_string();
-        assert!(error.contains("edited or damaged"), "{error}");
-        let cut = &text[..text.len() / 2];
-        let error = verify(cut, "c.ron").unwrap_err().to_string();
-        assert!(error.contains("no digest line"), "{error}");
     }
 }

@@ -23,8 +23,6 @@ pub mod general_plan;
 pub mod input;
 pub mod laws;
 mod memory;
-#[cfg(test)]
-mod parser_fuzz;
 pub mod plan;
 pub mod ron_tree;
 pub mod scene;

@@ -1,13 +1,11 @@
 //! A bond law with a dashpot of its own (not the material's Eqs. 9–12) has its work booked in the ledger.
 
-mod support;
-
+use crate::support::{RADIUS, bond_material, contact_material, rod_world, single_threaded};
 use dem_bond::{BondCentre, BondKinematics, BondLaw, BondProperties, BondResponse, DamperLoads, ElasticLoads};
 use dem_contact::frictionless_hertz;
 use dem_core::{BodyKind, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, Simulation};
-use support::{RADIUS, bond_material, contact_material, rod_world, single_threaded};
 
 /// An axial spring `K_n (|d| - l_b)` with its own dashpot `c v_n`.
 #[derive(Clone, Copy, Debug)]
@@ -42,7 +40,7 @@ fn a_laws_own_dashpot_is_booked_as_bond_dissipation() {
     // Two bonded spheres of a material without damping, stretched by 1 % and released.
     let world = rod_world(2, BodyKind::Flexible, OpenSpace);
     let material = bond_material(1e8, 0.0);
-    let stiffness = BondProperties::touching_equal_spheres(&material, RADIUS, support::DENSITY).normal_stiffness;
+    let stiffness = BondProperties::touching_equal_spheres(&material, RADIUS, crate::support::DENSITY).normal_stiffness;
     let reduced_mass = 0.5 * world.spheres.mass[0];
     // zeta = 0.1: the vibration loses 1 - exp(-4 pi zeta) = 72 % of its energy per period.
     let law = AxialDashpot { dashpot: 0.2 * (reduced_mass * stiffness).sqrt() };

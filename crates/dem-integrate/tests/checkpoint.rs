@@ -3,8 +3,7 @@
 //! Lees–Edwards boundary and rigid clumps. The Verlet list is not stored; resuming rebuilds it at another
 //! step than the straight run does, which must not change a single bit.
 
-mod support;
-
+use crate::support::{RADIUS, bond_material, chain, push_rod};
 use dem_bond::PotyondyCundall;
 use dem_contact::{HertzMindlin, hertz_mindlin};
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
@@ -13,7 +12,6 @@ use dem_integrate::checkpoint::CheckpointError;
 use dem_integrate::{Bonds, Checkpoint, Simulation, StepHook, World};
 use serde::Serialize;
 use serde::de::DeserializeOwned;
-use support::{RADIUS, bond_material, chain, push_rod};
 
 /// Simple shear of the box's images: shift `s = U t`, velocity jump `U` (what `dem-shear`'s Lees–Edwards
 /// driver does, written here because this crate cannot depend on it).

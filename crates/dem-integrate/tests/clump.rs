@@ -1,12 +1,10 @@
 //! A rigid clump alone: the free-rotor splitting keeps its energy and angular momentum.
 
-mod support;
-
+use crate::support::{DENSITY, RADIUS, contact_material, relative, simulation, single_threaded};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, World};
-use support::{DENSITY, RADIUS, contact_material, relative, simulation, single_threaded};
 
 /// An asymmetric clump (an L in the xy plane with one sphere out of it: three distinct principal moments)
 /// spinning rigidly with angular velocity `w` about its centre of mass.

@@ -6,13 +6,11 @@
 //! cancels and a small perturbation oscillates about a fixed state with stiffness `2 K(delta_0)`. The
 //! largest step that stays bounded is found by bisection.
 
-mod support;
-
+use crate::support::{DENSITY, RADIUS, push_rod, single_threaded};
 use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, Guard, Simulation, StepHook, World, contact_mobility};
-use support::{DENSITY, RADIUS, push_rod, single_threaded};
 
 /// Overlap of each held sphere with the squeezed one, m (0.4 % of the radius).
 const OVERLAP: f64 = 2e-6;

@@ -1,12 +1,10 @@
 //! Bit-for-bit the same result for any number of threads.
 
-mod support;
-
+use crate::support::{Random, advice, bond_material, chain, contact_material, shake, simulation};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::PeriodicBox;
 use dem_integrate::World;
-use support::{Random, advice, bond_material, chain, contact_material, shake, simulation};
 
 /// 20 flexible 6-sphere rods along x in a 4 x 5 array 0.05 mm apart in a periodic box, shaken at 1 m/s
 /// (so that they collide within tens of steps), run for 300 steps; returns the final state and the
@@ -17,7 +15,15 @@ fn run_rods() -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, usize) {
     for a in 0..4 {
         for b in 0..5 {
             let centre = Vec3::new(3.5e-3, (a as f64 + 0.5) * pitch, (b as f64 + 0.5) * pitch);
-            support::push_rod(&mut spheres, &mut bodies, 6, centre, Vec3::x(), Vec3::zeros(), BodyKind::Flexible);
+            crate::support::push_rod(
+                &mut spheres,
+                &mut bodies,
+                6,
+                centre,
+                Vec3::x(),
+                Vec3::zeros(),
+                BodyKind::Flexible,
+            );
         }
     }
     let space = PeriodicBox::new(Vec3::new(7e-3, 4.0 * pitch, 5.0 * pitch)).unwrap();

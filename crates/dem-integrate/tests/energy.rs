@@ -1,14 +1,12 @@
 //! The energy ledger: kinetic + bond potential + contact elastic + dissipated is what a closed system keeps.
 
-mod support;
-
+use crate::support::{
+    Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
+};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::World;
-use support::{
-    Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
-};
 
 /// Largest relative deviation of the ledger's total over `steps` steps of a free 6-sphere rod (E_b = 1e8 Pa,
 /// damping `beta_b`) shaken at random, at `fraction` of the advisor's limit; also the dissipated share.
@@ -80,9 +78,25 @@ fn damped_free_rod_keeps_the_total_including_dissipated_to_second_order() {
 fn head_on_collision(time_step_fraction_of_auto: f64, beta_b: f64, beta_c: f64) -> (f64, f64, f64, f64) {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(12), Bodies::default());
     let gap = 1e-5;
-    let half = 3.0 * 2.0 * support::RADIUS + 0.5 * gap;
-    support::push_rod(&mut spheres, &mut bodies, 6, -Vec3::x() * half, Vec3::x(), Vec3::x() * 0.5, BodyKind::Flexible);
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * half, Vec3::x(), -Vec3::x() * 0.5, BodyKind::Flexible);
+    let half = 3.0 * 2.0 * crate::support::RADIUS + 0.5 * gap;
+    crate::support::push_rod(
+        &mut spheres,
+        &mut bodies,
+        6,
+        -Vec3::x() * half,
+        Vec3::x(),
+        Vec3::x() * 0.5,
+        BodyKind::Flexible,
+    );
+    crate::support::push_rod(
+        &mut spheres,
+        &mut bodies,
+        6,
+        Vec3::x() * half,
+        Vec3::x(),
+        -Vec3::x() * 0.5,
+        BodyKind::Flexible,
+    );
     let world = World::new(spheres, bodies, OpenSpace);
     let bonds = chain(&world, &bond_material(1e8, beta_b));
     let material = contact_material(beta_c);

@@ -2,13 +2,11 @@
 //! force on the line against the force the step put on the spheres, and the Love–Weber stress of two pressed
 //! spheres in closed form.
 
-mod support;
-
+use crate::support::{RADIUS, bond_material, chain, contact_material, push_rod, rod_world, simulation};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, Sample, World};
-use support::{RADIUS, bond_material, chain, contact_material, push_rod, rod_world, simulation};
 
 /// Two single-sphere bodies on the x axis pressed by `overlap`, after one force evaluation.
 fn pressed_pair(overlap: f64) -> impl Sample {

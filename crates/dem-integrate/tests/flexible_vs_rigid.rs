@@ -1,12 +1,10 @@
 //! Two-rod collision: stiff flexible rods restitute like rigid clumps.
 
-mod support;
-
+use crate::support::{RADIUS, advice, bond_material, chain, contact_material, simulation, single_threaded};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, World};
-use support::{RADIUS, advice, bond_material, chain, contact_material, simulation, single_threaded};
 
 /// Rod A (axis y) moving at 1 m/s along x onto rod B (axis z) at rest, centres on the x axis, 6 spheres
 /// each, contact E = 1e8, nu = 0.3, beta_c = 0.02; `youngs_modulus` `None` makes both rigid clumps.
@@ -16,8 +14,16 @@ fn restitution(youngs_modulus: Option<f64>) -> f64 {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(12), Bodies::default());
     // The four middle spheres touch at x separation sqrt(d^2 - 2 (d/2)^2) = d / sqrt(2).
     let first_touch = 2.0 * RADIUS / 2f64.sqrt();
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::x(), kind);
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * (first_touch + 1e-5), Vec3::z(), Vec3::zeros(), kind);
+    crate::support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::x(), kind);
+    crate::support::push_rod(
+        &mut spheres,
+        &mut bodies,
+        6,
+        Vec3::x() * (first_touch + 1e-5),
+        Vec3::z(),
+        Vec3::zeros(),
+        kind,
+    );
     let world = World::new(spheres, bodies, OpenSpace);
     let bonds = match youngs_modulus {
         Some(e) => chain(&world, &bond_material(e, 0.0)),

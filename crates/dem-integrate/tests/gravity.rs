@@ -1,12 +1,10 @@
 //! Body forces and the Lees–Edwards boundary, one sphere at a time.
 
-mod support;
-
+use crate::support::{DENSITY, RADIUS, contact_material, simulation, single_threaded};
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::{OpenSpace, ShearedBox, Space};
 use dem_integrate::{Bonds, World};
-use support::{DENSITY, RADIUS, contact_material, simulation, single_threaded};
 
 fn one_sphere<S: Space>(position: Vec3, velocity: Vec3, space: S) -> World<S> {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(1), Bodies::default());

@@ -1,14 +1,12 @@
 //! Stability at the advisor's limit: bounded below it, caught by the guard above the true limit.
 
-mod support;
-
+use crate::support::{
+    Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
+};
 use dem_contact::frictionless_hertz;
 use dem_core::{BodyKind, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Guard, StepError};
-use support::{
-    Random, advice, bond_material, chain, contact_material, relative, rod_world, shake, simulation, single_threaded,
-};
 
 /// A free 6-sphere rod (E_b = 1e8 Pa, damping `beta_b`) shaken at random (every mode excited), run for
 /// `steps` at `fraction` of the advisor's stable limit. Returns the run's outcome and the advisor's limit.

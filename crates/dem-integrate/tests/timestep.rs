@@ -1,17 +1,15 @@
 //! The time-step advisor and `TimeStep::resolve`.
 
-mod support;
-
+use crate::support::{advice, bond_material, chain, contact_material, rod_world};
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::{Bonds, LimitSource, TimeStep, TimeStepError, World};
-use support::{advice, bond_material, chain, contact_material, rod_world};
 
 /// Two 6-sphere rods a rod's length apart, of `kind`, bonded with `E_b` if flexible; the advisor's answer.
 fn two_rods(kind: BodyKind, youngs_modulus: f64) -> dem_integrate::TimeStepAdvice {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(12), Bodies::default());
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::zeros(), kind);
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * 6e-3, Vec3::z(), Vec3::zeros(), kind);
+    crate::support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::zeros(), kind);
+    crate::support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * 6e-3, Vec3::z(), Vec3::zeros(), kind);
     let world = World::new(spheres, bodies, OpenSpace);
     let bonds = chain(&world, &bond_material(youngs_modulus, 0.0));
     advice(&world, &bonds, Some(&contact_material(0.02)), 1.0)
@@ -72,7 +70,7 @@ fn two_spheres() -> World<OpenSpace> {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(2), Bodies::default());
     for k in 0..2 {
         let body = bodies.push(1, BodyKind::Flexible);
-        spheres.push(Vec3::x() * (6e-3 * k as f64), support::RADIUS, support::DENSITY, body);
+        spheres.push(Vec3::x() * (6e-3 * k as f64), crate::support::RADIUS, crate::support::DENSITY, body);
     }
     World::new(spheres, bodies, OpenSpace)
 }
@@ -82,8 +80,8 @@ fn rigid_rods_in_a_shear_flow_are_limited_by_their_contacts_at_the_clump_mobilit
     // The paper's rigid-rod shear scene (6 spheres, d = 1 mm, rho = 2500, E = 1e8, nu = 0.3) at 100 1/s:
     // impacts up to 2 gamma_dot L = 1.2 m/s. Its limit does not depend on the number of rods.
     let (mut spheres, mut bodies) = (Spheres::with_capacity(12), Bodies::default());
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::zeros(), BodyKind::Rigid);
-    support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * 6e-3, Vec3::z(), Vec3::zeros(), BodyKind::Rigid);
+    crate::support::push_rod(&mut spheres, &mut bodies, 6, Vec3::zeros(), Vec3::y(), Vec3::zeros(), BodyKind::Rigid);
+    crate::support::push_rod(&mut spheres, &mut bodies, 6, Vec3::x() * 6e-3, Vec3::z(), Vec3::zeros(), BodyKind::Rigid);
     let world = World::new(spheres, bodies, OpenSpace);
     let bonds = chain(&world, &bond_material(1e8, 0.0));
     let rigid = advice(&world, &bonds, Some(&contact_material(0.0)), 1.2);

@@ -1,8 +1,7 @@
 //! The advisor asks the chosen contact law: the paper's Hertz law gives the material-based limits, and a
 //! Hooke law gets a Hooke step.
 
-mod support;
-
+use crate::support::{bond_material, chain, one_sphere, rod_world};
 use approx::assert_relative_eq;
 use dem_bond::PotyondyCundall;
 use dem_contact::{ContactModel, Hooke, NoTangential, ViscousDamping, frictionless_hertz, hertz_mindlin};
@@ -10,14 +9,13 @@ use dem_core::{BodyKind, ContactMaterial, Vec3};
 use dem_geometry::OpenSpace;
 use dem_integrate::timestep::oscillator_limit;
 use dem_integrate::{Bonds, LimitSource};
-use support::{bond_material, chain, one_sphere, rod_world};
 
 #[test]
 fn the_papers_hertz_law_asked_gives_the_material_based_advice() {
     // Two rods of 6 spheres, one flexible (bonded), one rigid (a clump), so that bonds, sphere and clump
     // mobilities all take part.
     let mut world = rod_world(6, BodyKind::Flexible, OpenSpace);
-    support::push_rod(
+    crate::support::push_rod(
         &mut world.spheres,
         &mut world.bodies,
         6,
@@ -65,6 +63,7 @@ fn a_hooke_law_gets_a_hooke_time_step() {
     let contact_time = std::f64::consts::PI * (0.5 * m / k).sqrt();
     assert_relative_eq!(advice.contact_time.unwrap(), contact_time, max_relative = 1e-6);
     // The material-based advisor would have given Hertz's step, which for this k is far from Hooke's.
-    let hertz = Bonds::<PotyondyCundall>::new().time_step_advice(&world, Some(&support::contact_material(beta)), 2.0);
+    let hertz =
+        Bonds::<PotyondyCundall>::new().time_step_advice(&world, Some(&crate::support::contact_material(beta)), 2.0);
     assert!((hertz.stable.limit / advice.stable.limit - 1.0).abs() > 0.1);
 }

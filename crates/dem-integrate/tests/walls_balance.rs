@@ -1,13 +1,11 @@
 //! Walls push back: the loads the walls receive are the opposite of those they give the spheres (forces
 //! and moments), and a wall moving at constant velocity is a fixed wall seen from a moving frame.
 
-mod support;
-
+use crate::support::{DENSITY, RADIUS, Random, one_sphere, simulation, single_threaded};
 use dem_contact::hertz_mindlin;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Quat, Spheres, Vec3};
 use dem_geometry::{OpenSpace, TriangleMesh, Wall, WallMotion, WallPose};
 use dem_integrate::{Bonds, Guard, WallSet, World};
-use support::{DENSITY, RADIUS, Random, one_sphere, simulation, single_threaded};
 
 fn rough() -> ContactMaterial {
     ContactMaterial::new(1e8, 0.3, 0.5, 0.2).unwrap()

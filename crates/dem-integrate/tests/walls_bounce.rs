@@ -1,13 +1,11 @@
 //! A sphere bouncing off a wall with the restitution its law gives: the linear spring–dashpot's closed
 //! form for Hooke, and the speed independence of the paper's damping with Hertz.
 
-mod support;
-
+use crate::support::{RADIUS, contact_material, one_sphere, simulation, single_threaded};
 use dem_contact::{ContactModel, Hertz, Hooke, NoTangential, ViscousDamping, linear_restitution};
 use dem_core::Vec3;
 use dem_geometry::{OpenSpace, Wall};
 use dem_integrate::{Bonds, WallSet};
-use support::{RADIUS, contact_material, one_sphere, simulation, single_threaded};
 
 /// The normal restitution of a sphere thrown at `speed` (and 0.3 of it along the wall) onto the plane
 /// x = 0 through `law`, with `steps_per_contact` steps of the contact time `contact_time`.

@@ -1,14 +1,12 @@
 //! Walls are rebuilt from the scene, not stored: a checkpoint of a run with frictionless walls, resumed
 //! with the same walls attached again, continues bit-identically.
 
-mod support;
-
+use crate::support::{contact_material, one_sphere, simulation, single_threaded};
 use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::Vec3;
 use dem_geometry::{OpenSpace, Wall, WallMotion};
 use dem_integrate::{Bonds, Guard, NoHook, Simulation, WallSet};
-use support::{contact_material, one_sphere, simulation, single_threaded};
 
 fn walls() -> WallSet<dem_contact::FrictionlessHertz> {
     let law = frictionless_hertz(&contact_material(0.2));

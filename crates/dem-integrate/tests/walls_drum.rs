@@ -1,13 +1,11 @@
 //! A rotating drum: friction sets a sphere resting at its bottom rolling on the moving wall, the walls'
 //! work is booked, and many spheres in a drum evolve bit-identically on any number of threads.
 
-mod support;
-
+use crate::support::{DENSITY, RADIUS, one_sphere, simulation};
 use dem_contact::hertz_mindlin;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{OpenSpace, Wall, WallMotion};
 use dem_integrate::{Bonds, Guard, WallSet, World};
-use support::{DENSITY, RADIUS, one_sphere, simulation};
 
 const G: f64 = 9.81;
 
@@ -41,10 +39,10 @@ fn a_turning_drum_sets_a_resting_sphere_rolling_and_its_work_is_booked() {
     sim.prepare().unwrap();
     let initial = sim.energy().total();
     // The wall slides under the sphere until friction has it rolling, after 3.5 mu g t = Omega R (3 ms).
-    support::single_threaded(|| sim.run(2_000)).unwrap();
+    crate::support::single_threaded(|| sim.run(2_000)).unwrap();
     let (rolling, work_before, height) = (sim.energy().total(), sim.wall_work(), sim.world.spheres.position[0].y);
     let slip_imbalance = rolling - initial - work_before + sim.world.spheres.mass[0] * G * (height - start.y);
-    support::single_threaded(|| sim.run(58_000)).unwrap();
+    crate::support::single_threaded(|| sim.run(58_000)).unwrap();
     let s = &sim.world.spheres;
     let (x, v, w, m) = (s.position[0], s.velocity[0], s.angular_velocity[0], s.mass[0]);
     // The wall under the sphere moves along +x; friction drags the sphere's lowest point along and spins
@@ -76,7 +74,7 @@ fn a_turning_drum_sets_a_resting_sphere_rolling_and_its_work_is_booked() {
 fn run_drum(threads: usize) -> (Vec<Vec3>, Vec<Vec3>, Vec<Vec3>, Vec<Vec3>) {
     let (mut spheres, mut bodies) = (Spheres::with_capacity(1200), Bodies::default());
     let pitch = 1.02e-3;
-    let mut random = support::Random::new(5);
+    let mut random = crate::support::Random::new(5);
     for i in -9..=9 {
         for j in -9..=9 {
             for k in -2..=2 {

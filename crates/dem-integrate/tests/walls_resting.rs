@@ -1,13 +1,11 @@
 //! A sphere resting on a wall under gravity: the Hertz static overlap, and a mesh floor that is the plane.
 
-mod support;
-
+use crate::support::{RADIUS, contact_material, one_sphere, simulation, single_threaded};
 use approx::assert_relative_eq;
 use dem_contact::{ContactGeometry, frictionless_hertz};
 use dem_core::Vec3;
 use dem_geometry::{OpenSpace, TriangleMesh, Wall, WallPose};
 use dem_integrate::{Bonds, Guard, WallSet};
-use support::{RADIUS, contact_material, one_sphere, simulation, single_threaded};
 
 const G: f64 = 9.81;
 
@@ -29,7 +27,7 @@ fn settle(floor: Wall, steps: u64, dt: f64) -> (Vec3, f64, f64, f64) {
 fn a_sphere_resting_on_a_plane_sinks_to_the_hertz_static_overlap() {
     let material = contact_material(0.3);
     let effective_modulus = material.effective_modulus(&material);
-    let mass = support::one_sphere(Vec3::zeros(), Vec3::zeros(), OpenSpace).spheres.mass[0];
+    let mass = crate::support::one_sphere(Vec3::zeros(), Vec3::zeros(), OpenSpace).spheres.mass[0];
     // delta = (m g / (4/3 E* sqrt(R)))^(2/3), R the sphere's radius on a flat wall.
     let overlap = (mass * G / (4.0 / 3.0 * effective_modulus * RADIUS.sqrt())).powf(2.0 / 3.0);
     // omega^2 = K/m = 3/2 g/delta; 100 steps per period, 60 periods: the damped oscillation (zeta = 0.3)
@@ -87,7 +85,7 @@ fn the_wall_contact_geometry_is_that_of_a_sphere_of_infinite_radius_and_mass() {
 fn a_rigid_rod_lying_on_a_floor_rests_on_it_with_its_whole_weight() {
     // A rigid rod of 6 spheres along x, released just touching the floor: a clump receives its spheres'
     // wall loads like any other.
-    let mut world = support::rod_world(6, dem_core::BodyKind::Rigid, OpenSpace);
+    let mut world = crate::support::rod_world(6, dem_core::BodyKind::Rigid, OpenSpace);
     for x in &mut world.spheres.position {
         x.z = RADIUS;
     }

@@ -1,14 +1,12 @@
 //! Rolling on walls: small oscillations of a sphere rolling at the bottom of a fixed cylinder, and the
 //! rolling acceleration down an inclined plane.
 
-mod support;
-
+use crate::support::{RADIUS, one_sphere, simulation, single_threaded};
 use approx::assert_relative_eq;
 use dem_contact::hertz_mindlin;
 use dem_core::{ContactMaterial, Vec3};
 use dem_geometry::{OpenSpace, Wall};
 use dem_integrate::{Bonds, Guard, WallSet};
-use support::{RADIUS, one_sphere, simulation, single_threaded};
 
 const G: f64 = 9.81;
 

@@ -1,14 +1,12 @@
 //! The walls' stability limits come from each wall's own law: closed forms for Hooke and Hertz.
 
-mod support;
-
+use crate::support::{RADIUS, contact_material, one_sphere};
 use approx::assert_relative_eq;
 use dem_contact::{ContactModel, Hertz, Hooke, NoTangential, ViscousDamping, hertz_mindlin, hertz_peak_overlap};
 use dem_core::{ContactMaterial, Vec3};
 use dem_geometry::{OpenSpace, Wall};
 use dem_integrate::timestep::oscillator_limit;
 use dem_integrate::{Bonds, LimitSource, WallSet, peak_overlap, probe_law};
-use support::{RADIUS, contact_material, one_sphere};
 
 #[test]
 fn a_hooke_wall_is_limited_by_its_spring_on_the_sphere_alone() {

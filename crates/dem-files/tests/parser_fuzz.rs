@@ -7,10 +7,10 @@
 //! a panic (a rod of spheres without inertia), an overflow (a count of 2^64 - 1 rods) and a start-up of minutes
 //! (rods placed 1e6 m apart: every clump a shape of its own, each searched), all fixed and in the corpus).
 
-use crate::checkpoint::{CheckpointWriter, RunOptions, seal};
-use crate::input::parse;
-use crate::laws::{ShearStart, check_checkpoint, shear};
-use crate::scene::DEFAULT_SCENE;
+use dem_files::checkpoint::{CheckpointWriter, RunOptions, seal};
+use dem_files::input::parse;
+use dem_files::laws::{ShearStart, check_checkpoint, shear};
+use dem_files::scene::DEFAULT_SCENE;
 use proptest::prelude::*;
 use proptest::test_runner::RngSeed;
 use std::path::Path;
@@ -57,7 +57,7 @@ fn checkpoint() -> &'static str {
     TEXT.get_or_init(|| {
         let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let text = std::fs::read_to_string(root.join("../../tests/data/tiny_shear.ron")).unwrap();
-        let crate::SceneFile::ShearFlow(scene) = parse(&text, "tiny_shear.ron").unwrap() else {
+        let dem_files::SceneFile::ShearFlow(scene) = parse(&text, "tiny_shear.ron").unwrap() else {
             panic!("the test shear flow is a shear flow")
         };
         let path = std::env::temp_dir().join(format!("dem-fuzz-{}.ron", std::process::id()));
@@ -180,7 +180,7 @@ proptest! {
         }
         if let Ok(file) = parse(&text, "fuzzed.ron") {
             // 64 MiB: a mutation may ask for a large but possible scene; the fuzz plans only small ones.
-            match crate::plan::plan_within(&file, &text, "fuzzed.ron", 64.0 * 1024.0 * 1024.0) {
+            match dem_files::plan::plan_within(&file, &text, "fuzzed.ron", 64.0 * 1024.0 * 1024.0) {
                 Ok(plan) => prop_assert!(plan.total().seconds.is_finite()),
                 Err(e) => prop_assert!(e.to_string().contains("fuzzed.ron"), "{e:#}"),
             }
