@@ -5,8 +5,8 @@
 //!   charts (and the two scenes' pictures) to `figures/`;
 //! - `bench`: runs the criterion benches and `dem bench`;
 //! - `ci`: runs `.ci/run` (format, lint, tests);
-//! - `slurm-check`: runs a small sweep as a 2-task job array on a real one-node SLURM (installed here) and
-//!   compares its merged results with the unsharded run's.
+//! - `slurm-check`: runs a small sweep as a 2-task job array and a shear flow as one job of 2 MPI ranks on a
+//!   real one-node SLURM (installed here) and compares their results with the unsharded, one-rank runs'.
 
 mod slurm_check;
 
@@ -21,7 +21,7 @@ const TASKS: [(&str, &str); 4] = [
     ),
     ("bench", "criterion benches, then `dem bench` (sphere-steps per second)"),
     ("ci", "format check, clippy with warnings as errors, and the test suite (.ci/run)"),
-    ("slurm-check", "install SLURM (apt-get, root), start a one-node cluster, submit a sweep as a job array, compare"),
+    ("slurm-check", "install SLURM (apt-get, root), start a one-node cluster, submit a sweep and an MPI run, compare"),
 ];
 
 fn root() -> PathBuf {

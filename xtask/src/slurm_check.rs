@@ -1,11 +1,14 @@
-//! `cargo xtask slurm-check`: `dem sweep --slurm --submit` against a real one-node SLURM on this machine.
+//! `cargo xtask slurm-check`: `dem sweep --slurm --submit` and `dem run --slurm --submit` against a real
+//! one-node SLURM on this machine.
 //!
-//! Installs Debian's `slurm-wlm` and `munge` (apt-get; needs root), writes a one-node `slurm.conf` for
-//! localhost (the node's CPUs and memory as `slurmd -C` reports them, no accounting), starts `munged`,
-//! `slurmctld` and `slurmd` in the foreground as children of this task, builds `dem` in release, runs a small
-//! collision sweep unsharded, submits it as a 2-task job array plus its merge, waits for both (`squeue`), and
-//! compares the merged results with the unsharded ones (the wall-time column dropped): PASS or FAIL. The
-//! daemons it started are stopped at the end.
+//! Installs Debian's `slurm-wlm`, `munge` and Open MPI (apt-get; needs root), writes a one-node `slurm.conf`
+//! for localhost (the node's CPUs and memory as `slurmd -C` reports them, no accounting), starts `munged`,
+//! `slurmctld` and `slurmd` in the foreground as children of this task, builds `dem` in release with MPI, runs
+//! a small collision sweep unsharded, submits it as a 2-task job array plus its merge, waits for both
+//! (`squeue`), and compares the merged results with the unsharded ones (the wall-time column dropped); then
+//! submits the MPI check's shear flow as one job of 2 ranks (`mpirun` in the allocation) and compares every
+//! file it writes with the one-rank run's, byte for byte (the wall-time line of `summary.txt` aside): PASS or
+//! FAIL. The daemons it started are stopped at the end.
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -113,7 +116,8 @@ fn results(folder: &Path) -> Result<Vec<String>> {
 pub fn slurm_check(root: &Path) -> Result<()> {
     let started = Instant::now();
     step("apt-get", &["update", "-qq"], root)?;
-    step("apt-get", &["install", "-y", "-qq", "slurm-wlm", "munge"], root)?;
+    let packages = ["slurm-wlm", "munge", "libopenmpi-dev", "openmpi-bin", "libclang-dev"];
+    step("apt-get", &[&["install", "-y", "-qq"][..], &packages[..]].concat(), root)?;
     let work = root.join("target/slurm-check");
     let _ = std::fs::remove_dir_all(&work);
     let state = work.join("state");
@@ -146,7 +150,7 @@ pub fn slurm_check(root: &Path) -> Result<()> {
         std::thread::sleep(Duration::from_secs(1));
     }
 
-    step("cargo", &["build", "--release", "--quiet", "--locked", "-p", "dem-cli"], root)?;
+    step("cargo", &["build", "--release", "--quiet", "--locked", "-p", "dem-cli", "--features", "mpi"], root)?;
     let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from);
     let dem = target.join("release/dem");
     let dem = dem.to_str().context("a target path in UTF-8")?;
@@ -206,6 +210,7 @@ pub fn slurm_check(root: &Path) -> Result<()> {
             failures.push(format!("{name} differs (or is missing)"));
         }
     }
+    failures.extend(mpi_job(dem, &work, root)?);
     drop(daemons);
     if failures.is_empty() {
         println!("slurm-check: PASS ({:.0} s in all)", started.elapsed().as_secs_f64());
@@ -214,4 +219,95 @@ pub fn slurm_check(root: &Path) -> Result<()> {
         println!("slurm-check: FAIL: {}", failures.join("; "));
         bail!("the SLURM check failed; the daemons' logs are in {}", work.display())
     }
+}
+
+/// The MPI check's shear flow on one rank, then as one SLURM job of 2 ranks (`dem run --slurm --submit`,
+/// `mpirun` in the allocation): the differences between the two folders' files.
+fn mpi_job(dem: &str, work: &Path, root: &Path) -> Result<Vec<String>> {
+    let scene = root.join("tests/mpi/shear_rods.ron");
+    let scene = scene.to_str().context("a scene path in UTF-8")?;
+    let (alone, job) = (work.join("run-alone"), work.join("run-job"));
+    let options = ["--checkpoint-every", "4", "--snapshot-every", "5"];
+    step(dem, &[&["run", scene, "--out", alone.to_str().context("UTF-8")?][..], &options[..]].concat(), root)?;
+    let args = [
+        &["run", scene, "--slurm", "--ntasks-per-node", "2", "--launcher", "mpirun", "--time", "00:10:00"][..],
+        &["--out", job.to_str().context("UTF-8")?, "--submit"][..],
+        &options[..],
+    ]
+    .concat();
+    eprintln!("$ dem {}", args.join(" "));
+    // The job inherits this environment through sbatch: Open MPI refuses root unless told.
+    let submitted = Command::new(dem)
+        .args(&args)
+        .env("OMPI_ALLOW_RUN_AS_ROOT", "1")
+        .env("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+        .output()
+        .context("cannot run dem")?;
+    if !submitted.status.success() {
+        bail!("dem run --slurm failed: {}", String::from_utf8_lossy(&submitted.stderr).trim());
+    }
+    let stdout = String::from_utf8_lossy(&submitted.stdout);
+    let line = stdout.lines().find(|l| l.starts_with("submitted the run")).context("dem printed no job id")?;
+    eprintln!("{line}");
+    // `submitted the run as job J (2 ranks); …`
+    let id = line.split_whitespace().nth(5).filter(|w| w.chars().all(|c| c.is_ascii_digit()));
+    let id = id.with_context(|| format!("cannot read the job id from {line:?}"))?;
+    let waiting = Instant::now();
+    while !output("squeue", &["-h", "-j", id, "-o", "%i %T"]).unwrap_or_default().trim().is_empty() {
+        if waiting.elapsed() > Duration::from_secs(600) {
+            bail!("job {id} is still queued after 10 min");
+        }
+        std::thread::sleep(Duration::from_secs(2));
+    }
+    let log = std::fs::read_to_string(job.join("logs/run.log")).unwrap_or_else(|e| format!("(none: {e})"));
+    eprintln!("job {id} left the queue after {:.0} s; --- logs/run.log:\n{log}", waiting.elapsed().as_secs_f64());
+    let mut failures = Vec::new();
+    if !log.contains("on 2 ranks") {
+        failures.push("the job's log does not say it ran on 2 ranks".to_string());
+    }
+    let mut compared = 0;
+    for name in files(&alone, Path::new(""))? {
+        if name.starts_with("manifest") || name.ends_with(".lock") {
+            continue;
+        }
+        let read = |folder: &Path| {
+            std::fs::read_to_string(folder.join(&name)).ok().map(|text| {
+                if name == "summary.txt" {
+                    text.lines().filter(|l| !l.contains("wall time")).collect::<Vec<_>>().join("\n")
+                } else {
+                    text
+                }
+            })
+        };
+        let same = if name.ends_with(".vtp") {
+            std::fs::read(alone.join(&name)).ok() == std::fs::read(job.join(&name)).ok()
+        } else {
+            read(&alone) == read(&job)
+        };
+        if !same {
+            failures.push(format!("run-job/{name} differs from the one-rank run's (or is missing)"));
+        }
+        compared += 1;
+    }
+    if failures.is_empty() {
+        eprintln!("the 2-rank job wrote the one-rank run's {compared} files, byte for byte (wall times aside)");
+    }
+    Ok(failures)
+}
+
+/// The files under `folder/below`, as paths relative to `folder`, sorted.
+fn files(folder: &Path, below: &Path) -> Result<Vec<String>> {
+    let mut names = Vec::new();
+    let dir = folder.join(below);
+    for entry in std::fs::read_dir(&dir).with_context(|| format!("cannot list {}", dir.display()))? {
+        let entry = entry?;
+        let relative = below.join(entry.file_name());
+        if entry.file_type()?.is_dir() {
+            names.extend(files(folder, &relative)?);
+        } else {
+            names.push(relative.to_string_lossy().into_owned());
+        }
+    }
+    names.sort();
+    Ok(names)
 }

@@ -1,8 +1,10 @@
 //! Running scene files, as a library: one scene to its output folder (a two-rod collision, a shear flow,
 //! a general scene), or a sweep's cases side by side, each kept on disk the moment it finishes
-//! ([`cases`]), a shear flow's replicas ([`replica_run`]), in cost-balanced shards ([`shard`]) merged afterwards ([`merge`]) or submitted as a SLURM
-//! job array ([`slurm`]), and the sweep's results table, charts and summary ([`sweep_results`]). The files
-//! are read and planned by `dem-files`; what is written goes through `dem-output`.
+//! ([`cases`]), a scene's replicas ([`replica_run`], [`general_replicas`]), in cost-balanced shards
+//! ([`shard`]) merged afterwards ([`merge`]) or submitted as a SLURM job array ([`slurm`]; one scene on MPI
+//! ranks as one SLURM job: [`slurm_run`]), and the sweep's results table, charts and summary
+//! ([`sweep_results`]). The files are read and planned by `dem-files`; what is written goes through
+//! `dem-output`.
 //!
 //! A sweep run from Rust: two impact speeds of the embedded two-rod collision, each case's outputs in
 //! `OUT/cases/NNN/`, then `OUT/results.csv`:
@@ -35,6 +37,7 @@ pub mod shard;
 pub mod shear_files;
 pub mod shear_run;
 pub mod slurm;
+pub mod slurm_run;
 pub mod stability_run;
 pub mod sweep_results;
 

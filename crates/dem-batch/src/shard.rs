@@ -82,7 +82,7 @@ pub fn listing(plan: &FilePlan, origin: &str, shard: Option<Shard>) -> String {
         }
     };
     let line = |plan: &Result<RunPlan, String>| match plan {
-        Ok(plan) => format!("dt {:.3e} s, {}", plan.time_step, plan.cost),
+        Ok(plan) => format!("dt {:.3e} s, {}", plan.time_step, plan.cost_text()),
         Err(why) => format!("CANNOT RUN: {why}"),
     };
     for &k in &selected {

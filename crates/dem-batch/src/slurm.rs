@@ -108,7 +108,7 @@ pub fn slurm(path: &Path, out: &Path, options: &SlurmOptions) -> Result<()> {
 }
 
 /// `value` of `option` if every character passes `allowed` (it goes into a job script).
-fn checked<'a>(option: &str, value: &'a str, allowed: impl Fn(char) -> bool) -> Result<&'a str> {
+pub(crate) fn checked<'a>(option: &str, value: &'a str, allowed: impl Fn(char) -> bool) -> Result<&'a str> {
     if value.is_empty() || !value.chars().all(allowed) {
         return Err(BatchError::Refused(format!(
             "{option} {value:?} is not a value SLURM takes (e.g. --time 02:00:00, --mem 4G, --partition short)"
@@ -131,12 +131,12 @@ fn default_time(plan: &FilePlan, shards: usize) -> String {
 }
 
 /// `path` quoted for bash.
-fn quote(path: &Path) -> String {
+pub(crate) fn quote(path: &Path) -> String {
     format!("'{}'", path.display().to_string().replace('\'', r"'\''"))
 }
 
 /// Submits with `sbatch --parsable ARGS` and returns the job id.
-fn sbatch(args: &[&std::ffi::OsStr]) -> Result<String> {
+pub(crate) fn sbatch(args: &[&std::ffi::OsStr]) -> Result<String> {
     let output = Command::new("sbatch").arg("--parsable").args(args).output().map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             BatchError::Sbatch(

@@ -2,6 +2,7 @@
 //! seeds of the documented rule; each measurement's ensemble is the replicas' mean, standard error and
 //! spread, with chi-square only for a block average; a sweep's case with replicas puts them in `results.csv`.
 
+use crate::common::column;
 use dem_files::{SceneFile, parse};
 use dem_scene::replicas::replica_seed;
 
@@ -38,16 +39,7 @@ fn scene_text(replicas: usize) -> String {
 }
 
 fn folder(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("dem-batch-general-replicas-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn column(csv: &str, name: &str) -> Vec<String> {
-    let mut lines = csv.lines();
-    let k = lines.next().unwrap().split(',').position(|h| h == name).unwrap_or_else(|| panic!("{name} in {csv}"));
-    lines.map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+    crate::common::folder("general-replicas", name)
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //! of the documented rule; the ensemble is their mean, standard error, spread and chi-square; a sweep's
 //! case with replicas puts them in `results.csv`.
 
+use crate::common::column;
 use dem_files::{SceneFile, parse};
 use dem_scene::replicas::replica_seed;
 
@@ -27,16 +28,7 @@ fn scene_text(replicas: usize) -> String {
 }
 
 fn folder(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("dem-batch-replicas-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn column(csv: &str, name: &str) -> Vec<String> {
-    let mut lines = csv.lines();
-    let k = lines.next().unwrap().split(',').position(|h| h == name).unwrap_or_else(|| panic!("{name} in {csv}"));
-    lines.map(|l| l.split(',').nth(k).unwrap().to_string()).collect()
+    crate::common::folder("replicas", name)
 }
 
 #[test]

@@ -2,6 +2,7 @@
 //!
 //! - `dem run [SCENE.ron] [--out DIR] [--checkpoint-every K]`: one scene (no argument: the embedded two-rod
 //!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow;
+//!   `--slurm --nodes N --ntasks-per-node K` writes (and `--submit`s) it as one SLURM job on MPI ranks;
 //! - `dem sweep SWEEP.ron --out DIR`: a sweep over any fields of a scene (the paper's figures, speed against
 //!   accuracy, validations), its cases in parallel, with CSV and charts; `--shard K/N` runs
 //!   a part of it, `dem sweep merge SWEEP.ron DIR… --out OUT` merges the parts, `--plan` lists the cases and
@@ -23,6 +24,47 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+}
+
+/// `dem run SCENE --slurm`: the scene as one SLURM job on MPI ranks.
+#[derive(clap::Args)]
+struct RunSlurmArgs {
+    /// Write `OUT/run.sbatch`: the scene as one SLURM job of `--nodes` x `--ntasks-per-node` MPI ranks, after
+    /// every check the run makes (the domain cut into that many slabs included); the run then writes into OUT.
+    #[arg(long, requires = "scene", conflicts_with_all = ["resume", "force"])]
+    slurm: bool,
+    /// Nodes of the job.
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    nodes: usize,
+    /// MPI ranks per node.
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    ntasks_per_node: usize,
+    /// CPUs (threads) of each rank.
+    #[arg(long, default_value_t = 1, requires = "slurm")]
+    cpus_per_task: usize,
+    /// Time limit, [D-]HH:MM:SS (default: three times the plan's estimate over the job's cores, +10 min).
+    #[arg(long, requires = "slurm")]
+    time: Option<String>,
+    /// Memory per node (e.g. 4G; default: the cluster's).
+    #[arg(long, requires = "slurm")]
+    mem: Option<String>,
+    /// SLURM partition (default: the cluster's).
+    #[arg(long, requires = "slurm")]
+    partition: Option<String>,
+    /// How the job starts its ranks: `srun` (its MPI plugin must suit the MPI dem was built with) or `mpirun`
+    /// inside the allocation.
+    #[arg(long, value_enum, default_value_t = Launch::Srun, requires = "slurm")]
+    launcher: Launch,
+    /// Submit the job with `sbatch`.
+    #[arg(long, requires = "slurm")]
+    submit: bool,
+}
+
+/// `--launcher`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+enum Launch {
+    Srun,
+    Mpirun,
 }
 
 #[derive(Subcommand)]
@@ -55,6 +97,8 @@ enum Command {
         /// Replace the results of an earlier run in the output folder.
         #[arg(long)]
         force: bool,
+        #[command(flatten)]
+        slurm: RunSlurmArgs,
     },
     /// Run a sweep of scenes in parallel and chart the results (or a shard of it, its plan, its SLURM jobs).
     #[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
@@ -193,7 +237,43 @@ fn main() -> ExitCode {
             let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
             run::resume(&checkpoint, out.as_deref(), flags, force, &ranks)
         }
-        Command::Run { scene, resume: None, out, snapshot_every, snapshot_format, checkpoint_every, force } => {
+        Command::Run {
+            scene: Some(scene),
+            slurm: slurm @ RunSlurmArgs { slurm: true, .. },
+            out,
+            snapshot_every,
+            snapshot_format,
+            checkpoint_every,
+            ..
+        } => {
+            let mut run_flags = Vec::new();
+            for (flag, value) in [("--checkpoint-every", checkpoint_every), ("--snapshot-every", snapshot_every)] {
+                if let Some(value) = value {
+                    run_flags.extend([flag.to_string(), value.to_string()]);
+                }
+            }
+            if let Some(format) = snapshot_format {
+                run_flags.extend(["--snapshot-format".to_string(), format.extension().to_string()]);
+            }
+            let options = dem_batch::slurm_run::RunSlurmOptions {
+                nodes: slurm.nodes,
+                ntasks_per_node: slurm.ntasks_per_node,
+                cpus_per_task: slurm.cpus_per_task,
+                time: slurm.time,
+                mem: slurm.mem,
+                partition: slurm.partition,
+                launcher: match slurm.launcher {
+                    Launch::Srun => dem_batch::slurm_run::Launcher::Srun,
+                    Launch::Mpirun => dem_batch::slurm_run::Launcher::Mpirun,
+                },
+                run_flags,
+                built_with_mpi: cfg!(feature = "mpi"),
+                submit: slurm.submit,
+            };
+            let out = out.unwrap_or_else(|| PathBuf::from("out/run"));
+            dem_batch::slurm_run::run_slurm(&scene, &out, &options).map_err(anyhow::Error::from)
+        }
+        Command::Run { scene, resume: None, out, snapshot_every, snapshot_format, checkpoint_every, force, .. } => {
             let flags = run::OptionFlags { snapshot_every, snapshot_format, checkpoint_every };
             run::run(scene.as_deref(), &out.unwrap_or_else(|| PathBuf::from("out/run")), flags, force, &ranks)
         }

@@ -101,7 +101,11 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
         }
         match &file {
             SceneFile::ShearFlow(scene) if ranks.rank() > 0 => return compute_only(ShearStart::Scene(scene)),
-            SceneFile::ShearFlow(_) => {}
+            SceneFile::ShearFlow(_) => eprintln!(
+                "the shear flow runs on {} MPI ranks, {} thread(s) each",
+                ranks.count(),
+                rayon::current_num_threads()
+            ),
             SceneFile::TwoRodCollision(_) if ranks.rank() > 0 => return Ok(()),
             SceneFile::TwoRodCollision(_) => {
                 eprintln!("a two-rod collision runs on rank 0 alone (two rods: nothing to decompose)")

@@ -9,6 +9,7 @@ mod field_sweeps;
 mod general_scene;
 mod kill_and_resume;
 mod output_folders;
+mod run_slurm;
 mod shards;
 mod snapshot_series;
 mod sweep_cases;

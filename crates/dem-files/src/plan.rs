@@ -58,7 +58,7 @@ impl std::fmt::Display for FilePlan {
         }
         for (case, plan) in &self.cases {
             match plan {
-                Ok(plan) => writeln!(f, "  {case}: dt {:.3e} s, {}", plan.time_step, plan.cost)?,
+                Ok(plan) => writeln!(f, "  {case}: dt {:.3e} s, {}", plan.time_step, plan.cost_text())?,
                 Err(why) => writeln!(f, "  {case}: CANNOT RUN: {why}")?,
             }
         }
@@ -88,7 +88,9 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
     };
     let shear = |scene: &ShearCellScene| -> Result<RunPlan> {
         let job = PlanShear { scene, memory };
-        with_laws(&scene.contact_law(), scene.bond_law, job).map_err(|e| locate(text, origin, e.field(), &e))
+        with_laws(&scene.contact_law(), scene.bond_law, job)
+            .map(|plan| plan.replicated(scene.replicas))
+            .map_err(|e| locate(text, origin, e.field(), &e))
     };
     let cases = match file {
         SceneFile::TwoRodCollision(scene) => vec![("collision".into(), Ok(collision(scene)?))],
@@ -96,7 +98,7 @@ pub fn plan_within(file: &SceneFile, text: &str, origin: &str, memory: f64) -> R
         SceneFile::Scene(scene) => {
             let plan =
                 crate::general_plan::plan(scene, origin, memory).map_err(|e| locate(text, origin, e.field(), &e))?;
-            vec![("scene".into(), Ok(plan))]
+            vec![("scene".into(), Ok(plan.replicated(scene.replicas)))]
         }
         SceneFile::Sweep(sweep) => {
             let mut cases = Vec::new();

@@ -4,5 +4,6 @@
 mod checkpoint_seal;
 mod configs;
 mod parser_fuzz;
+mod plan_replicas;
 mod ron_tree;
 mod scene_errors;

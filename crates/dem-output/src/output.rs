@@ -155,8 +155,8 @@ pub struct OutputFolder {
 impl OutputFolder {
     /// Opens `folder` for `command` on `input` (whose text is `input_text`): locks it (or its part), removes
     /// temporaries of killed runs, and refuses it if it holds other results (unless `force`) or files dem did
-    /// not write. The manifests of the parts of the same input (shards of the sweep) are kept, and their files
-    /// with them (unless `force`).
+    /// not write. The manifests of the parts of the same input (shards of the sweep, a run's job script) are
+    /// kept, and their files with them (unless `force`); a resumed run keeps every part.
     pub fn open(
         folder: &Path,
         command: &str,
@@ -216,8 +216,14 @@ impl OutputFolder {
                 file.map(|f| format!(" ({f})")).unwrap_or_default()
             )))
         };
+        // Another part's files are kept when they belong with this run: the parts of the same input (a
+        // sweep's shards, a run's SLURM job script) for a shared folder or a whole run, and every part for a
+        // resumed run (its checkpoint holds the input).
+        let keeps = |other: &Manifest| {
+            !force && (((shared || part.is_none()) && other.input_digest == digest) || reuse == Reuse::Resume)
+        };
         for (file, other) in &others {
-            if shared && other.input_digest == digest && !force {
+            if keeps(other) {
                 continue;
             }
             if part.is_some() || !force {

@@ -61,6 +61,18 @@ impl Cost {
         }
     }
 
+    /// `replicas` runs of this cost side by side, as a scene's replicas run (in parallel, sharing the cores):
+    /// their steps and wall times add up, and so, at worst, does their memory.
+    pub fn replicated(self, replicas: usize) -> Self {
+        let r = replicas as f64;
+        Self {
+            spheres: self.spheres,
+            steps: self.steps * r,
+            memory_bytes: self.memory_bytes * r,
+            seconds: self.seconds * r,
+        }
+    }
+
     /// `Err` if the memory exceeds `memory_limit_bytes`.
     pub fn check_memory(&self, memory_limit_bytes: f64) -> Result<(), BudgetError> {
         if self.memory_bytes.is_nan() || self.memory_bytes > memory_limit_bytes {
@@ -116,6 +128,9 @@ pub struct RunPlan {
     pub set_by: LimitSource,
     /// Contact duration at the expected impact speed, s.
     pub contact_time: Option<f64>,
+    /// Runs of the scene from independent seeds that `cost` counts (`replicas: N`; 1 for one run).
+    #[serde(default = "crate::replicas::one_replica")]
+    pub replicas: usize,
 }
 
 impl RunPlan {
@@ -147,7 +162,23 @@ impl RunPlan {
             stable_limit: advice.stable.limit,
             set_by: advice.stable.source,
             contact_time: advice.contact_time,
+            replicas: 1,
         }
+    }
+
+    /// The cost in words, with the replicas it counts (`…, ~2.0 min on 2 cores for 5 replicas (~24.0 s each)`).
+    pub fn cost_text(&self) -> String {
+        if self.replicas > 1 {
+            let each = duration(self.cost.seconds / self.replicas as f64);
+            format!("{} for {} replicas (~{each} each)", self.cost, self.replicas)
+        } else {
+            self.cost.to_string()
+        }
+    }
+
+    /// The plan of `replicas` runs of this one from independent seeds: the cost of all of them.
+    pub fn replicated(self, replicas: usize) -> Self {
+        Self { cost: self.cost.replicated(replicas), replicas: self.replicas * replicas, ..self }
     }
 }
 
@@ -165,7 +196,7 @@ impl std::fmt::Display for RunPlan {
         if let Some(t_c) = self.contact_time {
             writeln!(f, "contact duration: {t_c:.4e} s ({:.0} steps)", t_c / self.time_step)?;
         }
-        write!(f, "estimated cost: {}", self.cost)
+        write!(f, "estimated cost: {}", self.cost_text())
     }
 }
 

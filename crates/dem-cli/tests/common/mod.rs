@@ -4,9 +4,13 @@
 
 use std::path::{Path, PathBuf};
 
-/// An empty folder `dem-TESTFILE-PID-name` under the temporary directory (removed first if left over).
+/// An empty folder `dem-TESTFILE-PID-name` under the temporary directory (removed first if left over),
+/// `TESTFILE` the caller's file: the test files share one binary, and their tests run side by side.
+#[track_caller]
 pub fn scratch(name: &str) -> PathBuf {
-    let folder = std::env::temp_dir().join(format!("dem-{}-{}-{name}", env!("CARGO_CRATE_NAME"), std::process::id()));
+    let caller = Path::new(std::panic::Location::caller().file());
+    let file = caller.file_stem().map_or("test".into(), |stem| stem.to_string_lossy());
+    let folder = std::env::temp_dir().join(format!("dem-{file}-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&folder);
     std::fs::create_dir_all(&folder).unwrap();
     folder

@@ -46,6 +46,23 @@ struct Status {
     energy: Option<(LedgerSums, ExactSum, ExactSum)>,
 }
 
+/// How far a sphere may move between two refreshes of the parts: one largest radius.
+fn ghost_margin(spheres: &dem_core::Spheres) -> f64 {
+    spheres.max_radius()
+}
+
+/// The ghost range of a decomposed run of `world`: a contact's reach (two largest radii) and the margin.
+pub fn ghost_range<S: Space>(world: &crate::world::World<S>) -> f64 {
+    2.0 * world.spheres.max_radius() + ghost_margin(&world.spheres)
+}
+
+/// The slabs a decomposed run of `world` on `parts` ranks starts from, or why it cannot start (a domain
+/// too thin: [`DomainError::TooThin`] names the most ranks it allows). What `dem run --slurm` checks before
+/// it writes a job.
+pub fn initial_slabs<S: Space>(world: &crate::world::World<S>, parts: usize) -> Result<Slabs, DomainError> {
+    Slabs::balanced(world, parts, ghost_range(world))
+}
+
 /// Counters of a decomposed run.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct DomainStats {
@@ -130,7 +147,7 @@ where
             return Err(DomainError::Unsupported("a scene with walls"));
         }
         simulation.prepare().map_err(|e| DomainError::Message { rank: transport.rank(), reason: e.to_string() })?;
-        let margin = simulation.world.spheres.max_radius();
+        let margin = ghost_margin(&simulation.world.spheres);
         let mut distributed = Self {
             transport,
             contact_law: simulation.contact_law.clone(),
@@ -154,6 +171,7 @@ where
 
     /// The ghost range: twice the largest radius (the farthest two touching centres are) plus the margin.
     fn reach(&self) -> f64 {
+        // `ghost_range`, with the margin the run started with.
         2.0 * self.whole.world.spheres.max_radius() + self.margin
     }
 

@@ -15,7 +15,7 @@ mod split;
 mod stepper;
 mod transport;
 
-pub use distributed::{Distributed, DomainStats};
+pub use distributed::{Distributed, DomainStats, ghost_range, initial_slabs};
 pub use part_state::{PartState, assemble};
 pub use slabs::{DomainError, Reach, Slabs};
 pub use split::{PartMap, split};
