@@ -6,9 +6,9 @@
 //! `slurmctld` and `slurmd` in the foreground as children of this task, builds `dem` in release with MPI, runs
 //! a small collision sweep unsharded, submits it as a 2-task job array plus its merge, waits for both
 //! (`squeue`), and compares the merged results with the unsharded ones (the wall-time column dropped); then
-//! submits the MPI check's shear flow as one job of 2 ranks (`mpirun` in the allocation) and compares every
-//! file it writes with the one-rank run's, byte for byte (the wall-time line of `summary.txt` aside): PASS or
-//! FAIL. The daemons it started are stopped at the end.
+//! submits the MPI check's shear flow as one job of 2 ranks, started by `srun --mpi=pmix` and by `mpirun` in
+//! the allocation, and compares every file each writes with the one-rank run's, byte for byte (the wall-time
+//! line of `summary.txt` aside): PASS or FAIL. The daemons it started are stopped at the end.
 
 use anyhow::{Context, Result, bail};
 use std::path::{Path, PathBuf};
@@ -210,7 +210,10 @@ pub fn slurm_check(root: &Path) -> Result<()> {
             failures.push(format!("{name} differs (or is missing)"));
         }
     }
-    failures.extend(mpi_job(dem, &work, root)?);
+    let alone = one_rank_run(dem, &work, root)?;
+    for launcher in ["srun", "mpirun"] {
+        failures.extend(mpi_job(dem, launcher, &alone, &work, root)?);
+    }
     drop(daemons);
     if failures.is_empty() {
         println!("slurm-check: PASS ({:.0} s in all)", started.elapsed().as_secs_f64());
@@ -221,16 +224,28 @@ pub fn slurm_check(root: &Path) -> Result<()> {
     }
 }
 
-/// The MPI check's shear flow on one rank, then as one SLURM job of 2 ranks (`dem run --slurm --submit`,
-/// `mpirun` in the allocation): the differences between the two folders' files.
-fn mpi_job(dem: &str, work: &Path, root: &Path) -> Result<Vec<String>> {
-    let scene = root.join("tests/mpi/shear_rods.ron");
+/// The MPI check's shear flow and the run options of its jobs.
+const MPI_SCENE: &str = "tests/mpi/shear_rods.ron";
+const MPI_OPTIONS: [&str; 4] = ["--checkpoint-every", "4", "--snapshot-every", "5"];
+
+/// The MPI check's shear flow on one rank, into `work/run-alone`.
+fn one_rank_run(dem: &str, work: &Path, root: &Path) -> Result<PathBuf> {
+    let scene = root.join(MPI_SCENE);
+    let alone = work.join("run-alone");
+    let args = ["run", scene.to_str().context("UTF-8")?, "--out", alone.to_str().context("UTF-8")?];
+    step(dem, &[&args[..], &MPI_OPTIONS[..]].concat(), root)?;
+    Ok(alone)
+}
+
+/// The MPI check's shear flow as one SLURM job of 2 ranks started by `launcher` (`dem run --slurm --submit`):
+/// the differences between its files and the one-rank run's in `alone`.
+fn mpi_job(dem: &str, launcher: &str, alone: &Path, work: &Path, root: &Path) -> Result<Vec<String>> {
+    let scene = root.join(MPI_SCENE);
     let scene = scene.to_str().context("a scene path in UTF-8")?;
-    let (alone, job) = (work.join("run-alone"), work.join("run-job"));
-    let options = ["--checkpoint-every", "4", "--snapshot-every", "5"];
-    step(dem, &[&["run", scene, "--out", alone.to_str().context("UTF-8")?][..], &options[..]].concat(), root)?;
+    let job = work.join(format!("run-{launcher}"));
+    let options = MPI_OPTIONS;
     let args = [
-        &["run", scene, "--slurm", "--ntasks-per-node", "2", "--launcher", "mpirun", "--time", "00:10:00"][..],
+        &["run", scene, "--slurm", "--ntasks-per-node", "2", "--launcher", launcher, "--time", "00:10:00"][..],
         &["--out", job.to_str().context("UTF-8")?, "--submit"][..],
         &options[..],
     ]
@@ -262,11 +277,11 @@ fn mpi_job(dem: &str, work: &Path, root: &Path) -> Result<Vec<String>> {
     let log = std::fs::read_to_string(job.join("logs/run.log")).unwrap_or_else(|e| format!("(none: {e})"));
     eprintln!("job {id} left the queue after {:.0} s; --- logs/run.log:\n{log}", waiting.elapsed().as_secs_f64());
     let mut failures = Vec::new();
-    if !log.contains("on 2 ranks") {
-        failures.push("the job's log does not say it ran on 2 ranks".to_string());
+    if !log.contains("runs on 2 MPI ranks") {
+        failures.push(format!("the {launcher} job's log does not say it ran on 2 ranks"));
     }
     let mut compared = 0;
-    for name in files(&alone, Path::new(""))? {
+    for name in files(alone, Path::new(""))? {
         if name.starts_with("manifest") || name.ends_with(".lock") {
             continue;
         }
@@ -282,15 +297,17 @@ fn mpi_job(dem: &str, work: &Path, root: &Path) -> Result<Vec<String>> {
         let same = if name.ends_with(".vtp") {
             std::fs::read(alone.join(&name)).ok() == std::fs::read(job.join(&name)).ok()
         } else {
-            read(&alone) == read(&job)
+            read(alone) == read(&job)
         };
         if !same {
-            failures.push(format!("run-job/{name} differs from the one-rank run's (or is missing)"));
+            failures.push(format!("run-{launcher}/{name} differs from the one-rank run's (or is missing)"));
         }
         compared += 1;
     }
     if failures.is_empty() {
-        eprintln!("the 2-rank job wrote the one-rank run's {compared} files, byte for byte (wall times aside)");
+        eprintln!(
+            "the 2-rank job ({launcher}) wrote the one-rank run's {compared} files, byte for byte (wall times aside)"
+        );
     }
     Ok(failures)
 }

@@ -17,7 +17,7 @@ use std::path::Path;
 /// How the job starts its ranks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Launcher {
-    /// `srun` (the cluster's own launcher; its MPI plugin must match the MPI `dem` was built with).
+    /// `srun --mpi=pmix` (the cluster's own launcher, with the PMIx plugin Open MPI 4 and later start from).
     Srun,
     /// `mpirun` inside the allocation (Open MPI reads the allocation from SLURM).
     Mpirun,
@@ -133,7 +133,7 @@ pub fn run_slurm(path: &Path, out: &Path, options: &RunSlurmOptions) -> Result<(
         resources.push_str(&format!("#SBATCH --partition={partition}\n"));
     }
     let launch = match options.launcher {
-        Launcher::Srun => "srun",
+        Launcher::Srun => "srun --mpi=pmix",
         Launcher::Mpirun => "mpirun",
     };
     let flags: String = options.run_flags.iter().map(|f| format!(" {f}")).collect();

@@ -44,7 +44,7 @@ fn the_job_script_names_the_ranks_the_launcher_and_the_run() {
         assert!(script.contains(line), "{line:?} missing from:\n{script}");
     }
     let launch = script.lines().last().unwrap();
-    assert!(launch.starts_with("exec srun '"), "{launch}");
+    assert!(launch.starts_with("exec srun --mpi=pmix '"), "{launch}");
     assert!(launch.contains("shear_rods.ron' --out '"), "{launch}");
     assert!(launch.ends_with(" --checkpoint-every 4"), "{launch}");
     // The default time: the plan's estimate tripled over 12 cores, and ten minutes: at least 0:10:00.

@@ -51,8 +51,8 @@ struct RunSlurmArgs {
     /// SLURM partition (default: the cluster's).
     #[arg(long, requires = "slurm")]
     partition: Option<String>,
-    /// How the job starts its ranks: `srun` (its MPI plugin must suit the MPI dem was built with) or `mpirun`
-    /// inside the allocation.
+    /// How the job starts its ranks: `srun` (`srun --mpi=pmix`: SLURM's PMIx plugin, which Open MPI 4 and
+    /// later start from) or `mpirun` inside the allocation.
     #[arg(long, value_enum, default_value_t = Launch::Srun, requires = "slurm")]
     launcher: Launch,
     /// Submit the job with `sbatch`.

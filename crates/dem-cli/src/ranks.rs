@@ -5,10 +5,11 @@
 
 use anyhow::{Result, bail};
 
-/// The number of ranks an MPI launcher (Open MPI's `mpirun`, or a PMI launcher such as MPICH's or `srun`)
-/// says this process is one of.
+/// The number of ranks an MPI launcher (Open MPI's `mpirun`, a PMI launcher such as MPICH's, or SLURM's
+/// `srun`, whose PMIx plugin names the rank but not the count: its step's task count) says this process is
+/// one of.
 pub fn launcher_ranks() -> Option<usize> {
-    ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"]
+    ["OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE", "SLURM_STEP_NUM_TASKS"]
         .iter()
         .find_map(|name| std::env::var(name).ok().and_then(|v| v.trim().parse().ok()))
 }
@@ -30,6 +31,14 @@ impl Ranks {
                 let Some(transport) = dem_mpi::MpiTransport::initialize() else {
                     bail!("MPI could not be initialised");
                 };
+                let parts = dem_integrate::domain::Transport::parts(&transport);
+                if parts != launched {
+                    bail!(
+                        "the launcher started {launched} tasks, but MPI sees {parts}: they would be separate runs \
+                         writing into one folder. Under SLURM, start them with `srun --mpi=pmix` (an MPI plugin that \
+                         suits Open MPI) or `mpirun` inside the allocation"
+                    );
+                }
                 let transport = std::rc::Rc::new(transport);
                 dem_integrate::domain::install(transport.clone());
                 return Ok(Ranks { transport: Some(transport) });

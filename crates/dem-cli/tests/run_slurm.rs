@@ -34,7 +34,7 @@ fn the_job_script_runs_the_scene_into_its_own_folder() {
     let script = std::fs::read_to_string(out.join("run.sbatch")).unwrap();
     assert!(script.contains("#SBATCH --ntasks-per-node=1\n#SBATCH --cpus-per-task=2\n"), "{script}");
     let launch = script.lines().last().unwrap();
-    assert!(launch.starts_with("exec srun '") && launch.ends_with(" --checkpoint-every 5"), "{launch}");
+    assert!(launch.starts_with("exec srun --mpi=pmix '") && launch.ends_with(" --checkpoint-every 5"), "{launch}");
     // What the job runs (here without srun: one rank), into the folder that holds the script.
     let output = dem(&[
         "run".as_ref(),
