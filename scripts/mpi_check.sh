@@ -3,8 +3,9 @@
 # launcher), and under `mpirun -np 1`, `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv,
 # stress.svg, summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be
 # the same byte for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
-# uninterrupted run's files; and `dem bench` on 2 and 3 ranks ends in the one-rank state. Needs Open MPI
-# (Debian: libopenmpi-dev openmpi-bin libclang-dev).
+# uninterrupted run's files; `dem bench` on 2 and 3 ranks ends in the one-rank state; and a job whose rank 1
+# is killed ends, leaves no result, and resumes from its last checkpoint to the uninterrupted run's files.
+# Needs Open MPI (Debian: libopenmpi-dev openmpi-bin libclang-dev).
 #
 #   [DEM_WITHOUT_MPI=BIN] scripts/mpi_check.sh [--work DIR]
 set -euo pipefail
@@ -64,6 +65,41 @@ for n in 2 3; do
         echo "dem bench on $n ranks: '$got' against '$alone' alone"; status=1
     fi
 done
+# A rank that dies (SIGKILL to rank 1, mid-run) ends the job, the launcher naming that rank; the run leaves
+# no result file, and its last checkpoint resumes on one rank to the uninterrupted run's files.
+echo "== a rank that dies"
+long="$work/long_shear.ron"
+sed 's/total_strain: 0.2,/total_strain: 2.0,/' tests/mpi/shear_rods.ron > "$long"
+"$dem" run "$long" --out "$work/long-alone" --checkpoint-every 4 --snapshot-every 0 > /dev/null 2>&1
+rank_pid() { # the process of rank $1 of the run of $long
+    local p
+    for p in $(pgrep -f -- "run $long --out $work/killed"); do
+        tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1" && echo "$p"
+    done
+    return 0
+}
+mpi 2 "$dem" run "$long" --out "$work/killed" --checkpoint-every 4 --snapshot-every 0 > "$work/killed.out" 2> "$work/killed.err" &
+launcher=$!
+victim=""
+for _ in $(seq 200); do victim="$(rank_pid 1)"; [[ -n "$victim" ]] && break; sleep 0.05; done
+# Killed once a checkpoint is on disk (the first comes after 4 samples, a few hundredths of the run).
+for _ in $(seq 200); do [[ -f "$work/killed/checkpoint.ron" ]] && break; sleep 0.05; done
+[[ -n "$victim" ]] && kill -9 "$victim"
+if wait "$launcher"; then
+    echo "the job went on after its rank 1 was killed"; status=1
+elif [[ -z "$victim" ]] || ! grep -q "rank 1" "$work/killed.err"; then
+    echo "rank 1 was not found, or the launcher did not name it:"; cat "$work/killed.err"; status=1
+elif [[ -e "$work/killed/stress.csv" || -e "$work/killed/summary.txt" ]]; then
+    echo "the killed job left result files"; status=1
+else
+    rm -f "$work/killed"/*.lock
+    "$dem" run --resume "$work/killed/checkpoint.ron" > /dev/null 2> "$work/killed-resume.err" || { cat "$work/killed-resume.err"; status=1; }
+    if same "$work/long-alone" "$work/killed"; then
+        echo "   rank 1 killed: the job ended naming it, no result written, its checkpoint resumed to the same files"
+    else
+        status=1
+    fi
+fi
 # A binary built without MPI refuses a launch on several ranks: DEM_WITHOUT_MPI if given (CI passes the one
 # its test command built, saving a rebuild of the whole chain with the other feature set), else built here.
 plain="${DEM_WITHOUT_MPI:-}"
