@@ -7,7 +7,7 @@ use crate::error::{BatchError, Result};
 use crate::shard::{Part, Shard};
 use dem_files::{FilePlan, parse, read};
 use dem_output::{OutputError, OutputFolder, Reuse, write_atomically};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The resources and options of `--slurm`.
@@ -37,32 +37,13 @@ pub fn slurm(path: &Path, out: &Path, options: &SlurmOptions) -> Result<()> {
     if options.shards == 0 {
         return Err(BatchError::Refused("--shards 0: a job array needs at least one task".to_string()));
     }
-    let time = match &options.time {
-        Some(time) => checked("--time", time, |c| c.is_ascii_digit() || c == ':' || c == '-')?.to_string(),
-        None => default_time(&plan, options.shards),
-    };
-    let mem = options.mem.as_deref().map(|m| checked("--mem", m, |c| c.is_ascii_alphanumeric())).transpose()?;
-    let partition = options
-        .partition
-        .as_deref()
-        .map(|p| checked("--partition", p, |c| c.is_ascii_alphanumeric() || "_-.,".contains(c)))
-        .transpose()?;
-    let output = OutputFolder::open(out, "sweep --slurm", &origin, &text, Reuse::Share("slurm".into()), false)?;
-    output.declare(&["sweep.sbatch", "merge.sbatch", "logs"])?;
-    let folder = std::fs::canonicalize(out).map_err(OutputError::io("find", out))?;
-    std::fs::create_dir_all(folder.join("logs"))
-        .map_err(OutputError::io("create", format!("{}/logs", out.display())))?;
+    let (time, mem, partition) = (options.time.as_deref(), options.mem.as_deref(), options.partition.as_deref());
+    let limits = limits(time, mem, partition, || default_time(&plan, options.shards))?;
+    let (output, folder) = job_folder(out, "sweep --slurm", &origin, &text, &["sweep.sbatch", "merge.sbatch"])?;
     let sweep = std::fs::canonicalize(path).map_err(OutputError::io("find", path))?;
     let dem = std::env::current_exe().map_err(BatchError::Executable)?;
     let n = options.shards;
-    let mut resources =
-        format!("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task={}\n#SBATCH --time={time}\n", options.cpus_per_task);
-    if let Some(mem) = mem {
-        resources.push_str(&format!("#SBATCH --mem={mem}\n"));
-    }
-    if let Some(partition) = partition {
-        resources.push_str(&format!("#SBATCH --partition={partition}\n"));
-    }
+    let resources = format!("#SBATCH --ntasks=1\n#SBATCH --cpus-per-task={}\n{limits}", options.cpus_per_task);
     let array = format!(
         "#!/bin/bash\n# `dem sweep {origin} --slurm`: array task K runs shard K/{n} of the sweep into {dir}.\n\
          #SBATCH --job-name=dem-sweep\n#SBATCH --array=1-{n}\n{resources}#SBATCH --output={dir}/logs/shard-%a-of-{n}.log\n\
@@ -105,6 +86,46 @@ pub fn slurm(path: &Path, out: &Path, options: &SlurmOptions) -> Result<()> {
         folder.display()
     );
     Ok(output.complete()?)
+}
+
+/// The `#SBATCH` lines of the limits every job script states: `--time` (`default` when not given), `--mem`
+/// and `--partition` (the cluster's when not given), each value checked first (it goes into a job script).
+pub(crate) fn limits(
+    time: Option<&str>,
+    mem: Option<&str>,
+    partition: Option<&str>,
+    default: impl FnOnce() -> String,
+) -> Result<String> {
+    let time = match time {
+        Some(time) => checked("--time", time, |c| c.is_ascii_digit() || c == ':' || c == '-')?.to_string(),
+        None => default(),
+    };
+    let mut lines = format!("#SBATCH --time={time}\n");
+    if let Some(mem) = mem {
+        lines += &format!("#SBATCH --mem={}\n", checked("--mem", mem, |c| c.is_ascii_alphanumeric())?);
+    }
+    if let Some(partition) = partition {
+        let partition = checked("--partition", partition, |c| c.is_ascii_alphanumeric() || "_-.,".contains(c))?;
+        lines += &format!("#SBATCH --partition={partition}\n");
+    }
+    Ok(lines)
+}
+
+/// Opens `out` as the SLURM part of `command` on `origin` (whose text is `text`), declaring `scripts` and
+/// `logs/`, and creates `logs/`: the folder kept open, and its absolute path (the scripts name it).
+pub(crate) fn job_folder(
+    out: &Path,
+    command: &str,
+    origin: &str,
+    text: &str,
+    scripts: &[&str],
+) -> Result<(OutputFolder, PathBuf)> {
+    let output = OutputFolder::open(out, command, origin, text, Reuse::Share("slurm".into()), false)?;
+    output.declare(&[scripts, &["logs"]].concat())?;
+    let folder = std::fs::canonicalize(out).map_err(OutputError::io("find", out))?;
+    std::fs::create_dir_all(folder.join("logs"))
+        .map_err(OutputError::io("create", format!("{}/logs", out.display())))?;
+    Ok((output, folder))
 }
 
 /// `value` of `option` if every character passes `allowed` (it goes into a job script).

@@ -9,9 +9,9 @@
 //! `N K C` cores, and ten minutes.
 
 use crate::error::{BatchError, Result};
-use crate::slurm::{checked, quote, sbatch};
+use crate::slurm::{checked, job_folder, limits, quote, sbatch};
 use dem_files::{SceneFile, parse, read};
-use dem_output::{OutputError, OutputFolder, Reuse, write_atomically};
+use dem_output::{OutputError, write_atomically};
 use std::path::Path;
 
 /// How the job starts its ranks.
@@ -102,36 +102,18 @@ pub fn run_slurm(path: &Path, out: &Path, options: &RunSlurmOptions) -> Result<(
     if options.cpus_per_task == 0 {
         return Err(BatchError::Refused("--cpus-per-task 0: a rank needs at least one thread".to_string()));
     }
-    let time = match &options.time {
-        Some(time) => checked("--time", time, |c| c.is_ascii_digit() || c == ':' || c == '-')?.to_string(),
-        None => default_time(plan.seconds().iter().sum(), ranks * options.cpus_per_task),
-    };
-    let mem = options.mem.as_deref().map(|m| checked("--mem", m, |c| c.is_ascii_alphanumeric())).transpose()?;
-    let partition = options
-        .partition
-        .as_deref()
-        .map(|p| checked("--partition", p, |c| c.is_ascii_alphanumeric() || "_-.,".contains(c)))
-        .transpose()?;
+    let (time, mem, partition) = (options.time.as_deref(), options.mem.as_deref(), options.partition.as_deref());
+    let cores = ranks * options.cpus_per_task;
+    let limits = limits(time, mem, partition, || default_time(plan.seconds().iter().sum(), cores))?;
     for flag in &options.run_flags {
         checked("a run option", flag, |c| c.is_ascii_alphanumeric() || "-_.".contains(c))?;
     }
-    let output = OutputFolder::open(out, "run --slurm", &origin, &text, Reuse::Share("slurm".into()), false)?;
-    output.declare(&["run.sbatch", "logs"])?;
-    let folder = std::fs::canonicalize(out).map_err(OutputError::io("find", out))?;
-    std::fs::create_dir_all(folder.join("logs"))
-        .map_err(OutputError::io("create", format!("{}/logs", out.display())))?;
+    let (output, folder) = job_folder(out, "run --slurm", &origin, &text, &["run.sbatch"])?;
     let scene = std::fs::canonicalize(path).map_err(OutputError::io("find", path))?;
     let dem = std::env::current_exe().map_err(BatchError::Executable)?;
     let (nodes, k, c) = (options.nodes, options.ntasks_per_node, options.cpus_per_task);
-    let mut resources = format!(
-        "#SBATCH --nodes={nodes}\n#SBATCH --ntasks-per-node={k}\n#SBATCH --cpus-per-task={c}\n#SBATCH --time={time}\n"
-    );
-    if let Some(mem) = mem {
-        resources.push_str(&format!("#SBATCH --mem={mem}\n"));
-    }
-    if let Some(partition) = partition {
-        resources.push_str(&format!("#SBATCH --partition={partition}\n"));
-    }
+    let resources =
+        format!("#SBATCH --nodes={nodes}\n#SBATCH --ntasks-per-node={k}\n#SBATCH --cpus-per-task={c}\n{limits}");
     let launch = match options.launcher {
         Launcher::Srun => "srun --mpi=pmix",
         Launcher::Mpirun => "mpirun",

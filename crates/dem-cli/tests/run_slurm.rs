@@ -71,14 +71,7 @@ fn a_job_of_several_ranks_needs_mpi_and_submit_needs_sbatch() {
         assert!(!output.status.success() && stderr.contains("built without MPI"), "{stderr}");
         assert!(!out.exists());
     }
-    let empty = root.join("no-slurm");
-    std::fs::create_dir_all(&empty).unwrap();
-    let output = Command::new(env!("CARGO_BIN_EXE_dem"))
-        .args(["run".as_ref(), scene.as_os_str(), "--slurm".as_ref(), "--submit".as_ref(), "--out".as_ref()])
-        .arg(root.join("submit"))
-        .env("PATH", &empty)
-        .output()
-        .unwrap();
+    let output = crate::common::submit_without_slurm(&["run".as_ref(), scene.as_os_str()], &root);
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert!(!output.status.success() && stderr.contains("cannot submit: `sbatch` is not on PATH"), "{stderr}");
     let output = dem(&["run".as_ref(), "--slurm".as_ref(), "--out".as_ref(), root.join("x").as_os_str()]);

@@ -199,14 +199,7 @@ fn slurm_scripts_run_the_shards_and_the_merge_and_a_missing_sbatch_is_named() {
     ok(dem(&[&"sweep", &"merge", &file, &out, &"--out", &out]));
     assert!(out.join("results.csv").exists());
     // `--submit` without SLURM: a clear error, and nothing submitted.
-    let empty = root.join("no-slurm");
-    std::fs::create_dir_all(&empty).unwrap();
-    let output = Command::new(env!("CARGO_BIN_EXE_dem"))
-        .args(["sweep".as_ref(), file.as_os_str(), "--slurm".as_ref(), "--submit".as_ref(), "--out".as_ref()])
-        .arg(root.join("submit"))
-        .env("PATH", &empty)
-        .output()
-        .unwrap();
+    let output = crate::common::submit_without_slurm(&["sweep".as_ref(), file.as_os_str()], &root);
     assert!(!output.status.success());
     assert!(stderr(&output).contains("cannot submit: `sbatch` is not on PATH"), "{}", stderr(&output));
     std::fs::remove_dir_all(&root).unwrap();

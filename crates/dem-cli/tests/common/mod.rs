@@ -45,3 +45,17 @@ pub fn results_without_wall_times(folder: &Path) -> Vec<String> {
         })
         .collect()
 }
+
+/// `dem ARGS --slurm --submit --out ROOT/submit` on a machine without SLURM (an empty `PATH`, made in
+/// `ROOT/no-slurm`): its output.
+pub fn submit_without_slurm(args: &[&std::ffi::OsStr], root: &Path) -> std::process::Output {
+    let empty = root.join("no-slurm");
+    std::fs::create_dir_all(&empty).unwrap();
+    std::process::Command::new(env!("CARGO_BIN_EXE_dem"))
+        .args(args)
+        .args(["--slurm", "--submit", "--out"])
+        .arg(root.join("submit"))
+        .env("PATH", &empty)
+        .output()
+        .unwrap()
+}
