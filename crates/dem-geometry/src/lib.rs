@@ -31,7 +31,7 @@ pub use open::OpenSpace;
 pub use periodic::PeriodicBox;
 pub use sheared::ShearedBox;
 pub use space::{GeometryError, PairImage, SlidingImages, Space};
-pub use verlet::VerletList;
+pub use verlet::{SkinProbe, VerletList};
 pub use wall_motion::{WallMotion, WallPose};
 pub use wall_shape::{LocalContact, WallShape};
 pub use walls::{Wall, WallContact, WallError};

@@ -74,31 +74,30 @@ impl VerletList {
     /// header), with `u'_1 >= u'_2` the two largest displacements apart from the mean shear. Infinite when
     /// there is no valid build.
     pub fn skin_used<S: Space>(&self, space: &S, positions: &[Vec3]) -> f64 {
-        if self.builds == 0 || positions.len() != self.reference_positions.len() {
+        let Some(probe) = self.skin_probe(space, positions.len()) else {
             return f64::INFINITY;
+        };
+        // The two largest squared displacements, per chunk then merged; NaN is kept as the largest.
+        let top = positions
+            .par_iter()
+            .enumerate()
+            .with_min_len(4096)
+            .fold(|| (0.0, 0.0), |top, (k, x)| SkinProbe::insert(top, probe.displacement_squared(space, k, x)))
+            .reduce(|| (0.0, 0.0), SkinProbe::merge);
+        probe.skin_used(top)
+    }
+
+    /// What the skin check needs to measure `n` spheres' displacements since the build, for a pass that moves
+    /// them to measure as it goes ([`SkinProbe`]); `None` when there is no valid build for `n` spheres.
+    pub fn skin_probe<S: Space>(&self, space: &S, n: usize) -> Option<SkinProbe<'_>> {
+        if self.builds == 0 || n != self.reference_positions.len() {
+            return None;
         }
         let (strain, mid_height) = match space.periodic_lengths()[1] {
             Some(height) => ((space.image_sliding() - self.reference_sliding) / height, 0.5 * height),
             None => (0.0, 0.0),
         };
-        // The two largest squared displacements, per chunk then merged; NaN is kept as the largest.
-        let (first, second) = positions
-            .par_iter()
-            .zip(&self.reference_positions)
-            .with_min_len(4096)
-            .fold(
-                || (0.0, 0.0),
-                |top, (x, x0)| {
-                    let mut u = space.displacement(x, x0);
-                    u.x -= strain * (x0.y - mid_height);
-                    insert(top, u.norm_squared())
-                },
-            )
-            .reduce(|| (0.0, 0.0), |a, b| insert(insert(a, b.0), b.1));
-        let (first, second) = (first.sqrt(), second.sqrt());
-        let least_stretch = (1.0 + 0.25 * strain * strain).sqrt() - 0.5 * strain.abs();
-        let used = first + second + (1.0 - least_stretch) * self.range;
-        if used.is_nan() { f64::INFINITY } else { used }
+        Some(SkinProbe { reference: &self.reference_positions, strain, mid_height, range: self.range })
     }
 
     /// True when the list must be rebuilt before it can be trusted.
@@ -148,13 +147,52 @@ impl VerletList {
     }
 }
 
-/// `(largest, second largest)` after seeing `value`; a NaN counts as larger than anything.
-fn insert((first, second): (f64, f64), value: f64) -> (f64, f64) {
-    if value > first || value.is_nan() {
-        (value, first)
-    } else if value > second {
-        (first, value)
-    } else {
-        (first, second)
+/// The skin check of one list in the space of now, for a pass over the spheres that measures each one's
+/// displacement since the build as it moves it (the stepper's drift), instead of a pass of its own: the
+/// same numbers as [`VerletList::skin_used`], which is built from it.
+#[derive(Clone, Copy, Debug)]
+pub struct SkinProbe<'a> {
+    reference: &'a [Vec3],
+    strain: f64,
+    mid_height: f64,
+    range: f64,
+}
+
+impl SkinProbe<'_> {
+    /// The squared displacement of sphere `k`, now at `x`, since the build, apart from the mean shear.
+    #[inline]
+    pub fn displacement_squared<S: Space>(&self, space: &S, k: usize, x: &Vec3) -> f64 {
+        let x0 = &self.reference[k];
+        let mut u = space.displacement(x, x0);
+        u.x -= self.strain * (x0.y - self.mid_height);
+        u.norm_squared()
+    }
+
+    /// The skin used, `u'_1 + u'_2 + (1 - σ(ε)) r_c,max`, when `top` holds the two largest squared
+    /// displacements; infinite if either is NaN.
+    pub fn skin_used(&self, (first, second): (f64, f64)) -> f64 {
+        let (first, second) = (first.sqrt(), second.sqrt());
+        let strain = self.strain;
+        let least_stretch = (1.0 + 0.25 * strain * strain).sqrt() - 0.5 * strain.abs();
+        let used = first + second + (1.0 - least_stretch) * self.range;
+        if used.is_nan() { f64::INFINITY } else { used }
+    }
+
+    /// `(largest, second largest)` after seeing `value`; a NaN counts as larger than anything. Any order
+    /// of the same values gives the same pair (up to which NaN), so chunks may be merged in any split.
+    #[inline]
+    pub fn insert((first, second): (f64, f64), value: f64) -> (f64, f64) {
+        if value > first || value.is_nan() {
+            (value, first)
+        } else if value > second {
+            (first, value)
+        } else {
+            (first, second)
+        }
+    }
+
+    /// The two largest of two chunks' pairs.
+    pub fn merge(a: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+        Self::insert(Self::insert(a, b.0), b.1)
     }
 }

@@ -220,6 +220,7 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             phase_times: Default::default(),
             partials: Vec::new(),
             damper_work: Default::default(),
+            kick_pending: false,
         })
     }
 }

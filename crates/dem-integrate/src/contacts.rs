@@ -170,12 +170,23 @@ impl<C: ContactLaw> Contacts<C> {
         true
     }
 
-    /// Rebuilds the list if needed, carrying each surviving pair's history over.
-    pub(crate) fn update<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
+    /// Rebuilds the list if needed, carrying each surviving pair's history over. `skin_used` is the skin
+    /// the spheres have used since the build if the pass that moved them measured it (a [`SkinProbe`](dem_geometry::SkinProbe) of
+    /// the same positions and space); otherwise the list measures it here.
+    pub(crate) fn update<S: Space, B: BondLaw>(
+        &mut self,
+        world: &World<S>,
+        bonds: &Bonds<B>,
+        skin_used: Option<f64>,
+    ) -> Result<(), StepError> {
         if self.body_mass.len() != world.spheres.len() {
             self.body_mass = world.body_mass_of_spheres();
         }
-        if !self.list.needs_rebuild(&world.space, &world.spheres.position) {
+        let needs_rebuild = match skin_used {
+            Some(used) => used >= self.list.skin(),
+            None => self.list.needs_rebuild(&world.space, &world.spheres.position),
+        };
+        if !needs_rebuild {
             return Ok(());
         }
         if C::KEEPS_HISTORY {

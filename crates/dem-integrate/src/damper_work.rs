@@ -48,6 +48,14 @@ impl ContactDampers {
     }
 }
 
+/// A half kick `h` still to be applied to the spheres of nonzero inverse mass.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct PendingKick<'a> {
+    pub h: f64,
+    pub inverse_mass: &'a [f64],
+    pub inverse_inertia: &'a [f64],
+}
+
 /// Bodies per task of the per-body sum of the dampers' work.
 const BODY_GRAIN: usize = 256;
 
@@ -55,15 +63,28 @@ const BODY_GRAIN: usize = 256;
 /// nothing).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct DamperWork {
-    pub(crate) per_sphere: Vec<f64>,
+    /// Each sphere's work over a pass's kick (its last, with the drift).
+    per_sphere: Vec<f64>,
+    /// Each sphere's work over a fused pass's first kick, the last step's second.
+    synced: Vec<f64>,
     per_chunk: Vec<ExactSum>,
 }
 
 impl DamperWork {
+    /// The two per-sphere arrays, sized for `n` spheres (once: the passes zip them with the spheres' state).
+    pub(crate) fn scratch(&mut self, n: usize) -> (&mut [f64], &mut [f64]) {
+        for work in [&mut self.per_sphere, &mut self.synced] {
+            if work.len() != n {
+                work.resize(n, 0.0);
+            }
+        }
+        (&mut self.per_sphere, &mut self.synced)
+    }
+
     /// The exact sum over the owned bodies (those of kind `kind`, or all for `None`) of their spheres'
-    /// work, in sphere order.
-    pub(crate) fn total(&mut self, bodies: &[Body], owned: &[bool], kind: Option<BodyKind>) -> ExactSum {
-        let per_sphere = &self.per_sphere;
+    /// work, in sphere order: of the fused pass's first kick if `synced`, else of the pass's last.
+    pub(crate) fn total(&mut self, synced: bool, bodies: &[Body], owned: &[bool], kind: Option<BodyKind>) -> ExactSum {
+        let per_sphere = if synced { &self.synced } else { &self.per_sphere };
         bodies
             .par_chunks(BODY_GRAIN)
             .map(|bodies| {
@@ -84,12 +105,31 @@ impl DamperWork {
 /// T_d . w) span` over the owned spheres that touch something, J (negative: the loads take energy out). An
 /// exact sum of one term per load, so its bits do not depend on how the loads are split between lists,
 /// threads or ranks.
-pub(crate) fn book_contact_dampers(dampers: &ContactDampers, spheres: &Spheres, owned: &[bool], span: f64) -> ExactSum {
+///
+/// With `pending`, the spheres' second half kick is still to come: each sphere's velocities are taken as the
+/// kick will make them, `v + F (h/m)` and `w + T (h/J)` (the same operations, so the same bits).
+pub(crate) fn book_contact_dampers(
+    dampers: &ContactDampers,
+    spheres: &Spheres,
+    owned: &[bool],
+    span: f64,
+    pending: Option<PendingKick<'_>>,
+) -> ExactSum {
+    let velocities = |k: usize| {
+        let (v, w) = (spheres.velocity[k], spheres.angular_velocity[k]);
+        match &pending {
+            Some(kick) if kick.inverse_mass[k] != 0.0 => (
+                v + spheres.force[k] * (kick.h * kick.inverse_mass[k]),
+                w + spheres.torque[k] * (kick.h * kick.inverse_inertia[k]),
+            ),
+            _ => (v, w),
+        }
+    };
     let list_work = |list: &Vec<DissipativeLoad>| {
         let mut sum = ExactAccumulator::new();
         for load in list.iter().filter(|load| owned[load.sphere as usize]) {
-            let k = load.sphere as usize;
-            sum.add((load.force.dot(&spheres.velocity[k]) + load.torque.dot(&spheres.angular_velocity[k])) * span);
+            let (v, w) = velocities(load.sphere as usize);
+            sum.add((load.force.dot(&v) + load.torque.dot(&w)) * span);
         }
         sum.sum()
     };

@@ -13,10 +13,21 @@ pub trait StepHook<S>: Send {
     /// After the drift, before forces: the world's time is already the new time. A researcher may move
     /// walls, add loads, …
     fn before_forces(&mut self, _world: &mut World<S>) {}
+
+    /// Whether [`StepHook::before_forces`] may move spheres or the space's images (by default it may). A hook
+    /// that does neither lets the stepper measure the neighbour list's skin in the drift, as it moves each
+    /// sphere, instead of in a pass of its own.
+    fn moves_spheres(&self) -> bool {
+        true
+    }
 }
 
 /// The hook that does nothing.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct NoHook;
 
-impl<S> StepHook<S> for NoHook {}
+impl<S> StepHook<S> for NoHook {
+    fn moves_spheres(&self) -> bool {
+        false
+    }
+}

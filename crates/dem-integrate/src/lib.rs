@@ -21,6 +21,7 @@ pub mod error;
 pub mod fields;
 pub mod guard;
 pub mod hooks;
+mod kick;
 pub mod law_limits;
 pub mod phases;
 pub mod rotation;

@@ -12,6 +12,9 @@
 //!
 //! Each half step is one parallel pass over the spheres (kick and drift together, the finiteness check
 //! folded in), and orientations are integrated only when a law reads them ([`Simulation::tracks_orientations`]).
+//! Within [`Simulation::run`] a step's second half kick is left to the next step's first pass, which applies
+//! both kicks and the drift (`kick.rs`): the same operations in the same order, so the same bits as single
+//! steps. The neighbour list's skin is measured in the drift where nothing else moves spheres before the forces.
 //!
 //! The bond dampers' work is booked in every kick as the kinetic energy their part of the load changes
 //! there, `F_d . (v_old + v_new)/2 h + T_d . (w_old + w_new)/2 h` per sphere, so that `E_kin + E_pot +
@@ -30,24 +33,32 @@
 use crate::bonds::Bonds;
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
-use crate::damper_work::{DamperWork, book_contact_dampers};
+use crate::damper_work::{DamperWork, PendingKick, book_contact_dampers};
 use crate::energy::LedgerSums;
 use crate::energy::{EnergyLedger, rod_energy};
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
+use crate::kick::{ChunkLoads, ChunkOutcome, ChunkState, Drift, Pass, kick_chunk};
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
-use crate::rotation::turn;
 use crate::walls::{WallLoad, WallSet};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{BodyKind, ExactSum, Vec3};
-use dem_geometry::{Space, Wall};
+use dem_core::{BodyKind, ExactSum, Spheres, Vec3};
+use dem_geometry::{SkinProbe, Space, Wall};
 use rayon::prelude::*;
 
 /// Spheres per parallel task in the kicks and drifts: below this, splitting costs more than it saves.
 const PARALLEL_GRAIN: usize = 1024;
+
+/// What the first part of a step leaves for the rest: whether every sphere moved is finite, and the
+/// neighbour list's skin used if the drift measured it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Drifted {
+    pub(crate) finite: bool,
+    pub(crate) skin_used: Option<f64>,
+}
 
 /// A simulation: the caller's world, the laws, the bonds, and the stepper's own bookkeeping.
 pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHook> {
@@ -82,11 +93,15 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     pub(crate) forces_ready: bool,
     pub(crate) initial_total: Option<f64>,
     pub(crate) phase_times: PhaseTimes,
-    /// Per-chunk results of a kick pass: whether all was finite (scratch, so a step allocates nothing).
-    pub(crate) partials: Vec<bool>,
+    /// Per-chunk results of a kick pass: whether all was finite, and with a drift that measures the skin the
+    /// two largest squared displacements since the list's build (scratch, so a step allocates nothing).
+    pub(crate) partials: Vec<ChunkOutcome>,
     /// Scratch of a kick pass with bond dampers: each sphere's damper work over the kick, J, then the exact
     /// sums of chunks of bodies.
     pub(crate) damper_work: DamperWork,
+    /// Whether the spheres' second half kick of the last step is still to be applied (only between the steps
+    /// of one [`Simulation::run`]: never when a call returns).
+    pub(crate) kick_pending: bool,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -148,6 +163,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             phase_times: PhaseTimes::default(),
             partials: Vec::new(),
             damper_work: DamperWork::default(),
+            kick_pending: false,
         }
     }
 
@@ -239,9 +255,22 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         (global_kinetic, local_kinetic)
     }
 
-    /// Advances the world by `steps` steps; stops at the first error.
+    /// Advances the world by `steps` steps; stops at the first error. The same state, ledger and error as
+    /// `steps` calls of [`Simulation::step`], to the bit, in fewer passes over the spheres: within the run each
+    /// step's second half kick is left to the next step's first pass ([`Pass::Fused`]), but where the guard
+    /// looks at the energy, a step's values are not finite, or the run ends.
     pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
-        (0..steps).try_for_each(|_| self.step())
+        self.prepare()?;
+        let mut times = self.phase_times;
+        let mut clock = PhaseClock::start(&mut times);
+        let (mut outcome, mut taken) = (Ok(()), 0);
+        while taken < steps && outcome.is_ok() {
+            taken += 1;
+            outcome = self.timed_step(&mut clock, taken < steps);
+        }
+        times.steps += taken;
+        self.phase_times = times;
+        outcome
     }
 
     /// Evaluates the loads at the present state (done once before the first step).
@@ -249,10 +278,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         if !self.forces_ready {
             let mut times = PhaseTimes::default();
             self.contacts.walls.place(self.world.time);
-            self.compute_forces(&mut PhaseClock::start(&mut times))?;
+            self.compute_forces(&mut PhaseClock::start(&mut times), None)?;
             self.clumps.gather(&self.world);
             // The first step's first kick (the others are booked with the step before them).
-            self.book_contact_dampers(0.5 * self.time_step);
+            self.book_contact_dampers(0.5 * self.time_step, false);
             self.forces_ready = true;
             self.initial_total = Some(self.energy().total());
         }
@@ -264,146 +293,202 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.prepare()?;
         let mut times = self.phase_times;
         let mut clock = PhaseClock::start(&mut times);
-        let outcome = self.timed_step(&mut clock);
+        let outcome = self.timed_step(&mut clock, false);
         times.steps += 1;
         self.phase_times = times;
         outcome
     }
 
-    fn timed_step(&mut self, clock: &mut PhaseClock<'_>) -> Result<(), StepError> {
-        let drifted_finite = self.drift_half(clock);
-        self.force_half(clock, drifted_finite)
+    /// One step; with `may_defer`, its second half kick may be left to the next step's first pass
+    /// ([`Simulation::kick_pending`]).
+    fn timed_step(&mut self, clock: &mut PhaseClock<'_>, may_defer: bool) -> Result<(), StepError> {
+        let drifted = self.drift_half(clock)?;
+        self.force_half(clock, drifted, may_defer)
     }
 
     /// The first part of a step: the space moved to the new time, the first half kick and the drift (of
-    /// spheres and clumps), the clock advanced, the walls placed and the hook's `before_forces`. Returns
-    /// whether every sphere moved is finite. A decomposed domain refreshes its ghosts after it.
-    pub(crate) fn drift_half(&mut self, clock: &mut PhaseClock<'_>) -> bool {
+    /// spheres and clumps), the clock advanced, the walls placed and the hook's `before_forces`. A
+    /// decomposed domain refreshes its ghosts after it (and so drops the skin the drift measured).
+    pub(crate) fn drift_half(&mut self, clock: &mut PhaseClock<'_>) -> Result<Drifted, StepError> {
         let dt = self.time_step;
         self.hook.advance_space(&mut self.world.space, self.world.time + dt);
-        let drifted_finite = self.kick_pass(0.5 * dt, Some(dt));
+        // Only spheres integrated alone are moved by the pass: with clumps, or a hook that moves spheres
+        // after it, the list measures its skin itself.
+        let measure_skin = self.clumps.list.is_empty() && !self.hook.moves_spheres();
+        let pass = if self.kick_pending { Pass::Fused } else { Pass::KickDrift };
+        self.kick_pending = false;
+        let (finite, skin_used) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
         clock.charge(Phase::Integration);
         let orientations = self.tracks_orientations();
-        let drifted_finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && drifted_finite;
+        let finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && finite;
         clock.charge(Phase::Clumps);
         self.world.time += dt;
         self.world.step += 1;
         self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
-        drifted_finite
+        Ok(Drifted { finite, skin_used })
     }
 
     /// The rest of a step after [`Simulation::drift_half`]: the loads at the new positions, the second half
-    /// kick, the ledger and the blow-up guard.
-    pub(crate) fn force_half(&mut self, clock: &mut PhaseClock<'_>, drifted_finite: bool) -> Result<(), StepError> {
+    /// kick, the ledger and the blow-up guard. With `may_defer`, the spheres' second half kick is left to the
+    /// next step's first pass where this step's guard would not look at it (the drift and the clumps all
+    /// finite, no energy check now): everything else about the step is done here as if it had been applied.
+    pub(crate) fn force_half(
+        &mut self,
+        clock: &mut PhaseClock<'_>,
+        drifted: Drifted,
+        may_defer: bool,
+    ) -> Result<(), StepError> {
         let dt = self.time_step;
-        let contact_work = self.compute_forces(clock)?;
-        let kicked_finite = self.kick_pass(0.5 * dt, None);
-        clock.charge(Phase::Integration);
+        let drifted_finite = drifted.finite;
+        let contact_work = self.compute_forces(clock, drifted.skin_used)?;
+        // The clumps' kick first: it moves other spheres than the spheres' kick, so the order changes no bit.
         let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
+        let defer = may_defer && drifted_finite && clumps_finite && !self.checks_energy_now();
+        let kicked_finite = defer || self.kick_pass(0.5 * dt, Pass::Kick, false)?.0;
+        clock.charge(Phase::Integration);
         self.ledger.dissipated_contact.merge(&contact_work);
-        self.book_contact_dampers(dt);
+        self.book_contact_dampers(dt, defer);
         clock.charge(Phase::Integration);
         self.contacts.walls.work += self.contacts.walls.power * dt;
         let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
+        self.kick_pending = defer;
         clock.charge(Phase::Integration);
         checked
     }
 
-    /// One pass over the spheres integrated alone: a half kick `v += F/m h`, `w += T/J h`, then, when
-    /// `drift` is `Some(dt)`, the drift `x += v dt` (wrapped into the cell) and `q <- exp(w dt) q` (when
-    /// orientations are tracked). Clumps are kicked and drifted apart ([`Clumps`]). One parallel region does
-    /// all of it: on a small scene each region costs a wake-up of the thread pool.
+    /// One pass over the spheres integrated alone ([`Pass`]): a half kick `v += F/m h`, `w += T/J h`, with a
+    /// drift also `x += v dt` (wrapped into the cell) and `q <- exp(w dt) q` (when orientations are tracked);
+    /// fused, the last step's second half kick first. Clumps are kicked and drifted apart ([`Clumps`]). One
+    /// parallel region does all of it: on a small scene each region costs a wake-up of the thread pool.
     ///
-    /// With bond dampers the pass first books their work over the kick: `v_new = v_old + F h/m`, so the mean
+    /// With bond dampers the pass books their work over each kick: `v_new = v_old + F h/m`, so the mean
     /// velocity over the kick is `v_old + F h/(2 m)`. A damper across a sheared boundary sees `v_j - J`, so
     /// its work is the spheres' share plus `F_d . J`. The work is summed per body ([`DamperWork`]: the
-    /// same bits for any thread or rank count). Returns whether every sphere it moved is finite.
-    fn kick_pass(&mut self, h: f64, drift: Option<f64>) -> bool {
+    /// same bits for any thread or rank count).
+    ///
+    /// With `measure_skin`, a drift also measures each sphere's displacement since the neighbour list's
+    /// build ([`dem_geometry::SkinProbe`]: the numbers the list's own check computes), in a loop over each
+    /// chunk while it is in cache, which saves that check a pass over the spheres; only valid if nothing
+    /// else moves a sphere before the forces. Returns whether every sphere it moved is finite, and the skin
+    /// used if it measured it; a fused pass that finds the last step's kick not finite returns that step's
+    /// error, as the step would have.
+    fn kick_pass(&mut self, h: f64, pass: Pass, measure_skin: bool) -> Result<(bool, Option<f64>), StepError> {
         let damped = self.bonds.damped();
-        let track_orientations = self.tracks_orientations();
+        let dt = self.time_step;
         let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
         let dampers = self.bonds.damper_loads();
-        let space = &self.world.space;
+        let drift = Drift { dt, space: &self.world.space, turn_orientations: self.tracks_orientations() };
         let s = &mut self.world.spheres;
+        let n = s.len();
+        let probe = match pass {
+            Pass::KickDrift | Pass::Fused if measure_skin => self.contacts.list().skin_probe(drift.space, n),
+            _ => None,
+        };
         let (force, torque) = (&s.force, &s.torque);
-        // Written only with dampers; sized once (8 bytes per sphere).
-        let sphere_work = &mut self.damper_work.per_sphere;
-        if sphere_work.len() != s.len() {
-            sphere_work.resize(s.len(), 0.0);
-        }
+        // Written only with dampers; sized once (8 bytes per sphere, twice for a fused pass's two kicks).
+        let (sphere_work, synced_work) = self.damper_work.scratch(n);
+        let loads_of = |range: std::ops::Range<usize>| ChunkLoads {
+            force: &force[range.clone()],
+            torque: &torque[range.clone()],
+            inverse_mass: &inverse_mass[range.clone()],
+            inverse_inertia: &inverse_inertia[range.clone()],
+            damper_force: if damped { &dampers.force[range.clone()] } else { &[] },
+            damper_torque: if damped { &dampers.torque[range] } else { &[] },
+        };
+        let chunk_of = |chunk: usize, len: usize| chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + len;
+        let measure = |range: std::ops::Range<usize>, positions: &[Vec3]| {
+            let mut top = (0.0, 0.0);
+            if let Some(probe) = &probe {
+                for (k, x) in range.zip(positions) {
+                    top = SkinProbe::insert(top, probe.displacement_squared(drift.space, k, x));
+                }
+            }
+            top
+        };
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)
             .zip(s.angular_velocity.par_chunks_mut(PARALLEL_GRAIN))
             .zip(s.position.par_chunks_mut(PARALLEL_GRAIN).zip(s.orientation.par_chunks_mut(PARALLEL_GRAIN)))
-            .zip(sphere_work.par_chunks_mut(PARALLEL_GRAIN))
+            .zip(sphere_work.par_chunks_mut(PARALLEL_GRAIN).zip(synced_work.par_chunks_mut(PARALLEL_GRAIN)))
             .enumerate()
-            .map(|(chunk, (((velocities, angular_velocities), (positions, orientations)), work))| {
-                let n = velocities.len();
-                let range = chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + n;
-                let (force, torque) = (&force[range.clone()], &torque[range.clone()]);
-                let (inverse_mass, inverse_inertia) = (&inverse_mass[range.clone()], &inverse_inertia[range.clone()]);
-                let (damper_force, damper_torque) =
-                    if damped { (&dampers.force[range.clone()], &dampers.torque[range]) } else { (&[][..], &[][..]) };
-                let mut all_finite = true;
-                for k in 0..n {
-                    if inverse_mass[k] == 0.0 {
-                        if damped {
-                            work[k] = 0.0;
-                        }
-                        continue;
-                    }
-                    // The sphere's state in registers: read once, written once.
-                    let (mut v, mut w) = (velocities[k], angular_velocities[k]);
-                    let dv = force[k] * (h * inverse_mass[k]);
-                    let dw = torque[k] * (h * inverse_inertia[k]);
-                    if damped {
-                        let power = damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
-                        work[k] = power * h;
-                    }
-                    v += dv;
-                    w += dw;
-                    // Finite in one test without branches: a sum of finite values is finite unless it
-                    // overflows, and a false alarm only makes `check` look at every sphere itself. A kick
-                    // moves no sphere, so only a drift checks positions.
-                    let mut sum = 0.0;
-                    if let Some(dt) = drift {
-                        let mut x = positions[k] + v * dt;
-                        space.wrap(&mut x, &mut v);
-                        positions[k] = x;
-                        sum = x.x + x.y + x.z;
-                        if track_orientations {
-                            orientations[k] = turn(&orientations[k], &w, dt);
-                        }
-                    }
-                    sum += (v.x + v.y + v.z) + (w.x + w.y + w.z);
-                    velocities[k] = v;
-                    angular_velocities[k] = w;
-                    all_finite &= sum.is_finite();
+            .map(|(chunk, (((velocities, angular_velocities), (positions, orientations)), (work, synced)))| {
+                let range = chunk_of(chunk, velocities.len());
+                let loads = loads_of(range.clone());
+                let mut state = ChunkState { velocities, angular_velocities, positions, orientations };
+                if pass == Pass::Fused && !kick_chunk::<S>(&mut state, &loads, synced, h, None) {
+                    return ChunkOutcome { stopped: true, ..ChunkOutcome::default() };
                 }
-                all_finite
+                let finite = kick_chunk(&mut state, &loads, work, h, (pass != Pass::Kick).then_some(&drift));
+                // The skin in a loop of its own over the chunk's positions, still in cache: in the loop of
+                // the kick it cost more than a pass of its own over all spheres.
+                ChunkOutcome { finite, top: measure(range, state.positions), stopped: false }
             })
             .collect_into_vec(&mut self.partials);
+        if self.partials.iter().any(|outcome| outcome.stopped) {
+            // The last step's second kick left a value that is not finite, or its test a false alarm: find it
+            // as that step's guard would have, among the spheres still at the end of that step (the stopped
+            // chunks' and the clumps'; every other chunk's kick was finite), else finish the stopped chunks.
+            let stopped = |k: usize| self.partials[k / PARALLEL_GRAIN].stopped || inverse_mass[k] == 0.0;
+            let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+            let sphere_finite =
+                |k: usize| finite(&s.position[k]) && finite(&s.velocity[k]) && finite(&s.angular_velocity[k]);
+            if let Some(sphere) = (0..n).find(|&k| stopped(k) && !sphere_finite(k)) {
+                return Err(non_finite_error(s, sphere, self.world.step, self.world.time));
+            }
+            for chunk in 0..self.partials.len() {
+                if self.partials[chunk].stopped {
+                    let range = chunk_of(chunk, PARALLEL_GRAIN.min(n - chunk * PARALLEL_GRAIN));
+                    let loads = loads_of(range.clone());
+                    let mut state = ChunkState {
+                        velocities: &mut s.velocity[range.clone()],
+                        angular_velocities: &mut s.angular_velocity[range.clone()],
+                        positions: &mut s.position[range.clone()],
+                        orientations: &mut s.orientation[range.clone()],
+                    };
+                    let work = &mut sphere_work[range.clone()];
+                    let finite = kick_chunk(&mut state, &loads, work, h, Some(&drift));
+                    self.partials[chunk] =
+                        ChunkOutcome { finite, top: measure(range, state.positions), stopped: false };
+                }
+            }
+        }
         if damped {
-            let mut work = dampers.jump_work.clone();
-            work.merge(&self.damper_work.total(&self.world.bodies.list, &self.owned, Some(BodyKind::Flexible)));
+            let (bodies, owned) = (&self.world.bodies.list, &self.owned);
+            let kicks = if pass == Pass::Fused { 2 } else { 1 };
+            let mut work = ExactSum::new();
+            for kick in 0..kicks {
+                work.merge(&dampers.jump_work);
+                work.merge(&self.damper_work.total(kick == 1, bodies, owned, Some(BodyKind::Flexible)));
+            }
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
             self.ledger.dissipated_bond.merge(&work.negated());
         }
-        self.partials.iter().all(|&finite| finite)
+        let finite = self.partials.iter().all(|outcome| outcome.finite);
+        let skin_used = probe.map(|probe| {
+            probe.skin_used(self.partials.iter().fold((0.0, 0.0), |top, outcome| SkinProbe::merge(top, outcome.top)))
+        });
+        Ok((finite, skin_used))
     }
 
     /// Books the contact dampers' work on the spheres over `span` of the velocities now: after a step's
     /// second kick, `span = dt` covers that kick and the next step's first, which apply the same loads (for
     /// velocity Verlet, `F_d . (v_old + v_new)/2 h` summed over the two kicks is `F_d . v dt` with `v`
     /// between them; so for a clump, `F_d . V + T_d . w`, which its spheres' velocities sum to).
-    fn book_contact_dampers(&mut self, span: f64) {
+    /// With `kick_pending`, the spheres' second half kick is still to be applied: the velocities after it are
+    /// computed here as the kick computes them.
+    fn book_contact_dampers(&mut self, span: f64, kick_pending: bool) {
         if !self.contacts.dampers.is_active() {
             return;
         }
-        let work = book_contact_dampers(&self.contacts.dampers, &self.world.spheres, &self.owned, span);
+        let pending = kick_pending.then_some(PendingKick {
+            h: 0.5 * self.time_step,
+            inverse_mass: &self.inverse_mass,
+            inverse_inertia: &self.inverse_inertia,
+        });
+        let work = book_contact_dampers(&self.contacts.dampers, &self.world.spheres, &self.owned, span, pending);
         // The dampers' work on the spheres is negative; what they dissipate is its opposite.
         self.ledger.dissipated_contact.merge(&work.negated());
     }
@@ -425,8 +510,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// Loads at the present state; books the work of the dampers of bonds to clump spheres over the step
     /// (the work of the other bonds' dampers is booked in the kicks) and returns the work dissipated in
     /// contacts over the step.
-    fn compute_forces(&mut self, clock: &mut PhaseClock<'_>) -> Result<ExactSum, StepError> {
-        self.contacts.update(&self.world, &self.bonds)?;
+    fn compute_forces(&mut self, clock: &mut PhaseClock<'_>, skin_used: Option<f64>) -> Result<ExactSum, StepError> {
+        self.contacts.update(&self.world, &self.bonds, skin_used)?;
         clock.charge(Phase::Neighbours);
         // The contact sum sets every sphere's load; bonds and body forces add to it.
         let book_dampers = self.contact_law.has_dissipative_forces() || self.contacts.walls.has_dissipative_forces();
@@ -460,29 +545,22 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         Ok(contact_work)
     }
 
+    /// Whether the guard checks the total energy at the end of this step (which then cannot leave its second
+    /// kick to the next step's pass).
+    fn checks_energy_now(&self) -> bool {
+        self.guard.energy_growth_factor.is_some()
+            && self.initial_total.is_some_and(|initial| initial > 0.0)
+            && self.world.step.is_multiple_of(self.guard.energy_check_interval.max(1))
+    }
+
     /// The blow-up guard, after a step whose passes found every sphere finite (`all_finite`) or not.
     fn check(&self, all_finite: bool) -> Result<(), StepError> {
         let s = &self.world.spheres;
-        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
         if !all_finite && let Some(sphere) = s.first_non_finite() {
-            let quantity = if !finite(&s.position[sphere]) {
-                "position"
-            } else if !finite(&s.velocity[sphere]) {
-                "velocity"
-            } else {
-                "angular velocity"
-            };
-            return Err(StepError::NonFinite {
-                step: self.world.step,
-                time: self.world.time,
-                sphere,
-                body: s.body[sphere],
-                quantity,
-            });
+            return Err(non_finite_error(s, sphere, self.world.step, self.world.time));
         }
         if let (Some(factor), Some(initial)) = (self.guard.energy_growth_factor, self.initial_total)
-            && self.world.step.is_multiple_of(self.guard.energy_check_interval.max(1))
-            && initial > 0.0
+            && self.checks_energy_now()
         {
             let energy = self.energy().total();
             let bound = factor * initial;
@@ -498,4 +576,18 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         }
         Ok(())
     }
+}
+
+/// The guard's error for `sphere`, the first that is not finite, at `step` and `time`: the first of its
+/// position, velocity and angular velocity that is not.
+fn non_finite_error(s: &Spheres, sphere: usize, step: u64, time: f64) -> StepError {
+    let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+    let quantity = if !finite(&s.position[sphere]) {
+        "position"
+    } else if !finite(&s.velocity[sphere]) {
+        "velocity"
+    } else {
+        "angular velocity"
+    };
+    StepError::NonFinite { step, time, sphere, body: s.body[sphere], quantity }
 }

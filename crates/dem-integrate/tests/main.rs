@@ -4,6 +4,7 @@
 
 mod support;
 
+mod batched_run;
 mod bond_law_dashpot;
 mod checkpoint;
 mod clump;

@@ -427,7 +427,9 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     observe(&simulation.world.spheres, &simulation, simulation.world.time);
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
     while simulation.world.step < total_steps && !at_rest {
-        simulation.step()?;
+        // The steps up to the next sample in one run (which leaves each step's second kick to the next's pass).
+        let step = simulation.world.step;
+        simulation.run((sample_every - step % sample_every).min(total_steps - step))?;
         if simulation.world.step.is_multiple_of(sample_every) {
             let sample = sample_of(scene, &simulation);
             observe(&simulation.world.spheres, &simulation, simulation.world.time);

@@ -138,8 +138,11 @@ pub fn bench_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
         let builds_before = simulation.contacts().list().builds();
         let mut analysis = Duration::ZERO;
         let start = Instant::now();
-        for _ in 0..steps {
-            simulation.step()?;
+        let end = simulation.world.step + steps;
+        while simulation.world.step < end {
+            // The steps up to the next sample in one run (which leaves each step's second kick to the next's pass).
+            let step = simulation.world.step;
+            simulation.run((sample_every - step % sample_every).min(end - step))?;
             if simulation.world.step.is_multiple_of(sample_every) {
                 let sampling = Instant::now();
                 std::hint::black_box(sample(&simulation, &frame));

@@ -28,4 +28,9 @@ impl<S: SlidingImages> StepHook<S> for LeesEdwards {
     fn advance_space(&mut self, space: &mut S, time: f64) {
         self.apply(space, time);
     }
+
+    /// The images move before the drift only.
+    fn moves_spheres(&self) -> bool {
+        false
+    }
 }

@@ -22,7 +22,7 @@ use crate::energy::LedgerSums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
-use crate::stepper::Simulation;
+use crate::stepper::{Drifted, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{ExactSum, Vec3};
@@ -246,12 +246,13 @@ where
         self.view = None;
         let mut times = self.phase_times;
         let mut clock = PhaseClock::start(&mut times);
-        let drifted_finite = self.part.drift_half(&mut clock);
+        // The ghosts' refresh moves spheres: the list measures its skin itself.
+        let drifted = self.part.drift_half(&mut clock).map(|drifted| Drifted { skin_used: None, ..drifted });
         let exchange = Instant::now();
         self.exchange_ghosts();
         self.stats.exchange_time += exchange.elapsed();
         clock.restart();
-        let outcome = self.part.force_half(&mut clock, drifted_finite);
+        let outcome = drifted.and_then(|drifted| self.part.force_half(&mut clock, drifted, false));
         times.steps += 1;
         self.phase_times = times;
         let mut status = Status::default();

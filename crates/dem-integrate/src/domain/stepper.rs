@@ -17,6 +17,8 @@ use std::rc::Rc;
 pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
     /// One step (collective on a decomposed domain).
     fn step(&mut self) -> Result<(), StepError>;
+    /// `steps` steps, as many calls of [`Stepper::step`] (collective on a decomposed domain).
+    fn run(&mut self, steps: u64) -> Result<(), StepError>;
     /// Steps taken.
     fn steps(&self) -> u64;
     /// The whole simulation now (collective on a decomposed domain).
@@ -26,6 +28,10 @@ pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
 impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Stepper<S, C, B, H> for Simulation<S, C, B, H> {
     fn step(&mut self) -> Result<(), StepError> {
         Simulation::step(self)
+    }
+
+    fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        Simulation::run(self, steps)
     }
 
     fn steps(&self) -> u64 {
@@ -47,6 +53,10 @@ where
 {
     fn step(&mut self) -> Result<(), StepError> {
         Distributed::step(self)
+    }
+
+    fn run(&mut self, steps: u64) -> Result<(), StepError> {
+        Distributed::run(self, steps)
     }
 
     fn steps(&self) -> u64 {
