@@ -18,6 +18,7 @@ use dem::core::{BondMaterial, ContactMaterial};
 use dem::integrate::Phase;
 use dem::integrate::TimeStep;
 use dem::scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
+use std::time::Instant;
 
 fn scene(spheres: usize, model: RodModel, time_step: TimeStep) -> ShearCellScene {
     ShearCellScene {
@@ -55,7 +56,15 @@ fn bench_scene<C: ContactLaw, B: BondLaw + Clone>(
     let mut group = c.benchmark_group("step");
     group.sample_size(20);
     group.throughput(Throughput::Elements(simulation.world.spheres.len() as u64));
-    group.bench_function(name, |b| b.iter(|| simulation.step().unwrap()));
+    // The steps in one run, as a scene's run loop takes them between samples (each step's second half kick in
+    // the next step's pass).
+    group.bench_function(name, |b| {
+        b.iter_custom(|steps| {
+            let start = Instant::now();
+            simulation.run(steps).unwrap();
+            start.elapsed()
+        })
+    });
     group.finish();
     let bodies = simulation.world.bodies.list.len() as u64;
     let phases = [
