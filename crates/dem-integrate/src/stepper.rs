@@ -258,7 +258,9 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// Advances the world by `steps` steps; stops at the first error. The same state, ledger and error as
     /// `steps` calls of [`Simulation::step`], to the bit, in fewer passes over the spheres: within the run each
     /// step's second half kick is left to the next step's first pass ([`Pass::Fused`]), but where the guard
-    /// looks at the energy, a step's values are not finite, or the run ends.
+    /// looks at the energy, a step's values are not finite, or the run ends. After an error the world is not
+    /// meant to be stepped on: where the next step's pass found the last step's kick not finite, the chunks it
+    /// had already kicked and drifted are a step ahead of the rest.
     pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
         self.prepare()?;
         let mut times = self.phase_times;
