@@ -95,11 +95,15 @@ impl Spheres {
             .sum()
     }
 
+    /// Whether sphere `i`'s position, velocity and angular velocity are all finite.
+    pub fn is_finite(&self, i: usize) -> bool {
+        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
+        finite(&self.position[i]) && finite(&self.velocity[i]) && finite(&self.angular_velocity[i])
+    }
+
     /// The index of the first sphere with a non-finite position, velocity or angular velocity.
     pub fn first_non_finite(&self) -> Option<usize> {
-        let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-        (0..self.len())
-            .find(|&i| !(finite(&self.position[i]) && finite(&self.velocity[i]) && finite(&self.angular_velocity[i])))
+        (0..self.len()).find(|&i| !self.is_finite(i))
     }
 }
 

@@ -82,15 +82,20 @@ impl DamperWork {
     }
 
     /// The exact sum over the owned bodies (those of kind `kind`, or all for `None`) of their spheres'
-    /// work, in sphere order: of the fused pass's first kick if `synced`, else of the pass's last.
-    pub(crate) fn total(&mut self, synced: bool, bodies: &[Body], owned: &[bool], kind: Option<BodyKind>) -> ExactSum {
-        let per_sphere = if synced { &self.synced } else { &self.per_sphere };
+    /// work over the pass's last kick, each body's in sphere order, and with `fused` also over the fused
+    /// pass's first kick (each kick's body total added on its own, so the bits are those of two passes).
+    pub(crate) fn total(&mut self, fused: bool, bodies: &[Body], owned: &[bool], kind: Option<BodyKind>) -> ExactSum {
+        let (per_sphere, synced) = (&self.per_sphere, &self.synced);
+        let body_total = |work: &[f64]| work.iter().fold(0.0, |total, w| total + w);
         bodies
             .par_chunks(BODY_GRAIN)
             .map(|bodies| {
                 let mut sum = ExactAccumulator::new();
                 for body in bodies.iter().filter(|b| kind.is_none_or(|k| b.kind == k) && owned[b.first]) {
-                    sum.add(per_sphere[body.spheres()].iter().fold(0.0, |total, w| total + w));
+                    sum.add(body_total(&per_sphere[body.spheres()]));
+                    if fused {
+                        sum.add(body_total(&synced[body.spheres()]));
+                    }
                 }
                 sum.sum()
             })

@@ -51,6 +51,18 @@ pub struct EnergyLedger {
 }
 
 impl EnergyLedger {
+    /// The six terms, in the order of the fields.
+    pub fn terms(&self) -> [f64; 6] {
+        [
+            self.global_kinetic,
+            self.local_kinetic,
+            self.bond_potential,
+            self.contact_elastic,
+            self.dissipated_contact,
+            self.dissipated_bond,
+        ]
+    }
+
     /// Kinetic energy, `E_kin = E_kin^glo + E_kin^loc` (Eq. 13).
     pub fn kinetic(&self) -> f64 {
         self.global_kinetic + self.local_kinetic

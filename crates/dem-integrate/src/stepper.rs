@@ -434,10 +434,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             // as that step's guard would have, among the spheres still at the end of that step (the stopped
             // chunks' and the clumps'; every other chunk's kick was finite), else finish the stopped chunks.
             let stopped = |k: usize| self.partials[k / PARALLEL_GRAIN].stopped || inverse_mass[k] == 0.0;
-            let finite = |v: &Vec3| v.iter().all(|c| c.is_finite());
-            let sphere_finite =
-                |k: usize| finite(&s.position[k]) && finite(&s.velocity[k]) && finite(&s.angular_velocity[k]);
-            if let Some(sphere) = (0..n).find(|&k| stopped(k) && !sphere_finite(k)) {
+            if let Some(sphere) = (0..n).find(|&k| stopped(k) && !s.is_finite(k)) {
                 return Err(non_finite_error(s, sphere, self.world.step, self.world.time));
             }
             for chunk in 0..self.partials.len() {
@@ -458,12 +455,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             }
         }
         if damped {
-            let (bodies, owned) = (&self.world.bodies.list, &self.owned);
-            let kicks = if pass == Pass::Fused { 2 } else { 1 };
-            let mut work = ExactSum::new();
-            for kick in 0..kicks {
+            let fused = pass == Pass::Fused;
+            let mut work =
+                self.damper_work.total(fused, &self.world.bodies.list, &self.owned, Some(BodyKind::Flexible));
+            // The work across sheared boundaries, once per kick.
+            work.merge(&dampers.jump_work);
+            if fused {
                 work.merge(&dampers.jump_work);
-                work.merge(&self.damper_work.total(kick == 1, bodies, owned, Some(BodyKind::Flexible)));
             }
             // The dampers' work on the spheres is negative; what they dissipate is its opposite.
             self.ledger.dissipated_bond.merge(&work.negated());

@@ -9,7 +9,7 @@ use dem_bond::PotyondyCundall;
 use dem_contact::{HertzMindlin, hertz_mindlin};
 use dem_core::{Bodies, BodyKind, ContactMaterial, Quat, Spheres, Vec3};
 use dem_geometry::PeriodicBox;
-use dem_integrate::{EnergyLedger, Guard, Simulation, StepError, StepHook, World};
+use dem_integrate::{Guard, Simulation, StepError, StepHook, World};
 
 /// 400 rods of 6 spheres (2400 spheres: three chunks of the passes) in a periodic box, shaken at 1 m/s so that
 /// they collide within tens of steps; every `rigid_every`-th rod rigid (0: none). With `lone`, one rod's
@@ -87,21 +87,12 @@ struct Outcome {
 fn outcome<H: StepHook<PeriodicBox>>(sim: &Sim<H>, result: Result<(), StepError>) -> Outcome {
     let s = &sim.world.spheres;
     let bits = |values: &[Vec3]| values.iter().flat_map(|v| v.iter().map(|c| c.to_bits())).collect();
-    let e: EnergyLedger = sim.energy();
-    let energy = [
-        e.global_kinetic,
-        e.local_kinetic,
-        e.bond_potential,
-        e.contact_elastic,
-        e.dissipated_contact,
-        e.dissipated_bond,
-    ];
     Outcome {
         position: bits(&s.position),
         velocity: bits(&s.velocity),
         angular_velocity: bits(&s.angular_velocity),
         orientation: s.orientation.iter().flat_map(|q: &Quat| q.coords.iter().map(|c| c.to_bits())).collect(),
-        energy: energy.iter().map(|e| e.to_bits()).collect(),
+        energy: sim.energy().terms().iter().map(|e| e.to_bits()).collect(),
         builds: sim.contacts().list().builds(),
         touching: sim.touching().count(),
         error: result.err().map(|e| format!("{e:?}")),

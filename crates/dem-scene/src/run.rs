@@ -413,6 +413,12 @@ pub fn plan_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
     }
 }
 
+/// The steps from `step` to the next multiple of `sample_every`, or to `end` if that comes first: what a run
+/// loop hands one `run` (which leaves each step's second kick to the next step's pass) between samples.
+pub(crate) fn steps_to_sample(step: u64, sample_every: u64, end: u64) -> u64 {
+    (sample_every - step % sample_every).min(end.saturating_sub(step))
+}
+
 fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     scene: &GeneralScene,
     mut simulation: Simulation<S, C, B, H>,
@@ -427,9 +433,7 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     observe(&simulation.world.spheres, &simulation, simulation.world.time);
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
     while simulation.world.step < total_steps && !at_rest {
-        // The steps up to the next sample in one run (which leaves each step's second kick to the next's pass).
-        let step = simulation.world.step;
-        simulation.run((sample_every - step % sample_every).min(total_steps - step))?;
+        simulation.run(steps_to_sample(simulation.world.step, sample_every, total_steps))?;
         if simulation.world.step.is_multiple_of(sample_every) {
             let sample = sample_of(scene, &simulation);
             observe(&simulation.world.spheres, &simulation, simulation.world.time);

@@ -140,9 +140,7 @@ pub fn bench_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
         let start = Instant::now();
         let end = simulation.world.step + steps;
         while simulation.world.step < end {
-            // The steps up to the next sample in one run (which leaves each step's second kick to the next's pass).
-            let step = simulation.world.step;
-            simulation.run((sample_every - step % sample_every).min(end - step))?;
+            simulation.run(crate::run::steps_to_sample(simulation.world.step, sample_every, end))?;
             if simulation.world.step.is_multiple_of(sample_every) {
                 let sampling = Instant::now();
                 std::hint::black_box(sample(&simulation, &frame));

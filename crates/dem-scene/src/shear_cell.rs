@@ -249,9 +249,7 @@ impl ShearLoop<'_> {
         let sample_every = ((scene.sample_interval_strain / strain_per_step).round() as u64).max(1);
         let total_steps = (scene.total_strain / strain_per_step).ceil() as u64;
         while stepper.steps() < total_steps {
-            // The steps up to the next sample in one run (which leaves each step's second kick to the next's pass).
-            let step = stepper.steps();
-            stepper.run((sample_every - step % sample_every).min(total_steps - step))?;
+            stepper.run(crate::run::steps_to_sample(stepper.steps(), sample_every, total_steps))?;
             if stepper.steps().is_multiple_of(sample_every) {
                 let simulation = stepper.whole()?;
                 let s = sample(simulation, frame);

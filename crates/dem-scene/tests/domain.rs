@@ -50,19 +50,8 @@ fn fingerprint<C: ContactLaw, B: BondLaw>(
     frame: &ShearFrame,
 ) -> (String, Vec<u64>) {
     let text = ron::to_string(&simulation.checkpoint()).unwrap();
-    let e = simulation.energy();
     let stress = rod_stress(simulation, frame);
-    let mut bits: Vec<u64> = [
-        e.global_kinetic,
-        e.local_kinetic,
-        e.bond_potential,
-        e.contact_elastic,
-        e.dissipated_contact,
-        e.dissipated_bond,
-    ]
-    .iter()
-    .map(|v| v.to_bits())
-    .collect();
+    let mut bits: Vec<u64> = simulation.energy().terms().iter().map(|v| v.to_bits()).collect();
     bits.extend(stress.kinetic.iter().chain(stress.collisional.iter()).map(|v| v.to_bits()));
     (text, bits)
 }
