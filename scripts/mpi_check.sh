@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# The MPI check of CI: `dem` built with `--features mpi` runs each scene of tests/mpi/ on 1 rank (no
-# launcher), and under `mpirun -np 1`, `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv,
-# stress.svg, summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be
-# the same byte for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
+# The MPI check of CI: `dem` built with `--features mpi` runs each scene of tests/mpi/ (shear flows) and
+# tests/mpi/scenes/ (general scenes with walls and gravity) on 1 rank (no launcher), and under `mpirun -np 1`,
+# `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv or energy.csv and walls.csv, the charts,
+# summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be the same byte
+# for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
 # uninterrupted run's files; `dem bench` on 2 and 3 ranks ends in the one-rank state; and a job whose rank 1
 # is killed ends, leaves no result, and resumes from its last checkpoint to the uninterrupted run's files.
 # Needs Open MPI (Debian: libopenmpi-dev openmpi-bin libclang-dev).
@@ -50,6 +51,19 @@ for scene in tests/mpi/*.ron; do
         rm -f "$work/$name/resume$n"/*.lock
         mpi "$n" "$dem" run --resume "$work/$name/resume$n/checkpoint.ron" > "$work/$name/resume$n.out"
         if same "$work/$name/alone" "$work/$name/resume$n"; then echo "   3-rank checkpoint resumed on $n: the same files"; else status=1; fi
+    done
+done
+# General scenes (walls fixed, moving and meshed, gravity, open and periodic axes, rigid beside flexible
+# rods): every file of `mpirun -np 1, 2, 3` is the one-rank run's (they take no checkpoints).
+for scene in tests/mpi/scenes/*.ron; do
+    name="$(basename "$scene" .ron)"
+    echo "== $name"
+    mkdir -p "$work/$name"
+    "$dem" run "$scene" --out "$work/$name/alone" --snapshot-every 5 > "$work/$name/alone.out" 2> "$work/$name/alone.err"
+    for n in 1 2 3; do
+        mpi "$n" "$dem" run "$scene" --out "$work/$name/np$n" --snapshot-every 5 > "$work/$name/np$n.out" 2> "$work/$name/np$n.err" \
+            || { cat "$work/$name/np$n.err"; status=1; continue; }
+        if same "$work/$name/alone" "$work/$name/np$n"; then echo "   $n ranks: the same files"; else status=1; fi
     done
 done
 # `dem bench` under mpirun: the decomposed run ends in the final state of the one-rank run, and each rank's

@@ -10,9 +10,37 @@ use dem_core::ContactMaterial;
 use dem_files::{WithLaws, folder_of, memory_limit, with_laws};
 use dem_output::{Chart, Curve, SeriesLabelPosition, SnapshotFormat, Snapshots, draw, write_atomically, write_csv};
 use dem_scene::run::GeneralError;
+use dem_scene::run::SphereObserver;
 use dem_scene::{GeneralResult, GeneralScene, run_general};
 use std::path::Path;
 use std::time::Instant;
+
+/// A general scene on an MPI rank other than 0: the same steps and collectives as rank 0 (which writes
+/// everything), nothing observed or written here.
+pub fn compute_only(scene: &GeneralScene, origin: &str) -> Result<()> {
+    run_observed(scene, origin, &mut |_, _, _| {})?;
+    Ok(())
+}
+
+/// Runs a general scene read from `origin` with the laws it asks for; `observe` sees every sample.
+fn run_observed(scene: &GeneralScene, origin: &str, observe: &mut SphereObserver<'_>) -> Result<GeneralResult> {
+    struct Run<'a, 'o> {
+        scene: &'a GeneralScene,
+        folder: &'a Path,
+        observe: &'a mut SphereObserver<'o>,
+    }
+    impl WithLaws for Run<'_, '_> {
+        type Output = Result<GeneralResult, GeneralError>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            run_general(self.scene, self.folder, contact, bond, memory_limit(), self.observe)
+        }
+    }
+    Ok(with_laws(&scene.contact_law(), scene.bond_law, Run { scene, folder: folder_of(origin), observe })?)
+}
 
 /// Runs a general scene read from `origin` (its files are read relative to it) and writes its results
 /// under `out`, a snapshot every `snapshot_every` samples in `format` (progress lines on stderr with `log`):
@@ -25,30 +53,6 @@ pub fn run_in(
     format: SnapshotFormat,
     log: bool,
 ) -> Result<(GeneralResult, String)> {
-    struct Run<'a, 'o> {
-        scene: &'a GeneralScene,
-        folder: &'a Path,
-        snapshots: &'a mut Snapshots,
-        progress: &'a mut dyn FnMut(f64),
-        last: &'a mut Option<(dem_core::Spheres, f64)>,
-        _marker: std::marker::PhantomData<&'o ()>,
-    }
-    impl WithLaws for Run<'_, '_> {
-        type Output = Result<GeneralResult, GeneralError>;
-        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
-            self,
-            contact: &F,
-            bond: &B,
-        ) -> Self::Output {
-            let (snapshots, progress, last) = (self.snapshots, self.progress, self.last);
-            let observe = &mut |spheres: &dem_core::Spheres, sample: &dyn dem_integrate::Sample, time: f64| {
-                snapshots.observe_sample(spheres, sample, time);
-                progress(time);
-                *last = Some((spheres.clone(), time));
-            };
-            run_general(self.scene, self.folder, contact, bond, memory_limit(), observe)
-        }
-    }
     let mut snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every).format(format);
     let start = Instant::now();
     let duration = scene.duration;
@@ -61,15 +65,12 @@ pub fn run_in(
         }
     };
     let mut last = None;
-    let job = Run {
-        scene,
-        folder: folder_of(origin),
-        snapshots: &mut snapshots,
-        progress: &mut progress,
-        last: &mut last,
-        _marker: std::marker::PhantomData,
+    let observe = &mut |spheres: &dem_core::Spheres, sample: &dyn dem_integrate::Sample, time: f64| {
+        snapshots.observe_sample(spheres, sample, time);
+        progress(time);
+        last = Some((spheres.clone(), time));
     };
-    let result = with_laws(&scene.contact_law(), scene.bond_law, job)?;
+    let result = run_observed(scene, origin, observe)?;
     let wall = start.elapsed().as_secs_f64();
     snapshots.finish()?;
     write_outputs(scene, &result, out)?;

@@ -75,7 +75,11 @@ fn check_ranks(file: &SceneFile, origin: &str, ranks: usize, built_with_mpi: boo
                 .map_err(|e| BatchError::Refused(format!("{origin} on {ranks} ranks: {e}")))
         }
         SceneFile::TwoRodCollision(_) => refused("a two-rod collision runs on one rank (nothing to decompose)".into()),
-        SceneFile::Scene(_) => refused("a general scene runs on one rank only in this version".into()),
+        SceneFile::Scene(scene) if scene.replicas > 1 => {
+            refused("replicas run side by side on one rank each, not on several ranks".to_string())
+        }
+        SceneFile::Scene(scene) => dem_scene::run::check_general_ranks(scene, dem_files::folder_of(origin), ranks)
+            .map_err(|e| BatchError::Refused(format!("{origin} on {ranks} ranks: {e}"))),
         SceneFile::Sweep(_) => unreachable!("refused before"),
     }
 }

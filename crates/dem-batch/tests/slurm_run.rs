@@ -72,8 +72,11 @@ fn a_job_the_scene_cannot_run_on_is_refused_before_anything_is_written() {
     // One rank needs no MPI.
     run_slurm(&shear_rods(), &out.join("alone"), &RunSlurmOptions { built_with_mpi: false, ..options(1, 1) }).unwrap();
     let pour = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_pour.ron");
-    let error = run_slurm(&pour, &out.join("job"), &options(1, 2)).unwrap_err().to_string();
-    assert!(error.contains("a general scene runs on one rank only"), "{error}");
+    // A general scene (walls, gravity, open axes) runs on ranks too; its rods span at most 7 mm, which 8
+    // slabs as thick as the ghost range (1.5 mm) do not fit in.
+    run_slurm(&pour, &out.join("pour"), &options(1, 2)).unwrap();
+    let error = run_slurm(&pour, &out.join("job"), &options(2, 4)).unwrap_err().to_string();
+    assert!(error.contains("on 8 ranks") && error.contains("run on at most"), "{error}");
     let error =
         run_slurm(&shear_rods(), &out.join("job"), &RunSlurmOptions { time: Some("1h".into()), ..options(1, 2) })
             .unwrap_err()

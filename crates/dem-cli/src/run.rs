@@ -78,8 +78,8 @@ pub struct OptionFlags {
 /// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow writes
 /// `checkpoint.ron` every `checkpoint_every` samples (0: never).
 ///
-/// On several MPI ranks a shear flow is decomposed over them: rank 0 checks, plans and writes, the others
-/// compute only. A two-rod collision runs on rank 0 alone; a general scene is refused (not decomposed yet).
+/// On several MPI ranks a shear flow or a general scene is decomposed over them: rank 0 checks, plans and
+/// writes, the others compute only. A two-rod collision runs on rank 0 alone.
 pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ranks: &Ranks) -> Result<()> {
     let options = RunOptions {
         snapshot_every: flags.snapshot_every.unwrap_or(10),
@@ -92,9 +92,12 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
     };
     let file = parse(&text, &origin)?;
     if ranks.count() > 1 {
-        if let SceneFile::ShearFlow(scene) = &file
-            && scene.replicas > 1
-        {
+        let replicas = match &file {
+            SceneFile::ShearFlow(scene) => scene.replicas,
+            SceneFile::Scene(scene) => scene.replicas,
+            _ => 1,
+        };
+        if replicas > 1 {
             bail!(
                 "{origin}: replicas run side by side on one rank each; run them without mpirun (or a sweep of seeds)"
             );
@@ -110,9 +113,13 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
             SceneFile::TwoRodCollision(_) => {
                 eprintln!("a two-rod collision runs on rank 0 alone (two rods: nothing to decompose)")
             }
-            SceneFile::Scene(_) => bail!(
-                "{origin}: a general scene (walls, gravity, open boundaries) runs on one rank only in this version; \
-                 shear flows run on several"
+            SceneFile::Scene(scene) if ranks.rank() > 0 => {
+                return Ok(dem_batch::general_run::compute_only(scene, &origin)?);
+            }
+            SceneFile::Scene(_) => eprintln!(
+                "the scene runs on {} MPI ranks, {} thread(s) each",
+                ranks.count(),
+                rayon::current_num_threads()
             ),
             SceneFile::Sweep(_) => bail!("{origin} holds a sweep: run it with `dem sweep {origin}` (without mpirun)"),
         }

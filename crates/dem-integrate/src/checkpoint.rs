@@ -3,8 +3,9 @@
 //! A checkpoint is taken between steps, when the loads of the present state are already evaluated: it
 //! keeps the world (loads included), the bonds with their law states and their dampers' last loads, the
 //! touching pairs with the contact law's history, the clumps, the time step, the guard and its initial
-//! total, and the ledger's running sums. The laws and the hook are code, not data: the caller supplies
-//! them again to [`Simulation::from_checkpoint`]. The Verlet list is not kept; it is rebuilt at resume,
+//! total, the ledger's running sums and what the walls remember ([`WallsCheckpoint`]). The laws, the
+//! walls and the hook are code, not data: the caller supplies them again to [`Simulation::from_checkpoint`]
+//! (and [`Simulation::with_walls`]). The Verlet list is not kept; it is rebuilt at resume,
 //! which changes no force (see [`crate::Contacts`]), so `N` steps straight and `N/2` steps, a checkpoint
 //! and `N/2` more give the same state bit for bit.
 
@@ -16,6 +17,7 @@ use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::StepHook;
 use crate::stepper::{Simulation, integrated_alone, inverse_masses};
+pub use crate::wall_state::WallsCheckpoint;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -46,6 +48,9 @@ pub struct Checkpoint<S, H, B> {
     pub loads_ready: bool,
     /// The energy ledger's sums.
     pub ledger: LedgerSums,
+    /// What the walls remember and received last (left out of a checkpoint without walls).
+    #[serde(default, skip_serializing_if = "WallsCheckpoint::is_empty")]
+    pub walls: WallsCheckpoint,
 }
 
 /// Why a checkpoint cannot be resumed.
@@ -120,6 +125,7 @@ impl<S: Space, H, B> Checkpoint<S, H, B> {
                 return fail(format!("the clump of body {} does not match it", clump.body));
             }
         }
+        self.walls.check(n).map_err(CheckpointError::Inconsistent)?;
         if !(self.time_step.is_finite() && self.time_step > 0.0) {
             return fail(format!("time step {} is not a finite number > 0", self.time_step));
         }
@@ -182,6 +188,7 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             initial_total: self.initial_total,
             loads_ready: self.forces_ready,
             ledger: self.ledger.clone(),
+            walls: self.contacts.walls.checkpoint(&self.owned),
         }
     }
 
@@ -199,6 +206,9 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
         let integrated_alone = integrated_alone(&checkpoint.world);
         let (inverse_mass, inverse_inertia) = inverse_masses(&checkpoint.world, &integrated_alone);
         let n = checkpoint.world.spheres.len();
+        let mut contacts = contacts;
+        contacts.walls.work = checkpoint.walls.work.clone();
+        contacts.walls.resumed = checkpoint.walls;
         Ok(Self {
             inverse_mass,
             inverse_inertia,

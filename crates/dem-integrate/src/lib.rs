@@ -28,6 +28,8 @@ pub mod rotation;
 pub mod stepper;
 mod tasks;
 pub mod timestep;
+pub mod wall_load;
+pub mod wall_state;
 pub mod wall_timestep;
 pub mod walls;
 pub mod world;
@@ -51,5 +53,6 @@ pub use timestep::{
     ContactMobility, LimitSource, StabilityLimit, TimeStep, TimeStepAdvice, TimeStepError, advise_time_step,
     contact_mobility,
 };
-pub use walls::{WallGroup, WallLoad, WallSet};
+pub use wall_state::{WallGroupCheckpoint, WallHistory, WallsCheckpoint};
+pub use walls::{WallGroup, WallLoad, WallLoadSums, WallSet};
 pub use world::World;

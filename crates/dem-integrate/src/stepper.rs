@@ -178,13 +178,24 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     /// Adds a set of walls, each touched through its own law (one type `L` per set; attach several sets for
     /// laws of several types). The walls are placed at the world's time at once and at every step's new
-    /// time after the drift. Walls are not part of a checkpoint: attach them again to a resumed simulation
-    /// (the loads it resumes with already include them; the tangential history of wall contacts starts
-    /// afresh, so a resumed run with frictional walls is not bit-identical to the uninterrupted one).
-    pub fn with_walls<L: ContactLaw + Clone + 'static>(mut self, mut walls: WallSet<L>) -> Self {
-        walls.place(self.world.time);
-        self.contacts.walls.groups.push(Box::new(walls));
-        self
+    /// time after the drift. The walls' shapes, motions and laws are not part of a checkpoint, what they
+    /// remember is: attach them again to a resumed simulation, in the order they were attached, and each
+    /// set takes back its loads, its contacts' tangential history and the work done (bit for bit).
+    ///
+    /// Panics if the checkpoint resumed holds a state that does not fit this set (another number of walls,
+    /// or a history another law wrote); [`Simulation::try_with_walls`] says so instead.
+    pub fn with_walls<L: ContactLaw + Clone + 'static>(self, walls: WallSet<L>) -> Self {
+        self.try_with_walls(walls).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// [`Simulation::with_walls`], or why the resumed checkpoint's state does not fit the set.
+    pub fn try_with_walls<L: ContactLaw + Clone + 'static>(
+        mut self,
+        walls: WallSet<L>,
+    ) -> Result<Self, crate::CheckpointError> {
+        let (time, spheres) = (self.world.time, self.world.spheres.len());
+        self.contacts.walls.attach(Box::new(walls), time, spheres).map_err(crate::CheckpointError::Inconsistent)?;
+        Ok(self)
     }
 
     /// Every wall, in the order attached, with what it received in the last force evaluation (the force on
@@ -193,9 +204,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.walls.groups.iter().flat_map(|group| group.walls().iter().zip(group.loads()))
     }
 
-    /// Work done on the spheres by moving walls since the start, J (booked as `P dt` per step).
+    /// Work done on the spheres by moving walls since the start, J (booked as `P dt` per contact and step,
+    /// summed exactly).
     pub fn wall_work(&self) -> f64 {
-        self.contacts.walls.work
+        self.contacts.walls.work.value()
     }
 
     /// Sets the blow-up guard.
@@ -354,7 +366,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.ledger.dissipated_contact.merge(&contact_work);
         self.book_contact_dampers(dt, defer);
         clock.charge(Phase::Integration);
-        self.contacts.walls.work += self.contacts.walls.power * dt;
+        self.contacts.walls.book_work();
         let checked = self.check(drifted_finite && kicked_finite && clumps_finite);
         self.kick_pending = defer;
         clock.charge(Phase::Integration);
@@ -521,11 +533,12 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             let walls = self.contacts.walls.apply(
                 &mut self.world.spheres,
                 &self.world.bodies,
+                &self.owned,
                 self.time_step,
                 &mut self.contacts.dampers,
             );
-            elastic.add(walls.elastic_energy);
-            contact_work.add(walls.booked_power * self.time_step);
+            elastic.merge(&walls.elastic_energy);
+            contact_work.merge(&walls.booked_work);
         }
         clock.charge(Phase::Contacts);
         let bond_totals = if self.bonds.is_empty() {

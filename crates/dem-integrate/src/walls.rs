@@ -16,48 +16,21 @@
 //! laws of several types attaches several sets. Tangential history is kept per (sphere, wall) pair, in a
 //! dense sphere-major table, only when `L::KEEPS_HISTORY` (otherwise the table holds `()`s and costs
 //! nothing). The spheres are visited in parallel in fixed chunks; each sphere adds its walls' loads in
-//! wall order, and the per-wall sums are reduced in chunk order: bit-identical for any thread count.
+//! wall order, and the per-wall sums are exact ([`WallLoadSums`]): bit-identical for any thread count and
+//! for any cut into parts (a part's ghosts, `owned` false, touch no wall there: their owner books them).
+//! What the walls remember goes into a checkpoint ([`WallsCheckpoint`]).
 
 use crate::damper_work::{ContactDampers, DissipativeLoad};
+pub use crate::wall_load::WallTotals;
+pub use crate::wall_load::{WallLoad, WallLoadSums};
+use crate::wall_state::{WallGroupCheckpoint, WallHistory, WallsCheckpoint};
 use dem_contact::{ContactGeometry, ContactLaw};
-use dem_core::{Bodies, Spheres, Vec3};
+use dem_core::{Bodies, ExactSum, Spheres};
 use dem_geometry::Wall;
 use rayon::prelude::*;
 
 /// Spheres per chunk of the wall pass (fixed, so that the per-wall sums are the same for any thread count).
 const SPHERE_CHUNK: usize = 512;
-
-/// What one wall received in the last force evaluation.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct WallLoad {
-    /// Total force on the wall (the negative of the sum of its loads on the spheres), N.
-    pub force: Vec3,
-    /// Total torque on the wall about its reference point (the origin of its pose now), N m.
-    pub torque: Vec3,
-    /// Elastic energy stored in its contacts, J.
-    pub elastic_energy: f64,
-    /// Power dissipated in its contacts, W.
-    pub dissipation_power: f64,
-    /// The part of it booked at the evaluation, W: all of it, or, when the dampers' work on the spheres is
-    /// booked over the kicks, the rest and their work against the wall's surface velocity, `F_d . u_W`.
-    pub booked_power: f64,
-    /// Rate at which it does work on the spheres (0 for a fixed wall), W.
-    pub power: f64,
-    /// Number of spheres touching it.
-    pub touching: u32,
-}
-
-impl WallLoad {
-    fn add(&mut self, other: &WallLoad) {
-        self.force += other.force;
-        self.torque += other.torque;
-        self.elastic_energy += other.elastic_energy;
-        self.dissipation_power += other.dissipation_power;
-        self.booked_power += other.booked_power;
-        self.power += other.power;
-        self.touching += other.touching;
-    }
-}
 
 /// Walls that share a contact-law type, each with its own law value, and what they remember.
 #[derive(Clone, Debug)]
@@ -66,9 +39,11 @@ pub struct WallSet<L: ContactLaw> {
     laws: Vec<L>,
     /// History of pair (sphere `k`, wall `w`) at `k * walls.len() + w`.
     history: Vec<L::History>,
+    /// Each wall's sums of the last evaluation, and the same rounded.
+    sums: Vec<WallLoadSums>,
     loads: Vec<WallLoad>,
     /// Per-chunk, per-wall sums of the last evaluation (scratch, so that a step allocates nothing).
-    partials: Vec<WallLoad>,
+    partials: Vec<WallLoadSums>,
     /// Body mass of each sphere.
     body_mass: Vec<f64>,
 }
@@ -86,6 +61,7 @@ impl<L: ContactLaw> WallSet<L> {
             walls: Vec::new(),
             laws: Vec::new(),
             history: Vec::new(),
+            sums: Vec::new(),
             loads: Vec::new(),
             partials: Vec::new(),
             body_mass: Vec::new(),
@@ -102,6 +78,7 @@ impl<L: ContactLaw> WallSet<L> {
     pub fn push(&mut self, wall: Wall, law: L) {
         self.walls.push(wall);
         self.laws.push(law);
+        self.sums.push(WallLoadSums::default());
         self.loads.push(WallLoad::default());
         self.history.clear();
     }
@@ -136,19 +113,25 @@ impl<L: ContactLaw> WallSet<L> {
         self.walls.iter_mut().for_each(|wall| wall.place(time));
     }
 
-    /// Adds every wall's loads to the spheres' forces and torques (`bodies` give each sphere's body mass),
-    /// and their dashpot loads to `dampers` (each sphere's force and moment) when given; returns the sums
-    /// over the walls.
+    /// Each wall's exact sums of the last evaluation.
+    pub fn sums(&self) -> &[WallLoadSums] {
+        &self.sums
+    }
+
+    /// Adds every wall's loads to the spheres' forces and torques (`bodies` give each sphere's body mass)
+    /// of the spheres marked `owned`, and their dashpot loads to `dampers` (each sphere's force and moment)
+    /// when given; returns the sums over the walls.
     pub fn apply(
         &mut self,
         spheres: &mut Spheres,
         bodies: &Bodies,
+        owned: &[bool],
         time_step: f64,
         dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
-    ) -> WallLoad {
+    ) -> WallTotals {
         let (n, count) = (spheres.len(), self.walls.len());
         if count == 0 || n == 0 {
-            return WallLoad::default();
+            return WallTotals::default();
         }
         if self.body_mass.len() != n {
             self.body_mass = vec![0.0; n];
@@ -162,7 +145,7 @@ impl<L: ContactLaw> WallSet<L> {
             self.history.resize(n * count, L::History::default());
         }
         let chunks = n.div_ceil(SPHERE_CHUNK);
-        self.partials.resize(chunks * count, WallLoad::default());
+        self.partials.resize(chunks * count, WallLoadSums::default());
         let (walls, laws, body_mass) = (&self.walls, &self.laws, &self.body_mass);
         let s = spheres;
         let (position, velocity, angular_velocity, radius) = (&s.position, &s.velocity, &s.angular_velocity, &s.radius);
@@ -172,17 +155,20 @@ impl<L: ContactLaw> WallSet<L> {
             lists.resize_with(chunks, Vec::new);
         }
         let chunk_loads = |chunk: usize,
-                           forces: &mut [Vec3],
-                           torques: &mut [Vec3],
+                           forces: &mut [dem_core::Vec3],
+                           torques: &mut [dem_core::Vec3],
                            history: &mut [L::History],
-                           sums: &mut [WallLoad],
+                           sums: &mut [WallLoadSums],
                            mut dissipative: Option<&mut Vec<DissipativeLoad>>| {
-            sums.fill(WallLoad::default());
+            sums.iter_mut().for_each(WallLoadSums::clear);
             if let Some(list) = &mut dissipative {
                 list.clear();
             }
             for (offset, (force, torque)) in forces.iter_mut().zip(torques.iter_mut()).enumerate() {
                 let k = chunk * SPHERE_CHUNK + offset;
+                if !owned[k] {
+                    continue;
+                }
                 let pairs = history[offset * count..(offset + 1) * count].iter_mut();
                 for (((wall, law), pair_history), sum) in walls.iter().zip(laws).zip(pairs).zip(sums.iter_mut()) {
                     let Some(contact) = wall.contact(&position[k], radius[k]) else {
@@ -221,7 +207,7 @@ impl<L: ContactLaw> WallSet<L> {
                     } else {
                         response.dissipation_power
                     };
-                    sum.add(&WallLoad {
+                    let share = WallLoad {
                         force: -response.force,
                         torque: response.torque_j(&geometry),
                         elastic_energy: response.elastic_energy,
@@ -229,7 +215,8 @@ impl<L: ContactLaw> WallSet<L> {
                         booked_power,
                         power: response.force.dot(&surface_velocity) + response.couple.dot(&wall_spin),
                         touching: 1,
-                    });
+                    };
+                    sum.add(&share, time_step);
                 }
             }
         };
@@ -250,15 +237,60 @@ impl<L: ContactLaw> WallSet<L> {
                 chunk_loads(chunk, forces, torques, history, sums, None)
             }),
         }
-        let mut total = WallLoad::default();
-        for (w, load) in self.loads.iter_mut().enumerate() {
-            *load = WallLoad::default();
+        let mut total = WallTotals::default();
+        for (w, (sums, load)) in self.sums.iter_mut().zip(self.loads.iter_mut()).enumerate() {
+            sums.clear();
             for chunk in 0..chunks {
-                load.add(&self.partials[chunk * count + w]);
+                let partial = &self.partials[chunk * count + w];
+                if !partial.is_empty() {
+                    sums.merge(partial);
+                }
             }
-            total.add(load);
+            *load = sums.rounded();
+            total.add(sums);
         }
         total
+    }
+
+    /// What the set remembers and received last, as data: histories other than the default one, of the
+    /// spheres marked `owned`.
+    pub fn checkpoint(&self, owned: &[bool]) -> WallGroupCheckpoint {
+        let count = self.walls.len();
+        let mut history = Vec::new();
+        if L::KEEPS_HISTORY && count > 0 {
+            let untouched = postcard::to_stdvec(&L::History::default()).expect("a history serialises");
+            for (k, pairs) in self.history.chunks_exact(count).enumerate().filter(|(k, _)| owned[*k]) {
+                for (wall, h) in pairs.iter().enumerate() {
+                    let bytes = postcard::to_stdvec(h).expect("a history serialises");
+                    if bytes != untouched {
+                        history.push(WallHistory { sphere: k as u32, wall: wall as u32, history: bytes });
+                    }
+                }
+            }
+        }
+        WallGroupCheckpoint { loads: self.sums.clone(), history }
+    }
+
+    /// Takes back the state of [`WallSet::checkpoint`] for `spheres` spheres, or says why it does not fit.
+    pub fn restore(&mut self, state: &WallGroupCheckpoint, spheres: usize) -> Result<(), String> {
+        let count = self.walls.len();
+        if state.loads.len() != count {
+            return Err(format!("a set of {count} walls cannot take the state of {}", state.loads.len()));
+        }
+        self.sums = state.loads.clone();
+        self.loads = self.sums.iter().map(WallLoadSums::rounded).collect();
+        self.body_mass.clear();
+        self.history.clear();
+        self.history.resize(spheres * count, L::History::default());
+        for h in &state.history {
+            let (k, w) = (h.sphere as usize, h.wall as usize);
+            if k >= spheres || w >= count {
+                return Err(format!("a history of sphere {k} and wall {w} ({spheres} spheres, {count} walls)"));
+            }
+            self.history[k * count + w] = postcard::from_bytes(&h.history)
+                .map_err(|e| format!("the history of sphere {k} and wall {w} cannot be read: {e}"))?;
+        }
+        Ok(())
     }
 }
 
@@ -273,9 +305,14 @@ pub trait WallGroup: Send + Sync {
         &mut self,
         spheres: &mut Spheres,
         bodies: &Bodies,
+        owned: &[bool],
         time_step: f64,
         dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
-    ) -> WallLoad;
+    ) -> WallTotals;
+    /// What the set remembers and received last ([`WallSet::checkpoint`]).
+    fn checkpoint(&self, owned: &[bool]) -> WallGroupCheckpoint;
+    /// Takes back such a state ([`WallSet::restore`]).
+    fn restore(&mut self, state: &WallGroupCheckpoint, spheres: usize) -> Result<(), String>;
     /// Whether any wall's law has dampers.
     fn has_dissipative_forces(&self) -> bool;
     /// The walls.
@@ -295,10 +332,19 @@ impl<L: ContactLaw + Clone + 'static> WallGroup for WallSet<L> {
         &mut self,
         spheres: &mut Spheres,
         bodies: &Bodies,
+        owned: &[bool],
         time_step: f64,
         dampers: Option<&mut Vec<Vec<DissipativeLoad>>>,
-    ) -> WallLoad {
-        WallSet::apply(self, spheres, bodies, time_step, dampers)
+    ) -> WallTotals {
+        WallSet::apply(self, spheres, bodies, owned, time_step, dampers)
+    }
+
+    fn checkpoint(&self, owned: &[bool]) -> WallGroupCheckpoint {
+        WallSet::checkpoint(self, owned)
+    }
+
+    fn restore(&mut self, state: &WallGroupCheckpoint, spheres: usize) -> Result<(), String> {
+        WallSet::restore(self, state, spheres)
     }
 
     fn has_dissipative_forces(&self) -> bool {
@@ -323,15 +369,22 @@ impl<L: ContactLaw + Clone + 'static> WallGroup for WallSet<L> {
 #[derive(Default)]
 pub(crate) struct WallSets {
     pub groups: Vec<Box<dyn WallGroup>>,
-    /// Work done on the spheres by the walls so far, J.
-    pub work: f64,
-    /// The rate of that work in the last evaluation, W.
-    pub power: f64,
+    /// Work done on the spheres by the walls so far, J (each contact's `P dt`, summed exactly).
+    pub work: ExactSum,
+    /// The walls' work over the step of the last evaluation, J, booked by [`WallSets::book_work`].
+    pub step_work: ExactSum,
+    /// The state of a checkpoint this simulation resumed, for the sets attached again.
+    pub resumed: WallsCheckpoint,
 }
 
 impl Clone for WallSets {
     fn clone(&self) -> Self {
-        Self { groups: self.groups.iter().map(|g| g.boxed_clone()).collect(), work: self.work, power: self.power }
+        Self {
+            groups: self.groups.iter().map(|g| g.boxed_clone()).collect(),
+            work: self.work.clone(),
+            step_work: self.step_work.clone(),
+            resumed: self.resumed.clone(),
+        }
     }
 }
 
@@ -353,23 +406,51 @@ impl WallSets {
         self.groups.iter().any(|g| g.has_dissipative_forces())
     }
 
-    /// Adds every set's loads to the spheres (their dashpot loads to `dampers`, when active); returns the
-    /// sums and keeps the power of the walls' work.
+    /// Attaches one more set (placed at `time`), with its state from the checkpoint resumed, if any, for
+    /// `spheres` spheres.
+    pub fn attach(&mut self, mut group: Box<dyn WallGroup>, time: f64, spheres: usize) -> Result<(), String> {
+        group.place(time);
+        if let Some(state) = self.resumed.groups.get(self.groups.len()) {
+            group.restore(state, spheres).map_err(|e| format!("wall set {}: {e}", self.groups.len()))?;
+        }
+        self.groups.push(group);
+        Ok(())
+    }
+
+    /// The walls' state, as data (the histories of the spheres marked `owned`). Sets not attached again
+    /// since a resume keep their resumed state.
+    pub fn checkpoint(&self, owned: &[bool]) -> WallsCheckpoint {
+        let mut groups: Vec<WallGroupCheckpoint> = self.groups.iter().map(|g| g.checkpoint(owned)).collect();
+        groups.extend(self.resumed.groups.iter().skip(self.groups.len()).cloned());
+        WallsCheckpoint { work: self.work.clone(), groups }
+    }
+
+    /// Adds every set's loads to the spheres marked `owned` (their dashpot loads to `dampers`, when active);
+    /// returns the sums, and keeps the walls' work over the step for [`WallSets::book_work`].
     pub fn apply(
         &mut self,
         spheres: &mut Spheres,
         bodies: &Bodies,
+        owned: &[bool],
         time_step: f64,
         dampers: &mut ContactDampers,
-    ) -> WallLoad {
-        let mut total = WallLoad::default();
+    ) -> WallTotals {
+        let mut total = WallTotals::default();
         let active = dampers.is_active();
         dampers.walls.resize_with(if active { self.groups.len() } else { 0 }, Vec::new);
         for (g, group) in self.groups.iter_mut().enumerate() {
             let lists = if active { Some(&mut dampers.walls[g]) } else { None };
-            total.add(&group.apply(spheres, bodies, time_step, lists));
+            total.merge(&group.apply(spheres, bodies, owned, time_step, lists));
         }
-        self.power = total.power;
+        self.step_work = total.work.clone();
         total
+    }
+
+    /// Adds the work of the last evaluation's step to the work so far (once per step: not for the first
+    /// evaluation, before any step).
+    pub fn book_work(&mut self) {
+        if !self.groups.is_empty() {
+            self.work.merge(&self.step_work);
+        }
     }
 }

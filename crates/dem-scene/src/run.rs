@@ -15,6 +15,7 @@ use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{AxisBox, GeometryError, OpenSpace, PeriodicBox, ShearedBox, Space};
+use dem_integrate::domain::{Distributed, DomainError, Stepper};
 use dem_integrate::{
     Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
 };
@@ -56,6 +57,9 @@ pub enum GeneralError {
     /// The run cannot fit or would not finish.
     #[error(transparent)]
     Budget(#[from] BudgetError),
+    /// The scene cannot be decomposed over the ranks it was started on.
+    #[error(transparent)]
+    Domain(#[from] DomainError),
 }
 
 impl GeneralError {
@@ -69,7 +73,7 @@ impl GeneralError {
             GeneralError::TimeStep(_) => Some("time_step".into()),
             GeneralError::Budget(BudgetError::Memory { .. }) => Some("particles".into()),
             GeneralError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
-            GeneralError::Step(_) => None,
+            GeneralError::Step(_) | GeneralError::Domain(_) => None,
         }
     }
 }
@@ -385,6 +389,25 @@ fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), General
     Ok((space, driver))
 }
 
+/// Whether a general scene can start on `ranks` MPI ranks: its domain cut into as many slabs, each at least
+/// as thick as the ghost range ([`DomainError::TooThin`] names the most ranks it allows). What `dem run
+/// --slurm` checks before it writes a job; builds the rods, nothing else.
+pub fn check_general_ranks(scene: &GeneralScene, folder: &Path, ranks: usize) -> Result<(), GeneralError> {
+    scene.validate()?;
+    let Built { spheres, bodies, .. } = build(scene, folder)?;
+    fn cut<S: Space>(world: World<S>, ranks: usize) -> Result<(), GeneralError> {
+        Ok(dem_integrate::domain::initial_slabs(&world, ranks).map(|_| ())?)
+    }
+    match scene.boundaries {
+        Boundaries::Open => cut(World::new(spheres, bodies, OpenSpace), ranks),
+        Boundaries::Periodic(x, y, z) => cut(World::new(spheres, bodies, PeriodicBox::new(Vec3::new(x, y, z))?), ranks),
+        Boundaries::LeesEdwards { lengths, shear_rate } => {
+            cut(World::new(spheres, bodies, sheared_space(lengths, shear_rate)?.0), ranks)
+        }
+        Boundaries::Axes { .. } => cut(World::new(spheres, bodies, axis_space(&scene.boundaries)?.0), ranks),
+    }
+}
+
 /// The plan of a general scene (every check before the first step), with the laws given.
 pub fn plan_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
     scene: &GeneralScene,
@@ -419,24 +442,55 @@ pub(crate) fn steps_to_sample(step: u64, sample_every: u64, end: u64) -> u64 {
     (sample_every - step % sample_every).min(end.saturating_sub(step))
 }
 
-fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+/// Steps a general scene to its end (or until its packing rests), sampling; on the ranks of an installed
+/// transport ([`dem_integrate::domain::install`]) the scene is decomposed over them, walls, gravity and
+/// open axes included (every rank returns the same result, the one-rank run's to the bit).
+fn finish<S, C, B, H>(
     scene: &GeneralScene,
-    mut simulation: Simulation<S, C, B, H>,
+    simulation: Simulation<S, C, B, H>,
+    advice: &TimeStepAdvice,
+    observe: &mut SphereObserver<'_>,
+) -> Result<GeneralResult, GeneralError>
+where
+    S: Space + Clone,
+    C: ContactLaw + Clone,
+    B: BondLaw + Clone,
+    H: StepHook<S> + Clone,
+{
+    let dt = simulation.time_step();
+    match dem_integrate::domain::installed() {
+        Some(transport) => {
+            let mut parts = Distributed::new(simulation, &*transport)?;
+            general_loop(scene, &mut parts, dt, advice, observe)
+        }
+        None => {
+            let mut simulation = simulation;
+            simulation.prepare()?;
+            general_loop(scene, &mut simulation, dt, advice, observe)
+        }
+    }
+}
+
+/// The sampling loop of [`finish`], over one simulation or the parts of one.
+fn general_loop<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+    scene: &GeneralScene,
+    stepper: &mut impl Stepper<S, C, B, H>,
+    dt: f64,
     advice: &TimeStepAdvice,
     observe: &mut SphereObserver<'_>,
 ) -> Result<GeneralResult, GeneralError> {
-    let dt = simulation.time_step();
-    simulation.prepare()?;
     let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
     let total_steps = (scene.duration / dt).ceil() as u64;
-    let mut samples = vec![sample_of(scene, &simulation)];
-    observe(&simulation.world.spheres, &simulation, simulation.world.time);
+    let simulation = stepper.whole()?;
+    let mut samples = vec![sample_of(scene, simulation)];
+    observe(&simulation.world.spheres, simulation, simulation.world.time);
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
-    while simulation.world.step < total_steps && !at_rest {
-        simulation.run(steps_to_sample(simulation.world.step, sample_every, total_steps))?;
-        if simulation.world.step.is_multiple_of(sample_every) {
-            let sample = sample_of(scene, &simulation);
-            observe(&simulation.world.spheres, &simulation, simulation.world.time);
+    while stepper.steps() < total_steps && !at_rest {
+        stepper.run(steps_to_sample(stepper.steps(), sample_every, total_steps))?;
+        if stepper.steps().is_multiple_of(sample_every) {
+            let simulation = stepper.whole()?;
+            let sample = sample_of(scene, simulation);
+            observe(&simulation.world.spheres, simulation, simulation.world.time);
             most_kinetic = most_kinetic.max(sample.kinetic);
             if let Some(fraction) = scene.stop_when_at_rest {
                 quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
@@ -445,6 +499,7 @@ fn finish<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
             samples.push(sample);
         }
     }
+    let simulation = stepper.whole()?;
     // Five blocks, the block average's count before the blocking analysis, now its coarsest level.
     const MEASUREMENT_MIN_BLOCKS: usize = 5;
     let mut measured = Vec::new();

@@ -119,6 +119,8 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     guard: crate::guard::Guard,
     /// The whole at the last refresh.
     whole: Checkpoint<S, C::History, B::State>,
+    /// The walls (shapes, motions, laws), attached again to every cut and to the whole's view.
+    walls: crate::walls::WallSets,
     part: Simulation<S, C, B, H>,
     map: PartMap,
     /// Own spheres' positions at the last refresh.
@@ -140,12 +142,10 @@ where
     T: Transport + ?Sized,
 {
     /// Decomposes `simulation` (the same on every part: each builds the whole scene) over the transport's
-    /// parts. Its loads are evaluated first if they were not. Refused: walls (not decomposed yet), and a
-    /// domain too thin for the parts.
+    /// parts, walls and all (each part's own spheres touch them; the walls' sums are exact, so the parts'
+    /// add up to the whole's). Its loads are evaluated first if they were not. Refused: a domain too thin
+    /// for the parts.
     pub fn new(mut simulation: Simulation<S, C, B, H>, transport: &'t T) -> Result<Self, DomainError> {
-        if !simulation.contacts.walls.groups.is_empty() {
-            return Err(DomainError::Unsupported("a scene with walls"));
-        }
         simulation.prepare().map_err(|e| DomainError::Message { rank: transport.rank(), reason: e.to_string() })?;
         let margin = ghost_margin(&simulation.world.spheres);
         let mut distributed = Self {
@@ -156,6 +156,7 @@ where
             track_orientations: Some(simulation.tracks_orientations()),
             guard: simulation.guard,
             whole: simulation.checkpoint(),
+            walls: simulation.contacts.walls.clone(),
             part: simulation,
             map: PartMap::default(),
             reference: Vec::new(),
@@ -184,6 +185,7 @@ where
                 .map_err(|e| DomainError::Message { rank: self.transport.rank(), reason: e.to_string() })?;
         simulation.track_orientations = self.track_orientations;
         simulation.owned = map.owned.clone();
+        self.attach_walls(&mut simulation)?;
         // Ghosts are not integrated: the kicks skip spheres of zero inverse mass.
         for (k, _) in map.owned.iter().enumerate().filter(|(_, own)| !**own) {
             simulation.inverse_mass[k] = 0.0;
@@ -198,6 +200,20 @@ where
         self.stats.list_builds += self.part.contacts().list().builds();
         self.part = simulation;
         self.map = map;
+        Ok(())
+    }
+
+    /// Attaches the walls to `simulation`, cut or whole, each set with its state from the checkpoint the
+    /// simulation was made from.
+    fn attach_walls(&self, simulation: &mut Simulation<S, C, B, H>) -> Result<(), DomainError> {
+        let (time, spheres) = (simulation.world.time, simulation.world.spheres.len());
+        for group in &self.walls.groups {
+            simulation
+                .contacts
+                .walls
+                .attach(group.boxed_clone(), time, spheres)
+                .map_err(|reason| DomainError::Message { rank: self.transport.rank(), reason })?;
+        }
         Ok(())
     }
 
@@ -440,6 +456,7 @@ where
             )
             .map_err(|e| fail(self.transport.rank(), e.to_string()))?;
             view.track_orientations = self.track_orientations;
+            self.attach_walls(&mut view).map_err(|e| fail(self.transport.rank(), e.to_string()))?;
             if !view.contacts.install_records(&records) {
                 return Err(fail(self.transport.rank(), "a touching pair is missing from the whole's list".into()));
             }

@@ -1,5 +1,6 @@
 //! What a part hands the others when the domain is refreshed: the present state of its own bodies, bonds,
-//! touching pairs and clumps in global indices, and its share of the ledger. Every part assembles the whole
+//! touching pairs and clumps in global indices, its spheres' wall histories, and its share of the ledger
+//! and of the walls' sums. Every part assembles the whole
 //! from all of them ([`assemble`]) onto the whole of the last refresh, whose constant data (radii, masses,
 //! bond constants, body ranges) no step changes.
 
@@ -8,6 +9,7 @@ use crate::checkpoint::Checkpoint;
 use crate::clump::{Clump, Clumps};
 use crate::contacts::ContactRecord;
 use crate::energy::LedgerSums;
+use crate::wall_state::WallsCheckpoint;
 use dem_core::{ExactSum, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +44,8 @@ pub struct PartState<H, B> {
     pub ledger: LedgerSums,
     /// The kinetic energies of the own bodies (exact sums).
     pub kinetic: (ExactSum, ExactSum),
+    /// The part's share of the walls' sums and the wall histories of its own spheres, in global indices.
+    pub walls: WallsCheckpoint,
 }
 
 impl<H: Clone, B: Clone> PartState<H, B> {
@@ -78,6 +82,7 @@ impl<H: Clone, B: Clone> PartState<H, B> {
             clumps: Vec::new(),
             ledger: part.ledger.clone(),
             kinetic,
+            walls: part.walls.relabelled(|k| map.owned[k as usize].then(|| global(k))),
         };
         for (k, &(i, _)) in part.bonds.pairs.iter().enumerate() {
             if map.owned[i as usize] {
@@ -159,5 +164,6 @@ pub fn assemble<S: Clone, H: Clone, B: Clone>(
     whole.clumps = Clumps::with_list(clumps);
     whole.bonds.damper_jump_work = jump;
     whole.ledger = ledger;
+    whole.walls = WallsCheckpoint::merged(parts.iter().map(|p| &p.walls));
     (whole, records, (global_kinetic, local_kinetic))
 }

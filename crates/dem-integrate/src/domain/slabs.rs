@@ -31,9 +31,6 @@ pub enum DomainError {
         /// The most parts it allows.
         most: usize,
     },
-    /// Something in the scene is not decomposed yet.
-    #[error("{0} cannot run on several ranks yet; run it on one rank")]
-    Unsupported(&'static str),
     /// A part's message could not be read (a rank of another build, or a corrupted message).
     #[error("a message from rank {rank} cannot be read: {reason}")]
     Message {

@@ -1,7 +1,8 @@
 //! A part cut out of the whole: the bodies it needs (its own and its ghosts, whole, in ascending global
 //! order, so that every local index order is the global one), the touching pairs among them with their
-//! history, the bonds and clumps of its own bodies (a ghost is never integrated: its owner's state
-//! overwrites it every step), and the maps back to global indices and to the other parts.
+//! history, the bonds and clumps of its own bodies and their spheres' wall histories (a ghost is never
+//! integrated and touches no wall: its owner's state overwrites it every step), and the maps back to global
+//! indices and to the other parts.
 //!
 //! Because local order is global order, the part's neighbour list holds its pairs in global pair order and
 //! each owned sphere sums its loads in the order the whole would: the part's owned spheres get the bits of
@@ -155,6 +156,9 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         })
         .collect();
     let ledger = if rank == 0 { whole.ledger.clone() } else { LedgerSums::default() };
+    // The walls' sums go to part 0 alone too; each part keeps the wall histories of its own spheres.
+    let walls = whole.walls.relabelled(|s| own_sphere(s).then(|| local(s)));
+    let walls = if rank == 0 { walls } else { walls.without_sums() };
     let mut guard = whole.guard;
     // The parts' own guards look for non-finite states only; the energy bound is checked on the whole.
     guard.energy_growth_factor = None;
@@ -175,6 +179,7 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         initial_total: whole.initial_total,
         loads_ready: whole.loads_ready,
         ledger,
+        walls,
     };
     (part, map)
 }
