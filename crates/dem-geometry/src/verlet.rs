@@ -74,14 +74,24 @@ impl VerletList {
     /// header), with `u'_1 >= u'_2` the two largest displacements apart from the mean shear. Infinite when
     /// there is no valid build.
     pub fn skin_used<S: Space>(&self, space: &S, positions: &[Vec3]) -> f64 {
+        self.skin_used_of(space, positions, &[])
+    }
+
+    /// [`VerletList::skin_used`] over the spheres marked in `watched` only (all when it is empty): where
+    /// the others are known to touch none that matters until the list is built again (the ghosts of a
+    /// decomposed domain that are out of reach of its own spheres, and are not moved), their drift would
+    /// rebuild the list for nothing.
+    pub fn skin_used_of<S: Space>(&self, space: &S, positions: &[Vec3], watched: &[bool]) -> f64 {
         let Some(probe) = self.skin_probe(space, positions.len()) else {
             return f64::INFINITY;
         };
+        let watch = |k: usize| watched.is_empty() || watched[k];
         // The two largest squared displacements, per chunk then merged; NaN is kept as the largest.
         let top = positions
             .par_iter()
             .enumerate()
             .with_min_len(4096)
+            .filter(|(k, _)| watch(*k))
             .fold(|| (0.0, 0.0), |top, (k, x)| SkinProbe::insert(top, probe.displacement_squared(space, k, x)))
             .reduce(|| (0.0, 0.0), SkinProbe::merge);
         probe.skin_used(top)
@@ -103,6 +113,11 @@ impl VerletList {
     /// True when the list must be rebuilt before it can be trusted.
     pub fn needs_rebuild<S: Space>(&self, space: &S, positions: &[Vec3]) -> bool {
         self.skin_used(space, positions) >= self.skin
+    }
+
+    /// [`VerletList::needs_rebuild`] judged by the spheres marked in `watched` ([`VerletList::skin_used_of`]).
+    pub fn needs_rebuild_of<S: Space>(&self, space: &S, positions: &[Vec3], watched: &[bool]) -> bool {
+        self.skin_used_of(space, positions, watched) >= self.skin
     }
 
     /// The pair search range for spheres of `radii`: the largest pair's contact distance plus the skin, m.

@@ -102,9 +102,14 @@ pub struct Contacts<C: ContactLaw> {
     sphere_pairs: Vec<u32>,
     /// Per-chunk energy sums of the last evaluation (scratch, kept to allocate nothing per step).
     partials: Vec<(ExactSum, ExactSum)>,
-    /// The walls the spheres touch (none unless attached with [`crate::Simulation::with_walls`]); not part
-    /// of a checkpoint: a resumed simulation gets them again from its scene.
+    /// The walls the spheres touch (none unless attached with [`crate::Simulation::with_walls`]); their
+    /// shapes and laws are not part of a checkpoint (a resumed simulation gets them again from its scene),
+    /// what they remember is.
     pub(crate) walls: WallSets,
+    /// The spheres whose displacement decides a rebuild of the list (empty: all): a part of a decomposed
+    /// domain watches its own spheres and the ghosts that follow their owners, not the rest of a ghost rod,
+    /// which stays where the cut found it and is out of reach of every own sphere until the next cut.
+    pub(crate) watched: Vec<bool>,
     /// The touching pairs and history of the checkpoint this was resumed from, until the next evaluation
     /// (which alone knows which pairs touch): a checkpoint taken before it keeps them.
     resumed: Option<ContactsCheckpoint<C::History>>,
@@ -131,6 +136,7 @@ impl<C: ContactLaw> Contacts<C> {
             sphere_pairs: Vec::new(),
             partials: Vec::new(),
             walls: WallSets::default(),
+            watched: Vec::new(),
             resumed: None,
         }
     }
@@ -184,7 +190,7 @@ impl<C: ContactLaw> Contacts<C> {
         }
         let needs_rebuild = match skin_used {
             Some(used) => used >= self.list.skin(),
-            None => self.list.needs_rebuild(&world.space, &world.spheres.position),
+            None => self.list.needs_rebuild_of(&world.space, &world.spheres.position, &self.watched),
         };
         if !needs_rebuild {
             return Ok(());

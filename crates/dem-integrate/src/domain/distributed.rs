@@ -185,6 +185,10 @@ where
                 .map_err(|e| DomainError::Message { rank: self.transport.rank(), reason: e.to_string() })?;
         simulation.track_orientations = self.track_orientations;
         simulation.owned = map.owned.clone();
+        // The list is rebuilt when an own sphere or a ghost that follows its owner has used up the skin.
+        let mut watched = map.owned.clone();
+        map.receives.iter().flatten().for_each(|&k| watched[k as usize] = true);
+        simulation.contacts.watched = watched;
         self.attach_walls(&mut simulation)?;
         // Ghosts are not integrated: the kicks skip spheres of zero inverse mass.
         for (k, _) in map.owned.iter().enumerate().filter(|(_, own)| !**own) {

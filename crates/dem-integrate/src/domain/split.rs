@@ -8,7 +8,7 @@
 //! each owned sphere sums its loads in the order the whole would: the part's owned spheres get the bits of
 //! the one-part run.
 
-use super::slabs::Slabs;
+use super::slabs::{Reach, Slabs};
 use crate::bonds::BondsCheckpoint;
 use crate::checkpoint::Checkpoint;
 use crate::clump::Clumps;
@@ -16,7 +16,7 @@ use crate::contacts::ContactsCheckpoint;
 use crate::energy::LedgerSums;
 use crate::world::World;
 use dem_core::{Bodies, Body, BodyKind, ExactSum, Spheres};
-use dem_geometry::Space;
+use dem_geometry::{CellGrid, Space};
 
 /// Where a part's spheres, bodies and bonds are in the whole, and what it exchanges with the other parts.
 #[derive(Clone, Debug, Default)]
@@ -83,12 +83,14 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         }
     }
     // Exchange lists: my own spheres that part q needs, and my ghosts that part p owns, in global order.
-    // Only the ghost spheres within reach of the holder's own follow their owners every step; the rest of
-    // a ghost body (held whole for its body mass and kind) stays where the cut found it, out of reach of
-    // every own sphere until the next refresh, so it touches none of them.
+    // Only the ghost spheres within reach of one of the holder's own follow their owners every step; the
+    // rest of a ghost body (held whole for its body mass and kind) stays where the cut found it, out of
+    // reach of every own sphere until the next refresh, so it touches none of them.
     map.sends = vec![Vec::new(); parts];
     map.receives = vec![Vec::new(); parts];
-    let follows = |part: usize, s: usize| reach.covers(part, g.position[s][reach.axis()]);
+    let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
+    let followers = followers(world, &reach, slabs.reach, &sphere_owner, parts);
+    let follows = |part: usize, s: usize| followers.binary_search(&(s as u32, part as u32)).is_ok();
     for (q, wanted) in needed.iter().enumerate().filter(|(q, _)| *q != rank) {
         for &b in wanted {
             let body = &world.bodies.list[b];
@@ -182,4 +184,91 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         walls,
     };
     (part, map)
+}
+
+/// Which spheres follow their owners into which other parts, as ascending `(sphere, part)`: sphere `s`
+/// follows into part `q` when one of `q`'s own spheres is closer than `r_s + r_o + margin` (through periodic
+/// and sheared faces), `margin = reach - 2 r_max`, the most the two can close in before the next refresh.
+/// Only spheres within the slab reach of another part ([`Reach::covers`]) can; the pairs among them are
+/// found on a cell grid. If the grid cannot be built, every sphere within the slab reach follows.
+fn followers<S: Space>(
+    world: &World<S>,
+    reach: &Reach,
+    range: f64,
+    owner: &impl Fn(usize) -> usize,
+    parts: usize,
+) -> Vec<(u32, u32)> {
+    let g = &world.spheres;
+    let axis = reach.axis();
+    let covered = |s: usize| (0..parts).filter(move |&q| q != owner(s) && reach.covers(q, g.position[s][axis]));
+    let candidates: Vec<usize> = (0..g.len()).filter(|&s| covered(s).next().is_some()).collect();
+    let positions: Vec<_> = candidates.iter().map(|&s| g.position[s]).collect();
+    let radii: Vec<f64> = candidates.iter().map(|&s| g.radius[s]).collect();
+    let margin = range - 2.0 * g.max_radius();
+    let mut grid = CellGrid::new();
+    let mut found = Vec::new();
+    if grid.build(&world.space, &positions, &radii, range).is_err() {
+        return candidates.iter().flat_map(|&s| covered(s).map(move |q| (s as u32, q as u32))).collect();
+    }
+    let candidate_owner: Vec<usize> = candidates.iter().map(|&s| owner(s)).collect();
+    let may_touch = |i: usize, j: usize| candidate_owner[i] != candidate_owner[j];
+    grid.pairs_within(&world.space, &positions, &radii, margin, may_touch, &mut found);
+    let mut followers: Vec<(u32, u32)> = found
+        .iter()
+        .flat_map(|&(i, j)| {
+            let (a, b) = (candidates[i as usize], candidates[j as usize]);
+            [(a as u32, owner(b) as u32), (b as u32, owner(a) as u32)]
+        })
+        .collect();
+    followers.sort_unstable();
+    followers.dedup();
+    followers
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use dem_core::Vec3;
+    use dem_geometry::PeriodicBox;
+
+    /// The grid finds exactly the followers a search of every pair would: sphere `s` follows into part `q`
+    /// when an own sphere of `q` is closer than `r_s + r_o + margin`, through the periodic faces too.
+    #[test]
+    fn followers_are_the_spheres_within_reach_of_another_part_s_own() {
+        let mut state = 0x2545_f491_u64;
+        let mut random = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut spheres, mut bodies) = (Spheres::with_capacity(600), Bodies::default());
+        for _ in 0..600 {
+            let body = bodies.push(1, BodyKind::Rigid);
+            let radius = 0.4e-3 + 0.2e-3 * random();
+            spheres.push(Vec3::new(random(), random(), random()) * 0.02, radius, 2500.0, body);
+        }
+        let world = World::new(spheres, bodies, PeriodicBox::new(Vec3::repeat(0.02)).unwrap());
+        let range = 2.0 * world.spheres.max_radius() + world.spheres.max_radius();
+        for parts in [2, 3] {
+            let slabs = Slabs::balanced(&world, parts, range).unwrap();
+            let (_, owner, reach) = slabs.assign(&world);
+            let found = followers(&world, &reach, range, &|s| owner[s], parts);
+            let (g, margin) = (&world.spheres, range - 2.0 * world.spheres.max_radius());
+            let mut expected = Vec::new();
+            for s in 0..g.len() {
+                for q in (0..parts).filter(|&q| q != owner[s]) {
+                    let near = |o: usize| {
+                        let distance = world.space.displacement(&g.position[s], &g.position[o]).norm();
+                        owner[o] == q && distance < g.radius[s] + g.radius[o] + margin
+                    };
+                    if (0..g.len()).any(near) {
+                        expected.push((s as u32, q as u32));
+                    }
+                }
+            }
+            assert!(!expected.is_empty() && expected.len() < g.len(), "{parts} parts: {} followers", expected.len());
+            assert_eq!(found, expected, "{parts} parts");
+        }
+    }
 }
