@@ -168,7 +168,7 @@ fn report(name: &str, threads: usize, result: &ShearBench) {
         println!(
             "    rank {rank}: own {} + ghosts {} spheres; compute {:.3} (neighbours {:.3}, contacts {:.3}, bonds {:.3}, \
              clumps {:.3}, integration {:.3}), exchange {:.3}, gather {:.3} (waiting included), refresh {:.3} \
-             ({} refreshes); sent {:.0} B and {:.1} messages per step",
+             ({} refreshes), whole {:.3} ({} assembled); sent {:.0} B and {:.1} messages per step",
             s.own_spheres,
             s.ghost_spheres,
             per_step(p.total()),
@@ -181,6 +181,8 @@ fn report(name: &str, threads: usize, result: &ShearBench) {
             per_step(s.gather_time),
             per_step(s.refresh_time),
             s.refreshes,
+            per_step(s.assembly_time),
+            s.assemblies,
             (s.halo_bytes + s.gather_bytes) as f64 / steps,
             s.messages as f64 / steps,
         );

@@ -32,6 +32,33 @@ impl MpiTransport {
     }
 }
 
+impl MpiTransport {
+    /// `MPI_Alltoallv` of `outgoing[q]` to each part `q` (this rank's own entry is not sent).
+    fn all_to_all<T: Equivalence + Copy + Default>(&self, outgoing: &[Vec<T>]) -> Vec<Vec<T>> {
+        let (parts, rank) = (self.parts(), self.rank());
+        let send_counts: Vec<Count> =
+            outgoing.iter().enumerate().map(|(q, m)| if q == rank { 0 } else { count(m.len()) }).collect();
+        let mut receive_counts = vec![0 as Count; parts];
+        self.world.all_to_all_into(&send_counts[..], &mut receive_counts[..]);
+        let flat: Vec<T> =
+            outgoing.iter().enumerate().filter(|(q, _)| *q != rank).flat_map(|(_, m)| m.iter().copied()).collect();
+        let send_displs = displacements(&send_counts);
+        let receive_displs = displacements(&receive_counts);
+        let total: usize = receive_counts.iter().map(|&c| c as usize).sum();
+        let mut buffer = vec![T::default(); total];
+        {
+            let send = Partition::new(&flat[..], &send_counts[..], &send_displs[..]);
+            let mut receive = PartitionMut::new(&mut buffer[..], &receive_counts[..], &receive_displs[..]);
+            self.world.all_to_all_varcount_into(&send, &mut receive);
+        }
+        receive_counts
+            .iter()
+            .zip(&receive_displs)
+            .map(|(&c, &d)| buffer[d as usize..(d + c) as usize].to_vec())
+            .collect()
+    }
+}
+
 /// Displacements of consecutive blocks of `counts`.
 fn displacements(counts: &[Count]) -> Vec<Count> {
     counts
@@ -72,26 +99,10 @@ impl Transport for MpiTransport {
     }
 
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        let (parts, rank) = (self.parts(), self.rank());
-        let send_counts: Vec<Count> =
-            outgoing.iter().enumerate().map(|(q, m)| if q == rank { 0 } else { count(m.len()) }).collect();
-        let mut receive_counts = vec![0 as Count; parts];
-        self.world.all_to_all_into(&send_counts[..], &mut receive_counts[..]);
-        let flat: Vec<f64> =
-            outgoing.iter().enumerate().filter(|(q, _)| *q != rank).flat_map(|(_, m)| m.iter().copied()).collect();
-        let send_displs = displacements(&send_counts);
-        let receive_displs = displacements(&receive_counts);
-        let total: usize = receive_counts.iter().map(|&c| c as usize).sum();
-        let mut buffer = vec![0f64; total];
-        {
-            let send = Partition::new(&flat[..], &send_counts[..], &send_displs[..]);
-            let mut receive = PartitionMut::new(&mut buffer[..], &receive_counts[..], &receive_displs[..]);
-            self.world.all_to_all_varcount_into(&send, &mut receive);
-        }
-        receive_counts
-            .iter()
-            .zip(&receive_displs)
-            .map(|(&c, &d)| buffer[d as usize..(d + c) as usize].to_vec())
-            .collect()
+        self.all_to_all(outgoing)
+    }
+
+    fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>> {
+        self.all_to_all(outgoing)
     }
 }

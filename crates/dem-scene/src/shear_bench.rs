@@ -51,7 +51,7 @@ pub struct RankBench {
 }
 
 impl RankBench {
-    /// As numbers, to gather: the five phases and three communication times in s, then the counters.
+    /// As numbers, to gather: the five phases and four communication times in s, then the counters.
     fn encode(&self) -> Vec<u8> {
         let p = &self.phases;
         let s = &self.stats;
@@ -64,6 +64,7 @@ impl RankBench {
             s.exchange_time,
             s.gather_time,
             s.refresh_time,
+            s.assembly_time,
         ];
         let counts = [
             s.refreshes,
@@ -73,6 +74,7 @@ impl RankBench {
             s.gather_bytes,
             s.messages,
             p.steps,
+            s.assemblies,
         ];
         let mut bytes: Vec<u8> = seconds.iter().flat_map(|d| d.as_secs_f64().to_le_bytes()).collect();
         bytes.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
@@ -91,19 +93,21 @@ impl RankBench {
                 bonds: time(2),
                 clumps: time(3),
                 integration: time(4),
-                steps: count(14),
+                steps: count(15),
             },
             stats: DomainStats {
                 exchange_time: time(5),
                 gather_time: time(6),
                 refresh_time: time(7),
-                refreshes: count(8),
-                own_spheres: count(9) as usize,
-                ghost_spheres: count(10) as usize,
-                halo_bytes: count(11),
-                gather_bytes: count(12),
-                messages: count(13),
-                imbalance: f64::from_le_bytes(word(15)),
+                assembly_time: time(8),
+                refreshes: count(9),
+                own_spheres: count(10) as usize,
+                ghost_spheres: count(11) as usize,
+                halo_bytes: count(12),
+                gather_bytes: count(13),
+                messages: count(14),
+                assemblies: count(16),
+                imbalance: f64::from_le_bytes(word(17)),
                 list_builds: 0, // the run's total is in `ShearBench::list_builds`
             },
         }

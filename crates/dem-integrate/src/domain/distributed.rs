@@ -5,13 +5,16 @@
 //! then the ghosts' positions, velocities, spins and orientations set to their owners' (one exchange: ghosts
 //! are never integrated), then the loads, the second half kick and the guard, then one gather of a small status: the first non-finite
 //! own sphere (the lowest global index wins, as on one part), the energy sums on the guard's steps, and how
-//! far the own spheres have moved since the last refresh. When any has moved half the margin, and whenever
-//! the whole is read ([`Distributed::whole`]), the parts are refreshed: each hands its own state to all
-//! ([`PartState`]), each assembles the whole and cuts its part again (rebalanced by sphere count).
+//! far the own spheres have moved since the last refresh. When any has moved half the margin, the parts are
+//! refreshed: cut again from a census of their spheres (rebalanced by sphere count), each part's own bodies
+//! sent to the parts that need them (`migrate`: work and memory of one part, not of the whole). When the
+//! whole is read ([`Distributed::whole`]), each part hands its own state to all ([`PartState`]) and each
+//! assembles the whole; the parts go on as they were.
 //!
 //! Energies and the ledger are exact sums ([`dem_core::ExactSum`]): each part books its own spheres, rods and
 //! the pairs whose first sphere it owns, and the parts' sums add to the whole's bits.
 
+use super::migrate::migrate;
 use super::part_state::{PartState, assemble};
 use super::slabs::{DomainError, Slabs};
 use super::split::{PartMap, split};
@@ -86,8 +89,11 @@ pub struct DomainStats {
     /// Wall time in the status gathers (the step's collective wait included: a part that finished its
     /// step first waits here for the slowest).
     pub gather_time: Duration,
-    /// Wall time in the refreshes (the whole assembled, the part cut again).
+    /// Wall time in the refreshes (the census, the bodies sent, the part built again).
     pub refresh_time: Duration,
+    /// Times the whole was assembled (to be read), and the wall time it took.
+    pub assemblies: u64,
+    pub assembly_time: Duration,
     /// Neighbour-list builds of this part's earlier cuts (see [`Distributed::list_builds`]).
     pub list_builds: usize,
 }
@@ -103,6 +109,8 @@ impl DomainStats {
             exchange_time: self.exchange_time - earlier.exchange_time,
             gather_time: self.gather_time - earlier.gather_time,
             refresh_time: self.refresh_time - earlier.refresh_time,
+            assemblies: self.assemblies - earlier.assemblies,
+            assembly_time: self.assembly_time - earlier.assembly_time,
             list_builds: self.list_builds - earlier.list_builds,
             ..*self
         }
@@ -117,7 +125,8 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     hook: H,
     track_orientations: Option<bool>,
     guard: crate::guard::Guard,
-    /// The whole at the last refresh.
+    /// The whole when it was last assembled (its constant data, radii, masses, bond constants and body
+    /// ranges, are what an assembly writes the parts' states onto).
     whole: Checkpoint<S, C::History, B::State>,
     /// The walls (shapes, motions, laws), attached again to every cut and to the whole's view.
     walls: crate::walls::WallSets,
@@ -180,6 +189,11 @@ where
     fn cut(&mut self) -> Result<(), DomainError> {
         let slabs = Slabs::balanced(&self.whole.world, self.parts, self.reach())?;
         let (part, map) = split(&self.whole, &slabs, self.transport.rank());
+        self.install(part, map)
+    }
+
+    /// Makes `part` (with its `map`) this part's simulation.
+    fn install(&mut self, part: Checkpoint<S, C::History, B::State>, map: PartMap) -> Result<(), DomainError> {
         let mut simulation =
             Simulation::from_checkpoint(part, self.contact_law.clone(), self.bond_law.clone(), self.hook.clone())
                 .map_err(|e| DomainError::Message { rank: self.transport.rank(), reason: e.to_string() })?;
@@ -197,7 +211,8 @@ where
         }
         self.reference = simulation.world.spheres.position.clone();
         let own = map.own_per_part[self.transport.rank()];
-        let mean = self.whole.world.spheres.len() as f64 / self.parts as f64;
+        let total: usize = map.own_per_part.iter().sum();
+        let mean = total as f64 / self.parts as f64;
         self.stats.own_spheres = own;
         self.stats.ghost_spheres = map.owned.len() - own;
         self.stats.imbalance = map.own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
@@ -414,17 +429,23 @@ where
         }
     }
 
-    /// Every part hands its own state to all; each assembles the whole and cuts its part again. Returns the
-    /// touching records and kinetic sums of the whole.
-    fn refresh(&mut self) -> Result<(Vec<ContactRecord>, (ExactSum, ExactSum)), DomainError> {
+    /// The parts cut again and the bodies moved to their new parts (collective; see `migrate`).
+    fn refresh(&mut self) -> Result<(), DomainError> {
         let start = Instant::now();
-        let refreshed = self.refresh_now();
+        let part = self.part.checkpoint();
+        let migrated = migrate(&part, &self.map, self.reach(), self.transport)?;
+        self.stats.gather_bytes += migrated.bytes;
+        self.stats.messages += migrated.messages;
+        self.install(migrated.part, migrated.map)?;
+        self.stats.refreshes += 1;
         self.stats.refresh_time += start.elapsed();
-        refreshed
+        Ok(())
     }
 
-    /// [`Distributed::refresh`], untimed.
-    fn refresh_now(&mut self) -> Result<(Vec<ContactRecord>, (ExactSum, ExactSum)), DomainError> {
+    /// Every part hands its own state to all, and each assembles the whole into `self.whole`. Returns the
+    /// touching records of the whole.
+    fn assemble_whole(&mut self) -> Result<Vec<ContactRecord>, DomainError> {
+        let start = Instant::now();
         let part = self.part.checkpoint();
         let records = self.part.contacts.touching_records();
         let state = PartState::of(&part, &self.map, &records, self.part.kinetic_sums());
@@ -438,11 +459,11 @@ where
             .map(|(rank, b)| postcard::from_bytes(b).map_err(|e| DomainError::Message { rank, reason: e.to_string() }))
             .collect::<Result<Vec<PartState<C::History, B::State>>, _>>()?;
         let world = &self.part.world;
-        let (whole, records, kinetic) = assemble(&self.whole, &states, world.time, world.step, world.space.clone());
+        let (whole, records, _) = assemble(&self.whole, &states, world.time, world.step, world.space.clone());
         self.whole = whole;
-        self.cut()?;
-        self.stats.refreshes += 1;
-        Ok((records, kinetic))
+        self.stats.assemblies += 1;
+        self.stats.assembly_time += start.elapsed();
+        Ok(records)
     }
 
     /// The whole simulation now, the same on every part (collective: every part calls it at the same step).
@@ -451,7 +472,7 @@ where
         if self.view.is_none() {
             let step = self.part.world.step;
             let fail = |rank: usize, message: String| StepError::Rank { step, rank, message };
-            let (records, _) = self.refresh().map_err(|e| fail(self.transport.rank(), e.to_string()))?;
+            let records = self.assemble_whole().map_err(|e| fail(self.transport.rank(), e.to_string()))?;
             let mut view = Simulation::from_checkpoint(
                 self.whole.clone(),
                 self.contact_law.clone(),

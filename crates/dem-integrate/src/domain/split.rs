@@ -86,23 +86,9 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     // Only the ghost spheres within reach of one of the holder's own follow their owners every step; the
     // rest of a ghost body (held whole for its body mass and kind) stays where the cut found it, out of
     // reach of every own sphere until the next refresh, so it touches none of them.
-    map.sends = vec![Vec::new(); parts];
-    map.receives = vec![Vec::new(); parts];
     let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
-    let followers = followers(world, &reach, slabs.reach, &sphere_owner, parts);
-    let follows = |part: usize, s: usize| followers.binary_search(&(s as u32, part as u32)).is_ok();
-    for (q, wanted) in needed.iter().enumerate().filter(|(q, _)| *q != rank) {
-        for &b in wanted {
-            let body = &world.bodies.list[b];
-            if owner[b] == rank {
-                map.sends[q].extend(body.spheres().filter(|&s| follows(q, s)).map(|s| local_sphere[s]));
-            }
-        }
-    }
-    for &b in mine.iter().filter(|&&b| owner[b] != rank) {
-        let spheres = world.bodies.list[b].spheres().filter(|&s| follows(rank, s));
-        map.receives[owner[b]].extend(spheres.map(|s| local_sphere[s]));
-    }
+    let here = |s: usize| Some(local_sphere[s]).filter(|&k| k != u32::MAX);
+    (map.sends, map.receives) = exchange_lists(world, &reach, slabs.reach, &sphere_owner, rank, parts, &here);
     let local = |s: u32| local_sphere[s as usize];
     let bonds = &whole.bonds;
     let mut part_bonds = BondsCheckpoint {
@@ -184,6 +170,35 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         walls,
     };
     (part, map)
+}
+
+/// The exchange lists of part `rank` (see [`PartMap`]) among the spheres of `world` (the whole, or the part
+/// itself), each sphere's owner given by `owner` and its index in the part by `local`. Only the ghost spheres
+/// within reach of one of the holder's own follow their owners every step; the rest of a ghost body (held
+/// whole for its body mass and kind) stays where the cut found it, out of reach of every own sphere until
+/// the next refresh, so it touches none of them. Every follower of part `q` is within its reach, so a part
+/// finds all of its own followers among the spheres it holds.
+pub(super) fn exchange_lists<S: Space>(
+    world: &World<S>,
+    reach: &Reach,
+    range: f64,
+    owner: &impl Fn(usize) -> usize,
+    rank: usize,
+    parts: usize,
+    local: &impl Fn(usize) -> Option<u32>,
+) -> (Vec<Vec<u32>>, Vec<Vec<u32>>) {
+    let (mut sends, mut receives) = (vec![Vec::new(); parts], vec![Vec::new(); parts]);
+    // Ascending by sphere, so each list is ascending.
+    for (s, q) in followers(world, reach, range, owner, parts) {
+        let (s, q) = (s as usize, q as usize);
+        let Some(k) = local(s) else { continue };
+        if owner(s) == rank {
+            sends[q].push(k);
+        } else if q == rank {
+            receives[owner(s)].push(k);
+        }
+    }
+    (sends, receives)
 }
 
 /// Which spheres follow their owners into which other parts, as ascending `(sphere, part)`: sphere `s`

@@ -1,4 +1,4 @@
-//! How the parts of a decomposed domain talk: two collective operations, and an in-process transport (one
+//! How the parts of a decomposed domain talk: three collective operations, and an in-process transport (one
 //! thread per part) that tests the decomposition without MPI. The MPI transport is `dem-mpi`'s.
 //!
 //! Both operations are collective: every part calls them in the same order, and each returns only when all
@@ -17,6 +17,8 @@ pub trait Transport {
     /// Sends `outgoing[q]` to part `q` (this part's own entry is ignored) and returns what each part sent
     /// here (empty for this part).
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>>;
+    /// [`Transport::exchange`] of bytes (the bodies that move at a refresh).
+    fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>>;
 }
 
 /// One part alone: nothing to exchange.
@@ -39,6 +41,10 @@ impl Transport for Alone {
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
         vec![Vec::new(); outgoing.len()]
     }
+
+    fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>> {
+        vec![Vec::new(); outgoing.len()]
+    }
 }
 
 /// What the threads of an [`InProcess`] transport share.
@@ -47,6 +53,8 @@ struct Shared {
     gathered: Mutex<Vec<Vec<u8>>>,
     /// `mail[from][to]`.
     mail: Mutex<Vec<Vec<Vec<f64>>>>,
+    /// `parcels[from][to]`.
+    parcels: Mutex<Vec<Vec<Vec<u8>>>>,
 }
 
 /// Parts as threads of one process (for tests): [`InProcess::parts`] makes one handle per part.
@@ -64,8 +72,32 @@ impl InProcess {
             barrier: Barrier::new(parts),
             gathered: Mutex::new(vec![Vec::new(); parts]),
             mail: Mutex::new(vec![vec![Vec::new(); parts]; parts]),
+            parcels: Mutex::new(vec![vec![Vec::new(); parts]; parts]),
         });
         (0..parts).map(|rank| InProcess { rank, parts, shared: shared.clone() }).collect()
+    }
+}
+
+impl InProcess {
+    /// Leaves `outgoing[to]` in `boxes[self][to]`, waits for every part, and takes `boxes[from][self]`.
+    fn post<T: Clone>(&self, boxes: &Mutex<Vec<Vec<Vec<T>>>>, outgoing: &[Vec<T>]) -> Vec<Vec<T>> {
+        {
+            let mut mail = boxes.lock().expect("a part panicked");
+            for (to, message) in outgoing.iter().enumerate() {
+                if to != self.rank {
+                    mail[self.rank][to] = message.clone();
+                }
+            }
+        }
+        self.shared.barrier.wait();
+        let received = {
+            let mail = boxes.lock().expect("a part panicked");
+            (0..self.parts)
+                .map(|from| if from == self.rank { Vec::new() } else { mail[from][self.rank].clone() })
+                .collect()
+        };
+        self.shared.barrier.wait();
+        received
     }
 }
 
@@ -88,22 +120,10 @@ impl Transport for InProcess {
     }
 
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>> {
-        {
-            let mut mail = self.shared.mail.lock().expect("a part panicked");
-            for (to, message) in outgoing.iter().enumerate() {
-                if to != self.rank {
-                    mail[self.rank][to] = message.clone();
-                }
-            }
-        }
-        self.shared.barrier.wait();
-        let received = {
-            let mail = self.shared.mail.lock().expect("a part panicked");
-            (0..self.parts)
-                .map(|from| if from == self.rank { Vec::new() } else { mail[from][self.rank].clone() })
-                .collect()
-        };
-        self.shared.barrier.wait();
-        received
+        self.post(&self.shared.mail, outgoing)
+    }
+
+    fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>> {
+        self.post(&self.shared.parcels, outgoing)
     }
 }
