@@ -103,11 +103,7 @@ impl VerletList {
         if self.builds == 0 || n != self.reference_positions.len() {
             return None;
         }
-        let (strain, mid_height) = match space.periodic_lengths()[1] {
-            Some(height) => ((space.image_sliding() - self.reference_sliding) / height, 0.5 * height),
-            None => (0.0, 0.0),
-        };
-        Some(SkinProbe { reference: &self.reference_positions, strain, mid_height, range: self.range })
+        Some(SkinProbe::since(space, &self.reference_positions, self.reference_sliding, self.range))
     }
 
     /// True when the list must be rebuilt before it can be trusted.
@@ -173,7 +169,18 @@ pub struct SkinProbe<'a> {
     range: f64,
 }
 
-impl SkinProbe<'_> {
+impl<'a> SkinProbe<'a> {
+    /// The probe of displacements since `reference` was taken, when the images had slid by
+    /// `reference_sliding` (m), for pairs listed up to `range` apart (the largest contact distance plus the
+    /// skin, m): the rule of the module header for any set of spheres and any skin.
+    pub fn since<S: Space>(space: &S, reference: &'a [Vec3], reference_sliding: f64, range: f64) -> Self {
+        let (strain, mid_height) = match space.periodic_lengths()[1] {
+            Some(height) => ((space.image_sliding() - reference_sliding) / height, 0.5 * height),
+            None => (0.0, 0.0),
+        };
+        SkinProbe { reference, strain, mid_height, range }
+    }
+
     /// The squared displacement of sphere `k`, now at `x`, since the build, apart from the mean shear.
     #[inline]
     pub fn displacement_squared<S: Space>(&self, space: &S, k: usize, x: &Vec3) -> f64 {

@@ -110,6 +110,13 @@ pub struct Contacts<C: ContactLaw> {
     /// domain watches its own spheres and the ghosts that follow their owners, not the rest of a ghost rod,
     /// which stays where the cut found it and is out of reach of every own sphere until the next cut.
     pub(crate) watched: Vec<bool>,
+    /// In a part of a decomposed domain, its own spheres (empty: all spheres are): a pair is listed only if
+    /// one of its spheres is own and both are watched. The loads on a ghost are never used, and a ghost
+    /// that does not follow its owner is not where its owner is (it stays where the cut found it, while an
+    /// own sphere drifts with the mean shear), so it must touch no own sphere. A part's first build (at the
+    /// cut) lists no such pair anyway: a ghost that does not follow is farther than the ghost range, which
+    /// exceeds the list's.
+    pub(crate) own: Vec<bool>,
     /// The touching pairs and history of the checkpoint this was resumed from, until the next evaluation
     /// (which alone knows which pairs touch): a checkpoint taken before it keeps them.
     resumed: Option<ContactsCheckpoint<C::History>>,
@@ -137,6 +144,7 @@ impl<C: ContactLaw> Contacts<C> {
             partials: Vec::new(),
             walls: WallSets::default(),
             watched: Vec::new(),
+            own: Vec::new(),
             resumed: None,
         }
     }
@@ -213,7 +221,11 @@ impl<C: ContactLaw> Contacts<C> {
     fn rebuild<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
         let spheres = &world.spheres;
         let self_contact = self.self_contact;
+        let (own, watched) = (&self.own, &self.watched);
         let may_touch = |i: usize, j: usize| {
+            if !own.is_empty() && !((own[i] || own[j]) && watched[i] && watched[j]) {
+                return false;
+            }
             let (bi, bj) = (spheres.body[i], spheres.body[j]);
             if bi != bj {
                 return true;

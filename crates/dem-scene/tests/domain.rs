@@ -5,9 +5,10 @@
 //!
 //! The cell is that of `shear_flow.rs` (rods of 6 spheres at solid fraction 0.1) made 3 times taller: 2 x 6
 //! x 2 rod lengths, 165 rods, so that each part holds only some of them (a slab of 12 mm or 18 mm, its rods'
-//! overhang and the ghost range, 1.5 mm, out of 36 mm); 600 steps at `dt = 2e-6 s` and 100/s carry the
-//! fastest spheres `1.8 m/s x 1.2 ms = 2 mm`, past the refresh margin (half a sphere radius moved triggers
-//! one), so rods migrate between parts.
+//! overhang and the ghost range, 1.5 mm, out of 36 mm); 1800 steps at `dt = 2e-6 s` (a strain of 0.36)
+//! refresh the parts 4 or 5 times (when the two largest displacements apart from the mean shear, and the
+//! shear's own closing of pairs, could have used up the margin of half a sphere diameter), so rods migrate
+//! between parts again and again.
 
 use dem_bond::{BondLaw, PotyondyCundall};
 use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
@@ -17,7 +18,7 @@ use dem_scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simu
 use dem_shear::{ShearFrame, rod_stress};
 
 const ROD: RodGeometry = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
-const STEPS: u64 = 600;
+const STEPS: u64 = 1800;
 
 fn scene(model: RodModel, friction: f64) -> ShearCellScene {
     ShearCellScene {

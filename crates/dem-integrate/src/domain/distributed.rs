@@ -5,8 +5,10 @@
 //! then the ghosts' positions, velocities, spins and orientations set to their owners' (one exchange: ghosts
 //! are never integrated), then the loads, the second half kick and the guard, then one gather of a small status: the first non-finite
 //! own sphere (the lowest global index wins, as on one part), the energy sums on the guard's steps, and how
-//! far the own spheres have moved since the last refresh. When any has moved half the margin, the parts are
-//! refreshed: cut again from a census of their spheres (rebalanced by sphere count), each part's own bodies
+//! far the own spheres have moved since the last refresh. When they could have used up the margin, the parts
+//! are refreshed (the Verlet list's rule with the margin as its skin, `dem_geometry::verlet`: the two largest
+//! displacements apart from the mean shear, whose own drift is along x, an axis never cut, and changes no
+//! pair's distance much within the ghost range): cut again from a census of their spheres (rebalanced by sphere count), each part's own bodies
 //! sent to the parts that need them (`migrate`: work and memory of one part, not of the whole). When the
 //! whole is read ([`Distributed::whole`]), each part hands its own state to all ([`PartState`]) and each
 //! assembles the whole; the parts go on as they were.
@@ -29,7 +31,7 @@ use crate::stepper::{Drifted, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::{ExactSum, Vec3};
-use dem_geometry::Space;
+use dem_geometry::{SkinProbe, Space};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -43,13 +45,15 @@ struct Status {
     non_finite: Option<(u32, u8)>,
     /// Any other error, as its message.
     failed: Option<String>,
-    /// The largest distance an own sphere has moved since the last refresh, m.
-    moved: f64,
+    /// The two largest squared displacements of own spheres since the last refresh, apart from the mean
+    /// shear, m² ([`SkinProbe`]).
+    moved: (f64, f64),
     /// On the guard's steps: the part's ledger and kinetic sums.
     energy: Option<(LedgerSums, ExactSum, ExactSum)>,
 }
 
-/// How far a sphere may move between two refreshes of the parts: one largest radius.
+/// How far two spheres may close in between two refreshes of the parts (the skin of the ghost range): one
+/// largest radius.
 fn ghost_margin(spheres: &dem_core::Spheres) -> f64 {
     spheres.max_radius()
 }
@@ -132,9 +136,10 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     walls: crate::walls::WallSets,
     part: Simulation<S, C, B, H>,
     map: PartMap,
-    /// Own spheres' positions at the last refresh.
+    /// Own spheres' positions at the last refresh, and how far the images had slid then, m.
     reference: Vec<Vec3>,
-    /// How far a sphere may move between refreshes, twice, m.
+    reference_sliding: f64,
+    /// The ghost range beyond contact: how far two spheres may close in between refreshes, m.
     margin: f64,
     parts: usize,
     view: Option<Simulation<S, C, B, H>>,
@@ -169,6 +174,7 @@ where
             part: simulation,
             map: PartMap::default(),
             reference: Vec::new(),
+            reference_sliding: 0.0,
             margin,
             parts: transport.parts(),
             view: None,
@@ -203,6 +209,7 @@ where
         let mut watched = map.owned.clone();
         map.receives.iter().flatten().for_each(|&k| watched[k as usize] = true);
         simulation.contacts.watched = watched;
+        simulation.contacts.own = map.owned.clone();
         self.attach_walls(&mut simulation)?;
         // Ghosts are not integrated: the kicks skip spheres of zero inverse mass.
         for (k, _) in map.owned.iter().enumerate().filter(|(_, own)| !**own) {
@@ -210,6 +217,7 @@ where
             simulation.inverse_inertia[k] = 0.0;
         }
         self.reference = simulation.world.spheres.position.clone();
+        self.reference_sliding = simulation.world.space.image_sliding();
         let own = map.own_per_part[self.transport.rank()];
         let total: usize = map.own_per_part.iter().sum();
         let mean = total as f64 / self.parts as f64;
@@ -296,12 +304,11 @@ where
             Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
             Err(other) => status.failed = Some(other.to_string()),
         }
-        let space = &self.part.world.space;
-        let positions = &self.part.world.spheres.position;
+        let (space, positions) = (&self.part.world.space, &self.part.world.spheres.position);
+        let probe = SkinProbe::since(space, &self.reference, self.reference_sliding, self.reach());
         status.moved = (0..positions.len())
             .filter(|&k| self.map.owned[k])
-            .map(|k| space.displacement(&positions[k], &self.reference[k]).norm())
-            .fold(0.0, f64::max);
+            .fold((0.0, 0.0), |top, k| SkinProbe::insert(top, probe.displacement_squared(space, k, &positions[k])));
         let step = self.part.world.step;
         let check_energy = self.guard.energy_growth_factor.is_some()
             && step.is_multiple_of(self.guard.energy_check_interval.max(1))
@@ -342,7 +349,9 @@ where
                 return Err(StepError::EnergyGrowth { step, time: self.part.world.time, energy, bound, initial });
             }
         }
-        if all.iter().map(|s| s.moved).fold(0.0, f64::max) > 0.5 * self.margin {
+        let moved = all.iter().fold((0.0, 0.0), |top, s| SkinProbe::merge(top, s.moved));
+        let probe = SkinProbe::since(&self.part.world.space, &self.reference, self.reference_sliding, self.reach());
+        if probe.skin_used(moved) >= self.margin {
             self.refresh().map_err(|e| StepError::Rank {
                 step,
                 rank: self.transport.rank(),
