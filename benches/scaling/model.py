@@ -10,24 +10,29 @@ L / reach ranks), L from N = phi L^3 / v_sphere.
   exchange  m alpha + 72 B n_f beta,  n_f = n ((a + 2 w)^3 - a^3) / a^3 the followers (w = ghost range),
             m = 26 neighbours
   status    alpha log2 P (one small all-gather per step)
-  refresh   today: t_r N per step on every rank whatever P (the whole is assembled: O(N));
-            with migration of the crossing bodies only: the exchange's cost again every 50 steps
-usage: model.py [t_c_ns] [t_r_ns] [alpha_us] [beta_ns_per_byte]
+  refresh   t_m n (1 + g) / R: the bodies migrate (the work of one part's held spheres, t_m each) every R
+            steps (the parts are refreshed when fluctuations could have used up the ghost margin)
+  reading   t_a N / S: each sample of the stress (every S steps) assembles the whole on every rank, O(N)
+            ("today"), or none of that when a sample is summed part by part ("parts' sums", not built yet)
+usage: model.py [t_c_ns] [t_m_ns] [R_steps] [t_a_ns] [S_steps] [alpha_us] [beta_ns_per_byte]
 """
 import math
 import sys
 
 a = sys.argv[1:]
 t_c = float(a[0]) * 1e-9 if len(a) > 0 else 100e-9  # s per own sphere and step, one rank (measured)
-t_r = float(a[1]) * 1e-9 if len(a) > 1 else 20e-9  # s per sphere (whole) and step of today's refreshes
-alpha = float(a[2]) * 1e-6 if len(a) > 2 else 40e-6  # s per message round (measured, shared memory here)
-beta = float(a[3]) * 1e-9 if len(a) > 3 else 1.0e-9  # s per byte (measured here)
+t_m = float(a[1]) * 1e-9 if len(a) > 1 else 1.8e-6  # s per held sphere of a refresh (measured)
+R = float(a[2]) if len(a) > 2 else 1000.0  # steps between refreshes (measured)
+t_a = float(a[3]) * 1e-9 if len(a) > 3 else 2.0e-6  # s per sphere (whole) of assembling it to be read (measured)
+S = float(a[4]) if len(a) > 4 else 278.0  # steps between samples (the bench scenes' 0.01 strain)
+alpha = float(a[5]) * 1e-6 if len(a) > 5 else 40e-6  # s per message round (measured, shared memory here)
+beta = float(a[6]) * 1e-9 if len(a) > 6 else 1.0e-9  # s per byte (measured here)
 k_g = 0.66  # a held ghost costs 0.66 of an own sphere (measured: 200k spheres, 2 ranks)
 d, phi, rod, w = 1e-3, 0.1, 6e-3, 1.5e-3  # sphere diameter, solid fraction, rod length, ghost range (m)
 v_sphere = math.pi / 6 * d**3
 
 
-def step_time(n_total, p, refresh):
+def step_time(n_total, p, reading):
     length = (n_total * v_sphere / phi) ** (1 / 3)
     n = n_total / p
     if p == 1:
@@ -39,28 +44,33 @@ def step_time(n_total, p, refresh):
     compute = t_c * n * (1 + k_g * ghosts)
     exchange = 26 * alpha + 72 * followers * beta
     status = alpha * math.log2(p)
-    refresh_cost = t_r * n_total if refresh == "today" else exchange / 50
-    return compute + exchange + status + refresh_cost
+    refresh = t_m * n * (1 + ghosts) / R
+    read = t_a * n_total / S if reading == "today" else 0.0
+    return compute + exchange + status + refresh + read
 
 
-def efficiency(n_total, p, refresh):
-    return step_time(n_total, 1, refresh) / (p * step_time(n_total, p, refresh))
+def efficiency(n_total, p, reading):
+    # One rank reads its own state: no assembly (as `dem` alone does).
+    return t_c * n_total / (p * step_time(n_total, p, reading))
 
 
-def pays_off(p, refresh, target):
+def pays_off(p, reading, target):
     for exponent in range(40, 121):
         n_total = 10 ** (exponent / 10)
-        if efficiency(n_total, p, refresh) >= target:
+        if efficiency(n_total, p, reading) >= target:
             return n_total
     return math.inf
 
 
-print(f"t_c = {t_c * 1e9:.0f} ns, t_r = {t_r * 1e9:.0f} ns, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B")
-print("| ranks | refresh | E at 10^6 | E at 10^8 | spheres for E >= 0.5 | spheres for E >= 0.8 |")
+print(
+    f"t_c = {t_c * 1e9:.0f} ns, t_m = {t_m * 1e9:.0f} ns every {R:.0f} steps, t_a = {t_a * 1e9:.0f} ns every {S:.0f} "
+    f"steps, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B"
+)
+print("| ranks | samples | E at 10^6 | E at 10^8 | spheres for E >= 0.5 | spheres for E >= 0.8 |")
 print("|---|---|---|---|---|---|")
 for p in (64, 512, 4096):
-    for refresh in ("today", "migrating"):
-        e6, e8 = efficiency(1e6, p, refresh), efficiency(1e8, p, refresh)
-        half, most = pays_off(p, refresh, 0.5), pays_off(p, refresh, 0.8)
+    for reading in ("today", "parts' sums"):
+        e6, e8 = efficiency(1e6, p, reading), efficiency(1e8, p, reading)
+        half, most = pays_off(p, reading, 0.5), pays_off(p, reading, 0.8)
         show = lambda n: "never" if math.isinf(n) else f"{n:.1e}"
-        print(f"| {p} | {refresh} | {e6:.2f} | {e8:.2f} | {show(half)} | {show(most)} |")
+        print(f"| {p} | {reading} | {e6:.2f} | {e8:.2f} | {show(half)} | {show(most)} |")
