@@ -1,8 +1,8 @@
-//! What a part hands the others when the domain is refreshed: the present state of its own bodies, bonds,
-//! touching pairs and clumps in global indices, its spheres' wall histories, and its share of the ledger
-//! and of the walls' sums. Every part assembles the whole
-//! from all of them ([`assemble`]) onto the whole of the last refresh, whose constant data (radii, masses,
-//! bond constants, body ranges) no step changes.
+//! What a part hands the others when the whole is read (a sample, a snapshot, a checkpoint): the present
+//! state of its own bodies, bonds, touching pairs and clumps in global indices, its spheres' wall
+//! histories, and its share of the ledger and of the walls' sums. Every part assembles the whole from all
+//! of them ([`assemble`]) onto the whole last assembled, whose constant data (radii, masses, bond
+//! constants, body ranges) no step changes.
 
 use super::split::PartMap;
 use crate::checkpoint::Checkpoint;
@@ -111,7 +111,7 @@ impl<H: Clone, B: Clone> PartState<H, B> {
     }
 }
 
-/// The whole at present: `template` (the whole of the last refresh) with every part's own state written in,
+/// The whole at present: `template` (the whole last assembled) with every part's own state written in,
 /// the touching pairs, records and clumps merged in global order, the ledger and kinetic sums added. Returns
 /// the whole, its touching records and its kinetic sums.
 pub fn assemble<S: Clone, H: Clone, B: Clone>(
