@@ -60,7 +60,7 @@ pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: 
 /// A shear flow on a rank other than 0: the same steps and collectives as rank 0, nothing written.
 fn compute_only(start: ShearStart<'_>) -> Result<()> {
     let none = CheckpointWriter { path: Default::default(), options: RunOptions::default() };
-    dem_files::laws::shear(start, &mut |_, _| {}, &none)?;
+    dem_files::laws::shear_watched(start, &mut dem_scene::Unwatched, &none)?;
     Ok(())
 }
 

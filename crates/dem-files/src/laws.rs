@@ -11,9 +11,9 @@ use dem_contact::{ContactLaw, ContactModel, Hertz, Hooke, Mindlin, NoTangential,
 use dem_core::ContactMaterial;
 use dem_geometry::{OpenSpace, ShearedBox};
 use dem_scene::{
-    BondLawChoice, CollisionError, CollisionResult, CollisionScene, ContactLawChoice, NormalChoice, Observer,
-    ShearCellError, ShearCellResult, ShearCellScene, TangentialChoice, resume_shear_cell, run_collision,
-    run_shear_cell_with_checkpoints,
+    BondLawChoice, CollisionError, CollisionResult, CollisionScene, ContactLawChoice, EverySample, NormalChoice,
+    Observer, ShearCellError, ShearCellResult, ShearCellScene, TangentialChoice, Watch, resume_shear_cell_watched,
+    run_collision, run_shear_cell_watched,
 };
 
 /// A computation generic over the laws: [`with_laws`] runs it with the laws a scene chooses.
@@ -116,6 +116,16 @@ pub fn shear(
     observe: &mut Observer<'_, ShearedBox>,
     checkpoints: &CheckpointWriter,
 ) -> Result<ShearCellResult> {
+    shear_watched(start, &mut EverySample(observe), checkpoints)
+}
+
+/// [`shear`] with a [`Watch`]: on ranks, the whole is assembled only where some rank's watch wants it (a
+/// snapshot) or a checkpoint is due.
+pub fn shear_watched(
+    start: ShearStart<'_>,
+    watch: &mut dyn Watch<ShearedBox>,
+    checkpoints: &CheckpointWriter,
+) -> Result<ShearCellResult> {
     let scene = match start {
         ShearStart::Scene(scene) => scene.clone(),
         ShearStart::Checkpoint { text, origin } => {
@@ -126,7 +136,7 @@ pub fn shear(
     };
     struct Shear<'a, 'o> {
         start: ShearStart<'a>,
-        observe: &'a mut Observer<'o, ShearedBox>,
+        watch: &'a mut (dyn Watch<ShearedBox> + 'o),
         checkpoints: &'a CheckpointWriter,
     }
     impl WithLaws for Shear<'_, '_> {
@@ -136,10 +146,10 @@ pub fn shear(
             contact: &F,
             bond: &B,
         ) -> Self::Output {
-            shear_with(self.start, contact, bond, self.observe, self.checkpoints)
+            shear_with(self.start, contact, bond, self.watch, self.checkpoints)
         }
     }
-    with_laws(&scene.contact_law(), scene.bond_law, Shear { start, observe, checkpoints })
+    with_laws(&scene.contact_law(), scene.bond_law, Shear { start, watch, checkpoints })
 }
 
 /// Runs a shear flow without checkpoints (the sweeps).
@@ -152,18 +162,16 @@ fn shear_with<C: ContactLaw + Clone, B: BondLaw + Clone>(
     start: ShearStart<'_>,
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
-    observe: &mut Observer<'_, ShearedBox>,
+    watch: &mut dyn Watch<ShearedBox>,
     checkpoints: &CheckpointWriter,
 ) -> Result<ShearCellResult> {
     let every = checkpoints.options.checkpoint_every;
     let save = &mut |c: &_| checkpoints.save(c);
     match start {
-        ShearStart::Scene(scene) => {
-            Ok(run_shear_cell_with_checkpoints(scene, make_contact, bond_law, observe, every, save)?)
-        }
+        ShearStart::Scene(scene) => Ok(run_shear_cell_watched(scene, make_contact, bond_law, watch, every, save)?),
         ShearStart::Checkpoint { text, origin } => {
             let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) = crate::checkpoint::parse(text, origin)?;
-            resume_shear_cell(checkpoint, make_contact, bond_law, observe, every, save)
+            resume_shear_cell_watched(checkpoint, make_contact, bond_law, watch, every, save)
                 .map_err(|source: ShearCellError| FileError::Resume { origin: origin.to_string(), source })
         }
     }

@@ -109,14 +109,14 @@ pub struct Contacts<C: ContactLaw> {
     /// The spheres whose displacement decides a rebuild of the list (empty: all): a part of a decomposed
     /// domain watches its own spheres and the ghosts that follow their owners, not the rest of a ghost rod,
     /// which stays where the cut found it and is out of reach of every own sphere until the next cut.
+    ///
+    /// There a pair is listed only if one of its spheres is own (the simulation's `owned`, handed to
+    /// [`Contacts::update`]) and both are watched. The loads on a ghost are never used, and a ghost that does
+    /// not follow its owner is not where its owner is (it stays where the cut found it, while an own sphere
+    /// drifts with the mean shear), so it must touch no own sphere. A part's first build (at the cut) lists
+    /// no such pair anyway: a ghost that does not follow is farther than the ghost range, which exceeds the
+    /// list's.
     pub(crate) watched: Vec<bool>,
-    /// In a part of a decomposed domain, its own spheres (empty: all spheres are): a pair is listed only if
-    /// one of its spheres is own and both are watched. The loads on a ghost are never used, and a ghost
-    /// that does not follow its owner is not where its owner is (it stays where the cut found it, while an
-    /// own sphere drifts with the mean shear), so it must touch no own sphere. A part's first build (at the
-    /// cut) lists no such pair anyway: a ghost that does not follow is farther than the ghost range, which
-    /// exceeds the list's.
-    pub(crate) own: Vec<bool>,
     /// The touching pairs and history of the checkpoint this was resumed from, until the next evaluation
     /// (which alone knows which pairs touch): a checkpoint taken before it keeps them.
     resumed: Option<ContactsCheckpoint<C::History>>,
@@ -144,7 +144,6 @@ impl<C: ContactLaw> Contacts<C> {
             partials: Vec::new(),
             walls: WallSets::default(),
             watched: Vec::new(),
-            own: Vec::new(),
             resumed: None,
         }
     }
@@ -191,6 +190,7 @@ impl<C: ContactLaw> Contacts<C> {
         &mut self,
         world: &World<S>,
         bonds: &Bonds<B>,
+        owned: &[bool],
         skin_used: Option<f64>,
     ) -> Result<(), StepError> {
         if self.body_mass.len() != world.spheres.len() {
@@ -209,7 +209,7 @@ impl<C: ContactLaw> Contacts<C> {
             self.old_pairs.extend_from_slice(self.list.pairs());
             std::mem::swap(&mut self.old_history, &mut self.history);
         }
-        self.rebuild(world, bonds)
+        self.rebuild(world, bonds, owned)
     }
 
     /// The pair search range of the neighbour list for spheres of `radii`, m.
@@ -218,12 +218,18 @@ impl<C: ContactLaw> Contacts<C> {
     }
 
     /// Builds the list from scratch and carries the history of `old_pairs` (sorted) to the new slots.
-    fn rebuild<S: Space, B: BondLaw>(&mut self, world: &World<S>, bonds: &Bonds<B>) -> Result<(), StepError> {
+    /// With `watched` (a part of a decomposed domain), only pairs of an `owned` sphere and two watched ones.
+    fn rebuild<S: Space, B: BondLaw>(
+        &mut self,
+        world: &World<S>,
+        bonds: &Bonds<B>,
+        owned: &[bool],
+    ) -> Result<(), StepError> {
         let spheres = &world.spheres;
         let self_contact = self.self_contact;
-        let (own, watched) = (&self.own, &self.watched);
+        let watched = &self.watched;
         let may_touch = |i: usize, j: usize| {
-            if !own.is_empty() && !((own[i] || own[j]) && watched[i] && watched[j]) {
+            if !watched.is_empty() && !((owned[i] || owned[j]) && watched[i] && watched[j]) {
                 return false;
             }
             let (bi, bj) = (spheres.body[i], spheres.body[j]);
@@ -309,7 +315,8 @@ impl<C: ContactLaw> Contacts<C> {
             contacts.old_history = checkpoint.history.clone();
             contacts.resumed = Some(checkpoint);
         }
-        contacts.rebuild(world, bonds)?;
+        // Nothing watched yet: every pair in range (a part's first build lists no pair a later one would not).
+        contacts.rebuild(world, bonds, &[])?;
         Ok(contacts)
     }
 

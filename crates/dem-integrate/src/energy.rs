@@ -115,3 +115,29 @@ impl LedgerSums {
         }
     }
 }
+
+/// The ledger's sums with the kinetic energies of the same bodies, as exact sums: what one part of a
+/// decomposed domain holds of the whole's [`EnergyLedger`]; the parts' merged give the whole's bits.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct EnergySums {
+    /// The ledger's running sums.
+    pub ledger: LedgerSums,
+    /// `sum E_kin^glo` of the bodies (Eq. 14).
+    pub global_kinetic: ExactSum,
+    /// `sum E_kin^loc` of the bodies (Eq. 15).
+    pub local_kinetic: ExactSum,
+}
+
+impl EnergySums {
+    /// Adds another part's sums.
+    pub fn merge(&mut self, other: &EnergySums) {
+        self.ledger.merge(&other.ledger);
+        self.global_kinetic.merge(&other.global_kinetic);
+        self.local_kinetic.merge(&other.local_kinetic);
+    }
+
+    /// The ledger, each sum rounded once.
+    pub fn rounded(&self) -> EnergyLedger {
+        self.ledger.rounded(self.global_kinetic.value(), self.local_kinetic.value())
+    }
+}

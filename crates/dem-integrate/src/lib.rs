@@ -38,7 +38,7 @@ pub use bonds::{Bonds, BondsCheckpoint};
 pub use checkpoint::{Checkpoint, CheckpointError, LedgerSums};
 pub use clump::{Clump, Clumps};
 pub use contacts::{ContactRecord, Contacts, ContactsCheckpoint, SelfContact};
-pub use energy::{EnergyLedger, RodEnergy, rod_energy};
+pub use energy::{EnergyLedger, EnergySums, RodEnergy, rod_energy};
 pub use error::StepError;
 pub use fields::{Fields, GivenSample, Sample};
 pub use guard::Guard;

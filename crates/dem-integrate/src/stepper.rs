@@ -34,8 +34,7 @@ use crate::bonds::Bonds;
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
 use crate::damper_work::{DamperWork, PendingKick, book_contact_dampers};
-use crate::energy::LedgerSums;
-use crate::energy::{EnergyLedger, rod_energy};
+use crate::energy::{EnergyLedger, EnergySums, LedgerSums, rod_energy};
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
@@ -250,13 +249,12 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     /// The energy ledger now (each part an exact sum, rounded once).
     pub fn energy(&self) -> EnergyLedger {
-        let (global_kinetic, local_kinetic) = self.kinetic_sums();
-        self.ledger.rounded(global_kinetic.value(), local_kinetic.value())
+        self.energy_sums().rounded()
     }
 
-    /// The global and local kinetic energies (Eqs. 14–15) of the bodies whose spheres are owned, as exact sums
-    /// over bodies.
-    pub(crate) fn kinetic_sums(&self) -> (ExactSum, ExactSum) {
+    /// The ledger's sums and the global and local kinetic energies (Eqs. 14–15) of the bodies whose spheres
+    /// are owned, as exact sums over bodies: on a part of a decomposed domain its share of the whole's.
+    pub fn energy_sums(&self) -> EnergySums {
         let s = &self.world.spheres;
         let (mut global_kinetic, mut local_kinetic) = (ExactSum::new(), ExactSum::new());
         for body in self.world.bodies.list.iter().filter(|b| self.owned[b.first]) {
@@ -264,7 +262,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             global_kinetic.add(energy.global_kinetic);
             local_kinetic.add(energy.local_kinetic);
         }
-        (global_kinetic, local_kinetic)
+        EnergySums { ledger: self.ledger.clone(), global_kinetic, local_kinetic }
+    }
+
+    /// Which spheres this simulation owns (all, unless it is a part of a decomposed domain, whose ghosts it
+    /// holds beside its own), by index.
+    pub fn owned(&self) -> &[bool] {
+        &self.owned
     }
 
     /// Advances the world by `steps` steps; stops at the first error. The same state, ledger and error as
@@ -523,7 +527,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// (the work of the other bonds' dampers is booked in the kicks) and returns the work dissipated in
     /// contacts over the step.
     fn compute_forces(&mut self, clock: &mut PhaseClock<'_>, skin_used: Option<f64>) -> Result<ExactSum, StepError> {
-        self.contacts.update(&self.world, &self.bonds, skin_used)?;
+        self.contacts.update(&self.world, &self.bonds, &self.owned, skin_used)?;
         clock.charge(Phase::Neighbours);
         // The contact sum sets every sphere's load; bonds and body forces add to it.
         let book_dampers = self.contact_law.has_dissipative_forces() || self.contacts.walls.has_dissipative_forces();

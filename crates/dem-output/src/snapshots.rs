@@ -107,8 +107,14 @@ impl Snapshots {
         self.seen += 1;
     }
 
-    /// Whether the state seen now is written.
-    fn due(&self) -> bool {
+    /// Called at a sample whose state the run did not read (none was due: [`Snapshots::due`]).
+    pub fn pass(&mut self) {
+        debug_assert!(!self.due(), "a snapshot was due");
+        self.seen += 1;
+    }
+
+    /// Whether the state seen next is written.
+    pub fn due(&self) -> bool {
         self.every > 0 && self.seen.is_multiple_of(self.every) && self.error.is_none()
     }
 

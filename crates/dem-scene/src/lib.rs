@@ -33,6 +33,7 @@ pub mod scene_error;
 pub mod shear_bench;
 pub mod shear_cell;
 pub mod shear_checkpoint;
+mod shear_sample;
 pub mod shear_scene;
 pub mod shear_state;
 pub mod stability_map;
@@ -47,16 +48,17 @@ pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialCh
 pub use measure::{angle_of_repose, packing_fraction};
 pub use placement::{Placement, place_kind};
 pub use restitution::RestitutionMeter;
-pub use rod_model::{BondLawChoice, Observer, RodModel};
+pub use rod_model::{BondLawChoice, EverySample, Observer, RodModel, Unwatched, Watch};
 pub use rods::{RodGeometry, push_rod};
 pub use run::{GeneralError, GeneralResult, GeneralSample, general_simulation, run_general};
 pub use scene::{AxisBoundary, Boundaries, GeneralScene, Measurement, ParticleKind};
 pub use scene_error::SceneError;
 pub use shear_bench::{ShearBench, bench_shear_cell};
 pub use shear_cell::{
-    ShearCellResult, build_shear_cell, run_shear_cell, run_shear_cell_with_checkpoints, shear_cell_simulation,
+    ShearCellResult, build_shear_cell, run_shear_cell, run_shear_cell_watched, run_shear_cell_with_checkpoints,
+    shear_cell_simulation,
 };
-pub use shear_checkpoint::{check_shear_checkpoint, resume_shear_cell};
+pub use shear_checkpoint::{check_shear_checkpoint, resume_shear_cell, resume_shear_cell_watched};
 pub use shear_scene::{BoxEdges, SaveError, ShearCellError, ShearCellScene};
 pub use shear_state::{SaveCheckpoint, ShearCheckpoint};
 pub use wall_spec::{WallShapeSpec, WallSpec};

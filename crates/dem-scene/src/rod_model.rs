@@ -1,6 +1,6 @@
 //! What every rod scene chooses, shared by the studies and the general scenes: the rod model (rigid clumps,
 //! or spheres joined by bonds of a material), the bond law, the bonds' optional strength (breakage,
-//! Potyondy & Cundall 2004), and the observer a run calls at its samples.
+//! Potyondy & Cundall 2004), and the observer (or, for shear flows, the watch) a run calls at its samples.
 
 use crate::scene_error::SceneError;
 use dem_bond::{BondLaw, BondStrength};
@@ -12,6 +12,43 @@ use serde::{Deserialize, Serialize};
 /// Called at every sample of a run with the world and what else it may ask of the state: the bond pairs, the
 /// fields for snapshots (progress, snapshots).
 pub type Observer<'a, S> = dyn FnMut(&World<S>, &dyn Sample) + 'a;
+
+/// What a shear flow shows at its samples: each sample's time, and the whole state at the samples it asks
+/// for. A cell decomposed over ranks sums its samples part by part and assembles the whole only when some
+/// rank's watch asks for it (a snapshot or a checkpoint due), so a watch that wants it at every sample costs
+/// an assembly per sample there.
+pub trait Watch<S> {
+    /// Whether the whole is wanted at the next sample.
+    fn wants_whole(&self) -> bool;
+    /// A sample at `time`, s, with the whole when some rank wanted it.
+    fn observe(&mut self, time: f64, whole: Option<(&World<S>, &dyn Sample)>);
+}
+
+/// An [`Observer`] as a [`Watch`] that wants the whole at every sample.
+pub struct EverySample<'a, 'o, S>(pub &'a mut Observer<'o, S>);
+
+impl<S> Watch<S> for EverySample<'_, '_, S> {
+    fn wants_whole(&self) -> bool {
+        true
+    }
+
+    fn observe(&mut self, _time: f64, whole: Option<(&World<S>, &dyn Sample)>) {
+        if let Some((world, sample)) = whole {
+            (self.0)(world, sample);
+        }
+    }
+}
+
+/// A watch that wants nothing (a rank that computes only).
+pub struct Unwatched;
+
+impl<S> Watch<S> for Unwatched {
+    fn wants_whole(&self) -> bool {
+        false
+    }
+
+    fn observe(&mut self, _time: f64, _whole: Option<(&World<S>, &dyn Sample)>) {}
+}
 
 /// How the rods are modelled.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

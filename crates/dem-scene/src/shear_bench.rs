@@ -3,7 +3,8 @@
 //! sphere-steps per second, the stepper's phase breakdown plus the sampling ("analysis"), and a digest of
 //! the final state (so runs on different thread counts can be checked bit for bit).
 
-use crate::shear_cell::{sample, shear_cell_simulation};
+use crate::shear_cell::shear_cell_simulation;
+use crate::shear_sample::{SampleSums, sample};
 use crate::shear_scene::{ShearCellError, ShearCellScene};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -165,10 +166,9 @@ pub fn bench_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
     for _ in 0..steps {
         parts.step()?;
         if parts.steps().is_multiple_of(sample_every) {
-            // The whole is assembled on every rank for a sample, as in a run: timed as a refresh.
-            let simulation = parts.whole()?;
+            // Summed part by part, as in a run (one gather of the parts' sums).
             let sampling = Instant::now();
-            std::hint::black_box(sample(simulation, &frame));
+            std::hint::black_box(parts.sum(|simulation| SampleSums::of(simulation, &frame))?.sample(&frame));
             analysis += sampling.elapsed();
         }
     }

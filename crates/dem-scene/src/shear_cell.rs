@@ -7,9 +7,10 @@
 use crate::budget::{Cost, RunPlan};
 use crate::cell_placement::place_rods;
 use crate::law_choice::contact_advice;
-use crate::rod_model::{Observer, RodModel};
+use crate::rod_model::{EverySample, Observer, RodModel, Watch};
 use crate::rods::push_rod;
 use crate::scene_error::SceneError;
+use crate::shear_sample::{SampleSums, sample};
 use crate::shear_scene::{ShearCellError, ShearCellScene};
 use crate::shear_state::{SaveCheckpoint, ShearCheckpoint};
 use dem_bond::BondLaw;
@@ -17,10 +18,10 @@ use dem_contact::ContactLaw;
 use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::domain::{Distributed, Stepper};
-use dem_integrate::{Guard, Simulation, TimeStepAdvice, World, rod_energy};
+use dem_integrate::{Guard, Simulation, TimeStepAdvice, World};
 use dem_shear::lees_edwards::LeesEdwards;
 use dem_shear::shear_averages::{ShearAverages, ShearSample, Steadiness, WorkBalance, averages, work_balance};
-use dem_shear::stress::{ShearFrame, rod_stress, sphere_virial};
+use dem_shear::stress::ShearFrame;
 use serde::{Deserialize, Serialize};
 
 /// What a shear cell gave.
@@ -140,14 +141,27 @@ pub fn run_shear_cell_with_checkpoints<C: ContactLaw + Clone, B: BondLaw + Clone
     checkpoint_every: usize,
     save: &mut SaveCheckpoint<'_, C::History, B::State>,
 ) -> Result<ShearCellResult, ShearCellError> {
+    run_shear_cell_watched(scene, make_contact, bond_law, &mut EverySample(observe), checkpoint_every, save)
+}
+
+/// [`run_shear_cell_with_checkpoints`] with a [`Watch`]: on ranks, the whole is assembled only at the
+/// samples some rank's watch asks for, or a checkpoint is due.
+pub fn run_shear_cell_watched<C: ContactLaw + Clone, B: BondLaw + Clone>(
+    scene: &ShearCellScene,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    watch: &mut dyn Watch<ShearedBox>,
+    checkpoint_every: usize,
+    save: &mut SaveCheckpoint<'_, C::History, B::State>,
+) -> Result<ShearCellResult, ShearCellError> {
     let scene = &scene.calibrated(make_contact, bond_law)?;
     let (mut simulation, stable_time_step) = shear_cell_simulation(scene, make_contact, bond_law)?;
     let frame = ShearFrame::of_box(&simulation.world.space, scene.shear_rate);
     simulation.prepare()?;
     let samples = vec![sample(&simulation, &frame)];
-    observe(&simulation.world, &simulation);
+    watch.observe(simulation.world.time, Some((&simulation.world, &simulation)));
     let run = ShearRun { scene: scene.clone(), simulation, samples, stable_time_step };
-    run.finish(observe, checkpoint_every, save)
+    run.finish(watch, checkpoint_every, save)
 }
 
 /// A simulation of a sheared box driven by Lees–Edwards images.
@@ -205,7 +219,7 @@ impl<C: ContactLaw + Clone, B: BondLaw + Clone> ShearRun<C, B> {
     /// cell decomposed over them (every rank returns the same result).
     pub(crate) fn finish(
         self,
-        observe: &mut Observer<'_, ShearedBox>,
+        watch: &mut dyn Watch<ShearedBox>,
         checkpoint_every: usize,
         save: &mut SaveCheckpoint<'_, C::History, B::State>,
     ) -> Result<ShearCellResult, ShearCellError> {
@@ -216,11 +230,11 @@ impl<C: ContactLaw + Clone, B: BondLaw + Clone> ShearRun<C, B> {
         match dem_integrate::domain::installed() {
             Some(transport) => {
                 let mut parts = Distributed::new(simulation, &*transport)?;
-                run.finish(&mut parts, observe, checkpoint_every, save)
+                run.finish(&mut parts, watch, checkpoint_every, save)
             }
             None => {
                 let mut simulation = simulation;
-                run.finish(&mut simulation, observe, checkpoint_every, save)
+                run.finish(&mut simulation, watch, checkpoint_every, save)
             }
         }
     }
@@ -239,7 +253,7 @@ impl ShearLoop<'_> {
     fn finish<C: ContactLaw, B: BondLaw>(
         mut self,
         stepper: &mut impl Stepper<ShearedBox, C, B, LeesEdwards>,
-        observe: &mut Observer<'_, ShearedBox>,
+        watch: &mut dyn Watch<ShearedBox>,
         checkpoint_every: usize,
         save: &mut SaveCheckpoint<'_, C::History, B::State>,
     ) -> Result<ShearCellResult, ShearCellError> {
@@ -251,14 +265,20 @@ impl ShearLoop<'_> {
         while stepper.steps() < total_steps {
             stepper.run(crate::run::steps_to_sample(stepper.steps(), sample_every, total_steps))?;
             if stepper.steps().is_multiple_of(sample_every) {
-                let simulation = stepper.whole()?;
-                let s = sample(simulation, frame);
+                // Summed part by part: the whole is read only where a snapshot or a checkpoint wants it.
+                let s = stepper.sum(|simulation| SampleSums::of(simulation, frame))?.sample(frame);
                 if let Some(what) = s.non_finite() {
-                    return Err(ShearCellError::BlownUp { step: simulation.world.step, strain: s.strain, what });
+                    return Err(ShearCellError::BlownUp { step: stepper.steps(), strain: s.strain, what });
                 }
-                observe(&simulation.world, simulation);
                 samples.push(s);
-                if checkpoint_every > 0 && samples.len().is_multiple_of(checkpoint_every) {
+                let checkpoint_due = checkpoint_every > 0 && samples.len().is_multiple_of(checkpoint_every);
+                if !stepper.any(watch.wants_whole() || checkpoint_due)? {
+                    watch.observe(s.time, None);
+                    continue;
+                }
+                let simulation = stepper.whole()?;
+                watch.observe(s.time, Some((&simulation.world, simulation)));
+                if checkpoint_due {
                     let checkpoint = ShearCheckpoint {
                         scene: scene.clone(),
                         stable_time_step: self.stable_time_step,
@@ -300,30 +320,5 @@ impl ShearLoop<'_> {
             work_balance,
             steadiness,
         })
-    }
-}
-
-/// One sample of the cell: stress (per rod and per sphere), energies, contacts.
-pub(crate) fn sample<C: ContactLaw, B: BondLaw>(
-    simulation: &Simulation<ShearedBox, C, B, LeesEdwards>,
-    frame: &ShearFrame,
-) -> ShearSample {
-    let world = &simulation.world;
-    let energy = simulation.energy();
-    let mut fluctuation_energy = 0.0;
-    for (b, body) in world.bodies.list.iter().enumerate() {
-        let fluctuation = frame.fluctuation(&world.body_centre(b), &world.body_velocity(b));
-        fluctuation_energy += 0.5 * body.mass(&world.spheres) * fluctuation.norm_squared()
-            + rod_energy(&world.spheres, body, &world.space).local_kinetic;
-    }
-    ShearSample {
-        strain: frame.shear_rate * world.time,
-        time: world.time,
-        stress: rod_stress(simulation, frame),
-        virial: sphere_virial(simulation, frame),
-        fluctuation_energy,
-        stored_energy: energy.contact_elastic + energy.bond_potential,
-        dissipated: energy.dissipated_contact + energy.dissipated_bond,
-        contacts: simulation.contacts().touching_count(),
     }
 }

@@ -2,7 +2,7 @@
 //! a run of hours survives an interruption. Resuming gives the result the uninterrupted run gives, bit for
 //! bit (the laws are chosen again from the scene; a checkpoint stores data, not code).
 
-use crate::rod_model::Observer;
+use crate::rod_model::{EverySample, Observer, Watch};
 use crate::shear_cell::{ShearCellResult, ShearRun};
 use crate::shear_scene::ShearCellError;
 use crate::shear_state::{SaveCheckpoint, ShearCheckpoint};
@@ -24,7 +24,19 @@ pub fn resume_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
     checkpoint_every: usize,
     save: &mut SaveCheckpoint<'_, C::History, B::State>,
 ) -> Result<ShearCellResult, ShearCellError> {
-    restore(checkpoint, make_contact, bond_law)?.finish(observe, checkpoint_every, save)
+    resume_shear_cell_watched(checkpoint, make_contact, bond_law, &mut EverySample(observe), checkpoint_every, save)
+}
+
+/// [`resume_shear_cell`] with a [`Watch`] (see [`crate::run_shear_cell_watched`]).
+pub fn resume_shear_cell_watched<C: ContactLaw + Clone, B: BondLaw + Clone>(
+    checkpoint: ShearCheckpoint<C::History, B::State>,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    watch: &mut dyn Watch<ShearedBox>,
+    checkpoint_every: usize,
+    save: &mut SaveCheckpoint<'_, C::History, B::State>,
+) -> Result<ShearCellResult, ShearCellError> {
+    restore(checkpoint, make_contact, bond_law)?.finish(watch, checkpoint_every, save)
 }
 
 /// Every check [`resume_shear_cell`] makes before its first step, without stepping.

@@ -1,7 +1,8 @@
 //! A shear flow decomposed over 2 and 3 parts (threads standing in for MPI ranks) gives the one-part run's
 //! state bit for bit: flexible damped rods, rigid clumps, frictional contacts (tangential history that
 //! must follow the pairs across parts), with refreshes (migrations) along the way and the whole read in
-//! the middle, as a sampling run reads it.
+//! the middle, as a run reads it for a snapshot; before it, the stress, virial and energies summed part by
+//! part (as a run samples) give the one-part values' bits.
 //!
 //! The cell is that of `shear_flow.rs` (rods of 6 spheres at solid fraction 0.1) made 3 times taller: 2 x 6
 //! x 2 rod lengths, 165 rods, so that each part holds only some of them (a slab of 12 mm or 18 mm, its rods'
@@ -13,9 +14,10 @@
 use dem_bond::{BondLaw, PotyondyCundall};
 use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
 use dem_core::{BondMaterial, ContactMaterial};
-use dem_integrate::domain::{Distributed, DomainError, InProcess};
+use dem_integrate::EnergySums;
+use dem_integrate::domain::{Distributed, DomainError, InProcess, PartSum};
 use dem_scene::{BoxEdges, RodGeometry, RodModel, ShearCellScene, shear_cell_simulation};
-use dem_shear::{ShearFrame, rod_stress};
+use dem_shear::{ShearFrame, StressSums, VirialSums, rod_stress, rod_stress_sums, sphere_virial_sums};
 
 const ROD: RodGeometry = RodGeometry { spheres: 6, sphere_diameter: 1e-3, density: 2500.0 };
 const STEPS: u64 = 1800;
@@ -44,6 +46,36 @@ fn scene(model: RodModel, friction: f64) -> ShearCellScene {
     }
 }
 
+/// A sample's sums over what one part owns, as a run sums them without the whole.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct PartSample(StressSums, VirialSums, EnergySums);
+
+impl PartSum for PartSample {
+    fn merge(&mut self, other: &Self) {
+        self.0.merge(&other.0);
+        self.1.merge(&other.1);
+        self.2.merge(&other.2);
+    }
+}
+
+impl PartSample {
+    fn of<C: ContactLaw, B: BondLaw>(
+        simulation: &dem_scene::shear_cell::ShearSimulation<C, B>,
+        frame: &ShearFrame,
+    ) -> Self {
+        PartSample(rod_stress_sums(simulation, frame), sphere_virial_sums(simulation, frame), simulation.energy_sums())
+    }
+
+    /// The bits of the stress, the virial and the ledger these sums give.
+    fn bits(&self, frame: &ShearFrame) -> Vec<u64> {
+        let (stress, virial) = (self.0.stress(frame), self.1.virial(frame));
+        let tensors = [stress.kinetic, stress.collisional, virial.kinetic, virial.contact, virial.bond];
+        let mut bits: Vec<u64> = tensors.iter().flat_map(|t| t.iter().map(|v| v.to_bits())).collect();
+        bits.extend(self.2.rounded().terms().iter().map(|v| v.to_bits()));
+        bits
+    }
+}
+
 /// What is compared: the whole checkpoint as text (every state bit), the energy ledger's bits and the
 /// rod stress (from the touching records).
 fn fingerprint<C: ContactLaw, B: BondLaw>(
@@ -67,6 +99,7 @@ where
     one.prepare().unwrap();
     one.run(STEPS / 2).unwrap();
     let middle = fingerprint(&one, &frame);
+    let middle_sums = PartSample::of(&one, &frame).bits(&frame);
     one.run(STEPS / 2).unwrap();
     let end = fingerprint(&one, &frame);
     for parts in [2, 3] {
@@ -79,16 +112,23 @@ where
                         let (simulation, _) = shear_cell_simulation(scene, make_contact, bond_law).unwrap();
                         let mut part = Distributed::new(simulation, &transport).unwrap();
                         part.run(STEPS / 2).unwrap();
+                        // Summed part by part first, as a run samples (without the whole).
+                        let sums = part.sum(|simulation| PartSample::of(simulation, frame)).unwrap().bits(frame);
                         let middle = fingerprint(part.whole().unwrap(), frame);
                         part.run(STEPS / 2).unwrap();
                         let end = fingerprint(part.whole().unwrap(), frame);
-                        (middle, end, part.stats())
+                        (middle, end, part.stats(), sums)
                     })
                 })
                 .collect();
             handles.into_iter().map(|h| h.join().unwrap()).collect()
         });
-        for (rank, (m, e, stats)) in results.iter().enumerate() {
+        for (rank, (m, e, stats, sums)) in results.iter().enumerate() {
+            assert_eq!(
+                sums, &middle_sums,
+                "{:?}, {parts} parts, rank {rank}: the stress, virial or energies summed part by part differ",
+                scene.model
+            );
             assert!(stats.refreshes >= 3, "{parts} parts: too few refreshes to test migration: {stats:?}");
             let total = one.world.spheres.len();
             assert!(stats.ghost_spheres > 0 && stats.own_spheres + stats.ghost_spheres < total, "{total}: {stats:?}");

@@ -22,4 +22,7 @@ pub use lees_edwards::LeesEdwards;
 pub use shear_averages::{ShearAverages, ShearSample, Steadiness, WorkBalance};
 pub use stationarity::Halves;
 pub use statistics::Estimate;
-pub use stress::{ShearFrame, SphereVirial, StressTensor, rod_stress, sphere_virial};
+pub use stress::{
+    ShearFrame, SphereVirial, StressSums, StressTensor, TensorSum, VirialSums, rod_stress, rod_stress_sums,
+    sphere_virial, sphere_virial_sums,
+};

@@ -13,12 +13,15 @@
 //! the virial lacks the clumps' internal constraint forces, which the engine never computes: use the
 //! per-rod form there.
 //!
+//! Each sum is exact ([`ExactSum`]), so that the stress of a domain decomposed over ranks, summed part by
+//! part, has the bits of the whole's.
+//!
 //! In steady shear only `xx, yy, zz` and `xy = yx` are non-zero on average; `tau = -P_xy > 0` for
 //! `gamma_dot > 0`.
 
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{Mat3, Vec3};
+use dem_core::{ExactAccumulator, ExactSum, Mat3, Vec3};
 use dem_geometry::{ShearedBox, Space};
 use dem_integrate::bonds::bond_kinematics;
 use dem_integrate::{Simulation, StepHook};
@@ -88,28 +91,140 @@ impl SphereVirial {
     }
 }
 
+/// A 3×3 tensor as nine exact sums, entry `(r, c)` at `3 r + c`: a stress summed over what each part of a
+/// decomposed domain owns, whose parts merge into the whole's bits.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TensorSum {
+    entries: [ExactSum; 9],
+}
+
+impl TensorSum {
+    /// Adds another part's sum.
+    pub fn merge(&mut self, other: &TensorSum) {
+        self.entries.iter_mut().zip(&other.entries).for_each(|(a, b)| a.merge(b));
+    }
+
+    /// The sum, each entry rounded once, over `volume`.
+    pub fn over(&self, volume: f64) -> Mat3 {
+        Mat3::from_fn(|r, c| self.entries[3 * r + c].value() / volume)
+    }
+}
+
+/// The running form of a [`TensorSum`] for one pass (a register addition per term).
+#[derive(Default)]
+struct TensorAccumulator {
+    entries: [ExactAccumulator; 9],
+}
+
+impl TensorAccumulator {
+    /// Adds `a (x) b`.
+    fn add_outer(&mut self, a: &Vec3, b: &Vec3) {
+        for (k, entry) in self.entries.iter_mut().enumerate() {
+            entry.add(a[k / 3] * b[k % 3]);
+        }
+    }
+
+    /// Adds `(a (x) a) m`.
+    fn add_weighted_square(&mut self, a: &Vec3, m: f64) {
+        for (k, entry) in self.entries.iter_mut().enumerate() {
+            entry.add(a[k / 3] * a[k % 3] * m);
+        }
+    }
+
+    fn sum(self) -> TensorSum {
+        TensorSum { entries: self.entries.map(ExactAccumulator::sum) }
+    }
+}
+
+/// The per-rod stress's sums over what a simulation owns (all of it, or one part's share), before the
+/// volume: `sum m v' (x) v'` and `sum r (x) F`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StressSums {
+    pub kinetic: TensorSum,
+    pub collisional: TensorSum,
+}
+
+impl StressSums {
+    /// Adds another part's sums.
+    pub fn merge(&mut self, other: &StressSums) {
+        self.kinetic.merge(&other.kinetic);
+        self.collisional.merge(&other.collisional);
+    }
+
+    /// The stress of the frame's volume, Pa.
+    pub fn stress(&self, frame: &ShearFrame) -> StressTensor {
+        StressTensor { kinetic: self.kinetic.over(frame.volume), collisional: self.collisional.over(frame.volume) }
+    }
+}
+
+/// The per-sphere virial's sums over what a simulation owns, before the volume.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct VirialSums {
+    pub kinetic: TensorSum,
+    pub contact: TensorSum,
+    pub bond: TensorSum,
+}
+
+impl VirialSums {
+    /// Adds another part's sums.
+    pub fn merge(&mut self, other: &VirialSums) {
+        self.kinetic.merge(&other.kinetic);
+        self.contact.merge(&other.contact);
+        self.bond.merge(&other.bond);
+    }
+
+    /// The virial of the frame's volume, Pa.
+    pub fn virial(&self, frame: &ShearFrame) -> SphereVirial {
+        SphereVirial {
+            kinetic: self.kinetic.over(frame.volume),
+            contact: self.contact.over(frame.volume),
+            bond: self.bond.over(frame.volume),
+        }
+    }
+}
+
 /// The per-rod stress of the simulation's present state (contacts of its last force evaluation).
 pub fn rod_stress<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     simulation: &Simulation<S, C, B, H>,
     frame: &ShearFrame,
 ) -> StressTensor {
+    rod_stress_sums(simulation, frame).stress(frame)
+}
+
+/// The per-rod stress's exact sums over the bodies the simulation owns and their contacts. A contact's
+/// `r_pq (x) F` is booked as three terms, each by the owner of what it needs: `d_ij (x) F` with the pair
+/// (sphere `i`'s owner, as the energies book it), `(X_p - x_i) (x) F` with rod `p` and `-(X_q - x_j) (x) F`
+/// with rod `q` (a body is owned whole, and an own sphere's part holds every pair it touches), so that no
+/// part needs the centre of a rod it does not own.
+pub fn rod_stress_sums<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+    simulation: &Simulation<S, C, B, H>,
+    frame: &ShearFrame,
+) -> StressSums {
     let world = &simulation.world;
-    let s = &world.spheres;
-    let centres: Vec<Vec3> = (0..world.bodies.len()).map(|b| world.body_centre(b)).collect();
-    let mut kinetic = Mat3::zeros();
-    for (b, body) in world.bodies.list.iter().enumerate() {
+    let (s, owned) = (&world.spheres, simulation.owned());
+    let own_body = |body: &dem_core::Body| owned[body.first];
+    let centres: Vec<Vec3> = (world.bodies.list.iter().enumerate())
+        .map(|(b, body)| if own_body(body) { world.body_centre(b) } else { Vec3::zeros() })
+        .collect();
+    let mut kinetic = TensorAccumulator::default();
+    for (b, body) in world.bodies.list.iter().enumerate().filter(|(_, body)| own_body(body)) {
         let fluctuation = frame.fluctuation(&centres[b], &world.body_velocity(b));
-        kinetic += fluctuation * fluctuation.transpose() * body.mass(s);
+        kinetic.add_weighted_square(&fluctuation, body.mass(s));
     }
-    let mut collisional = Mat3::zeros();
+    let mut collisional = TensorAccumulator::default();
     for contact in simulation.touching() {
         let (i, j) = (contact.i as usize, contact.j as usize);
-        let (p, q) = (s.body[i] as usize, s.body[j] as usize);
-        let branch = contact.displacement + world.space.displacement(&centres[p], &s.position[i])
-            - world.space.displacement(&centres[q], &s.position[j]);
-        collisional += branch * contact.force.transpose();
+        if owned[i] {
+            let p = s.body[i] as usize;
+            collisional.add_outer(&contact.displacement, &contact.force);
+            collisional.add_outer(&world.space.displacement(&centres[p], &s.position[i]), &contact.force);
+        }
+        if owned[j] {
+            let q = s.body[j] as usize;
+            collisional.add_outer(&-world.space.displacement(&centres[q], &s.position[j]), &contact.force);
+        }
     }
-    StressTensor { kinetic: kinetic / frame.volume, collisional: collisional / frame.volume }
+    StressSums { kinetic: kinetic.sum(), collisional: collisional.sum() }
 }
 
 /// The per-sphere virial of the simulation's present state: sphere fluctuations, the contacts of the last
@@ -118,18 +233,29 @@ pub fn sphere_virial<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     simulation: &Simulation<S, C, B, H>,
     frame: &ShearFrame,
 ) -> SphereVirial {
+    sphere_virial_sums(simulation, frame).virial(frame)
+}
+
+/// The per-sphere virial's exact sums over the spheres the simulation owns, the pairs booked with them
+/// (sphere `i`'s owner) and the bonds of its rods.
+pub fn sphere_virial_sums<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+    simulation: &Simulation<S, C, B, H>,
+    frame: &ShearFrame,
+) -> VirialSums {
     let world = &simulation.world;
-    let s = &world.spheres;
-    let mut kinetic = Mat3::zeros();
-    for k in 0..s.len() {
-        let fluctuation = frame.fluctuation(&s.position[k], &s.velocity[k]);
-        kinetic += fluctuation * fluctuation.transpose() * s.mass[k];
+    let (s, owned) = (&world.spheres, simulation.owned());
+    let mut kinetic = TensorAccumulator::default();
+    for k in (0..s.len()).filter(|&k| owned[k]) {
+        kinetic.add_weighted_square(&frame.fluctuation(&s.position[k], &s.velocity[k]), s.mass[k]);
     }
-    let contact = simulation.touching().fold(Mat3::zeros(), |sum, c| sum + c.displacement * c.force.transpose());
+    let mut contact = TensorAccumulator::default();
+    for c in simulation.touching().filter(|c| owned[c.i as usize]) {
+        contact.add_outer(&c.displacement, &c.force);
+    }
     let bonds = &simulation.bonds;
-    let mut bond = Mat3::zeros();
+    let mut bond = TensorAccumulator::default();
     for (b, &(i, j)) in bonds.pairs.iter().enumerate() {
-        if bonds.broken[b] {
+        if bonds.broken[b] || !owned[i as usize] {
             continue;
         }
         // Time step zero: the stored loads are returned without an increment (dampers see the present
@@ -138,8 +264,8 @@ pub fn sphere_virial<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
         let response = simulation.bond_law.evaluate(&bonds.properties[b], &kinematics, &mut bonds.states[b].clone());
         if !response.broken {
             // The law's `d = x_j - x_i`; the virial's branch vector is `x_i - x_j`.
-            bond -= kinematics.displacement * response.force_on_i.transpose();
+            bond.add_outer(&-kinematics.displacement, &response.force_on_i);
         }
     }
-    SphereVirial { kinetic: kinetic / frame.volume, contact: contact / frame.volume, bond: bond / frame.volume }
+    VirialSums { kinetic: kinetic.sum(), contact: contact.sum(), bond: bond.sum() }
 }

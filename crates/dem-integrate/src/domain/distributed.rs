@@ -20,17 +20,18 @@ use super::migrate::migrate;
 use super::part_state::{PartState, assemble};
 use super::slabs::{DomainError, Slabs};
 use super::split::{PartMap, split};
+use super::stepper::PartSum;
 use super::transport::Transport;
 use crate::checkpoint::Checkpoint;
 use crate::contacts::ContactRecord;
-use crate::energy::LedgerSums;
+use crate::energy::EnergySums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
 use crate::stepper::{Drifted, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
-use dem_core::{ExactSum, Vec3};
+use dem_core::Vec3;
 use dem_geometry::{SkinProbe, Space};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
@@ -49,7 +50,7 @@ struct Status {
     /// shear, m² ([`SkinProbe`]).
     moved: (f64, f64),
     /// On the guard's steps: the part's ledger and kinetic sums.
-    energy: Option<(LedgerSums, ExactSum, ExactSum)>,
+    energy: Option<EnergySums>,
 }
 
 /// How far two spheres may close in between two refreshes of the parts (the skin of the ghost range): one
@@ -209,7 +210,6 @@ where
         let mut watched = map.owned.clone();
         map.receives.iter().flatten().for_each(|&k| watched[k as usize] = true);
         simulation.contacts.watched = watched;
-        simulation.contacts.own = map.owned.clone();
         self.attach_walls(&mut simulation)?;
         // Ghosts are not integrated: the kicks skip spheres of zero inverse mass.
         for (k, _) in map.owned.iter().enumerate().filter(|(_, own)| !**own) {
@@ -314,8 +314,7 @@ where
             && step.is_multiple_of(self.guard.energy_check_interval.max(1))
             && self.whole.initial_total.is_some_and(|e| e > 0.0);
         if check_energy {
-            let (global, local) = self.part.kinetic_sums();
-            status.energy = Some((self.part.ledger.clone(), global, local));
+            status.energy = Some(self.part.energy_sums());
         }
         let gather = Instant::now();
         let all = self.gather_status(&status)?;
@@ -335,13 +334,9 @@ where
             });
         }
         if check_energy {
-            let (mut ledger, mut global, mut local) = (LedgerSums::default(), ExactSum::new(), ExactSum::new());
-            for (l, g, k) in all.iter().filter_map(|s| s.energy.as_ref()) {
-                ledger.merge(l);
-                global.merge(g);
-                local.merge(k);
-            }
-            let energy = ledger.rounded(global.value(), local.value()).total();
+            let mut sums = EnergySums::default();
+            all.iter().filter_map(|s| s.energy.as_ref()).for_each(|e| sums.merge(e));
+            let energy = sums.rounded().total();
             let (factor, initial) =
                 (self.guard.energy_growth_factor.unwrap_or(f64::INFINITY), self.whole.initial_total.unwrap_or(0.0));
             let bound = factor * initial;
@@ -457,7 +452,8 @@ where
         let start = Instant::now();
         let part = self.part.checkpoint();
         let records = self.part.contacts.touching_records();
-        let state = PartState::of(&part, &self.map, &records, self.part.kinetic_sums());
+        let energy = self.part.energy_sums();
+        let state = PartState::of(&part, &self.map, &records, (energy.global_kinetic, energy.local_kinetic));
         let bytes = postcard::to_stdvec(&state).expect("a part's state serialises");
         self.count_gather(bytes.len());
         let states = self
@@ -497,6 +493,31 @@ where
             self.view = Some(view);
         }
         Ok(self.view.as_ref().expect("just built"))
+    }
+
+    /// `of` each part's simulation, merged over the parts in rank order (collective: one gather); the same
+    /// on every part, and, for a [`PartSum`] of exact sums, the same bits as `of` the whole.
+    pub fn sum<R: PartSum>(&mut self, of: impl FnOnce(&Simulation<S, C, B, H>) -> R) -> Result<R, StepError> {
+        let step = self.part.world.step;
+        let mine = of(&self.part);
+        let bytes = postcard::to_stdvec(&mine).expect("a part's sum serialises");
+        self.count_gather(bytes.len());
+        let gather = Instant::now();
+        let all = self.transport.all_gather(&bytes);
+        self.stats.gather_time += gather.elapsed();
+        let mut sum: Option<R> = None;
+        for (rank, bytes) in all.iter().enumerate() {
+            let part: R = postcard::from_bytes(bytes).map_err(|e| StepError::Rank {
+                step,
+                rank,
+                message: format!("unreadable sum: {e}"),
+            })?;
+            match &mut sum {
+                None => sum = Some(part),
+                Some(sum) => sum.merge(&part),
+            }
+        }
+        Ok(sum.unwrap_or(mine))
     }
 
     /// The whole as a checkpoint (collective), to resume on any number of parts.

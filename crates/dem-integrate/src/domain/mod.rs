@@ -21,5 +21,5 @@ pub use distributed::{Distributed, DomainStats, ghost_range, initial_slabs};
 pub use part_state::{PartState, assemble};
 pub use slabs::{BINS, Census, DomainError, Extents, Reach, Slabs};
 pub use split::{PartMap, split};
-pub use stepper::{Stepper, install, installed};
+pub use stepper::{PartSum, Stepper, install, installed};
 pub use transport::{Alone, InProcess, Transport};

@@ -1,5 +1,6 @@
 //! What a scene's run loop steps: a [`Simulation`] on one part, or a [`Distributed`] part of one, behind one
-//! trait, so that the loops (shear flows, general scenes) are written once; and the transport a front end
+//! trait, so that the loops (shear flows, general scenes) are written once, with what they sample summed part
+//! by part ([`PartSum`]) or read from the whole; and the transport a front end
 //! installs for the runs of this thread (`mpirun` of a binary built with MPI).
 
 use super::distributed::Distributed;
@@ -10,8 +11,17 @@ use crate::stepper::Simulation;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_geometry::Space;
+use serde::de::DeserializeOwned;
+use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::rc::Rc;
+
+/// A sum over what a simulation owns (its spheres, bodies and the pairs booked with them) that merges, part
+/// by part, into the whole's to the bit: exact sums ([`dem_core::ExactSum`]) and counts.
+pub trait PartSum: Serialize + DeserializeOwned {
+    /// Adds another part's sum.
+    fn merge(&mut self, other: &Self);
+}
 
 /// Steps a simulation, and shows the whole of it.
 pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
@@ -23,6 +33,12 @@ pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
     fn steps(&self) -> u64;
     /// The whole simulation now (collective on a decomposed domain).
     fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError>;
+    /// `of` the simulation, or of each part merged over the parts, the same on every part (collective on a
+    /// decomposed domain): a sample without the whole.
+    fn sum<R: PartSum>(&mut self, of: impl FnOnce(&Simulation<S, C, B, H>) -> R) -> Result<R, StepError>;
+    /// Whether `wanted` holds on any part (collective on a decomposed domain): every part then reads the
+    /// whole if one asks for it.
+    fn any(&mut self, wanted: bool) -> Result<bool, StepError>;
 }
 
 impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Stepper<S, C, B, H> for Simulation<S, C, B, H> {
@@ -40,6 +56,14 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Stepper<S, C, B, H> fo
 
     fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError> {
         Ok(self)
+    }
+
+    fn sum<R: PartSum>(&mut self, of: impl FnOnce(&Simulation<S, C, B, H>) -> R) -> Result<R, StepError> {
+        Ok(of(self))
+    }
+
+    fn any(&mut self, wanted: bool) -> Result<bool, StepError> {
+        Ok(wanted)
     }
 }
 
@@ -65,6 +89,24 @@ where
 
     fn whole(&mut self) -> Result<&Simulation<S, C, B, H>, StepError> {
         Distributed::whole(self)
+    }
+
+    fn sum<R: PartSum>(&mut self, of: impl FnOnce(&Simulation<S, C, B, H>) -> R) -> Result<R, StepError> {
+        Distributed::sum(self, of)
+    }
+
+    fn any(&mut self, wanted: bool) -> Result<bool, StepError> {
+        Distributed::sum(self, |_| AnyPart(wanted)).map(|any| any.0)
+    }
+}
+
+/// Whether any part wants something.
+#[derive(Serialize, Deserialize)]
+struct AnyPart(bool);
+
+impl PartSum for AnyPart {
+    fn merge(&mut self, other: &Self) {
+        self.0 |= other.0;
     }
 }
 
