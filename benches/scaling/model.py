@@ -12,9 +12,10 @@ L / reach ranks), L from N = phi L^3 / v_sphere.
   status    alpha log2 P (one small all-gather per step)
   refresh   t_m n (1 + g) / R: the bodies migrate (the work of one part's held spheres, t_m each) every R
             steps (the parts are refreshed when fluctuations could have used up the ghost margin)
-  reading   t_a N / S: each sample of the stress (every S steps) assembles the whole on every rank, O(N)
-            ("today"), or none of that when a sample is summed part by part ("parts' sums", not built yet)
-usage: model.py [t_c_ns] [t_m_ns] [R_steps] [t_a_ns] [S_steps] [alpha_us] [beta_ns_per_byte]
+  sampling  every S steps a sample of the stress: summed part by part ("parts' sums", since 2026-12-24),
+            (alpha log2 P + P b_s beta) / S for the gather of every part's sums (b_s bytes each) to all;
+            or, as before, assembling the whole on every rank ("whole assembled"), t_a N / S, O(N)
+usage: model.py [t_c_ns] [t_m_ns] [R_steps] [t_a_ns] [S_steps] [alpha_us] [beta_ns_per_byte] [b_s_bytes]
 """
 import math
 import sys
@@ -27,6 +28,7 @@ t_a = float(a[3]) * 1e-9 if len(a) > 3 else 2.0e-6  # s per sphere (whole) of as
 S = float(a[4]) if len(a) > 4 else 278.0  # steps between samples (the bench scenes' 0.01 strain)
 alpha = float(a[5]) * 1e-6 if len(a) > 5 else 40e-6  # s per message round (measured, shared memory here)
 beta = float(a[6]) * 1e-9 if len(a) > 6 else 1.0e-9  # s per byte (measured here)
+b_s = float(a[7]) if len(a) > 7 else 4000.0  # bytes of one part's sample sums (measured)
 k_g = 0.66  # a held ghost costs 0.66 of an own sphere (measured: 200k spheres, 2 ranks)
 d, phi, rod, w = 1e-3, 0.1, 6e-3, 1.5e-3  # sphere diameter, solid fraction, rod length, ghost range (m)
 v_sphere = math.pi / 6 * d**3
@@ -45,8 +47,11 @@ def step_time(n_total, p, reading):
     exchange = 26 * alpha + 72 * followers * beta
     status = alpha * math.log2(p)
     refresh = t_m * n * (1 + ghosts) / R
-    read = t_a * n_total / S if reading == "today" else 0.0
-    return compute + exchange + status + refresh + read
+    if reading == "whole assembled":
+        sample = t_a * n_total / S
+    else:
+        sample = (alpha * math.log2(p) + p * b_s * beta) / S
+    return compute + exchange + status + refresh + sample
 
 
 def efficiency(n_total, p, reading):
@@ -64,12 +69,12 @@ def pays_off(p, reading, target):
 
 print(
     f"t_c = {t_c * 1e9:.0f} ns, t_m = {t_m * 1e9:.0f} ns every {R:.0f} steps, t_a = {t_a * 1e9:.0f} ns every {S:.0f} "
-    f"steps, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B"
+    f"steps, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B, b_s = {b_s:.0f} B"
 )
 print("| ranks | samples | E at 10^6 | E at 10^8 | spheres for E >= 0.5 | spheres for E >= 0.8 |")
 print("|---|---|---|---|---|---|")
 for p in (64, 512, 4096):
-    for reading in ("today", "parts' sums"):
+    for reading in ("whole assembled", "parts' sums"):
         e6, e8 = efficiency(1e6, p, reading), efficiency(1e8, p, reading)
         half, most = pays_off(p, reading, 0.5), pays_off(p, reading, 0.8)
         show = lambda n: "never" if math.isinf(n) else f"{n:.1e}"

@@ -52,11 +52,28 @@ use rayon::prelude::*;
 const PARALLEL_GRAIN: usize = 1024;
 
 /// What the first part of a step leaves for the rest: whether every sphere moved is finite, and the
-/// neighbour list's skin used if the drift measured it.
+/// neighbour list's skin used if the drift measured it. On a part of a decomposed domain (a list that
+/// watches only some spheres) the drift measures only the own spheres, and leaves the skin to the part,
+/// which measures its ghosts as it moves them: `skin_top` holds the own spheres' two largest squared
+/// displacements since the list's build, `moved` those since the parts' last refresh ([`RefreshWatch`]).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Drifted {
     pub(crate) finite: bool,
     pub(crate) skin_used: Option<f64>,
+    pub(crate) skin_top: Option<(f64, f64)>,
+    pub(crate) moved: Option<(f64, f64)>,
+}
+
+/// What a part of a decomposed domain watches besides its list: its own spheres' displacements since the
+/// parts were last refreshed, measured by the drift as it moves them.
+#[derive(Clone, Debug)]
+pub(crate) struct RefreshWatch {
+    /// Positions at the refresh (all the part's spheres; only own ones are measured), m.
+    pub(crate) reference: Vec<Vec3>,
+    /// How far the images had slid then, m.
+    pub(crate) sliding: f64,
+    /// The range of the pairs the ghosts are kept for (the ghost range), m.
+    pub(crate) range: f64,
 }
 
 /// A simulation: the caller's world, the laws, the bonds, and the stepper's own bookkeeping.
@@ -101,6 +118,8 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     /// Whether the spheres' second half kick of the last step is still to be applied (only between the steps
     /// of one [`Simulation::run`]: never when a call returns).
     pub(crate) kick_pending: bool,
+    /// On a part of a decomposed domain: what its drift measures for the parts' refresh rule.
+    pub(crate) refresh_watch: Option<RefreshWatch>,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -163,6 +182,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             partials: Vec::new(),
             damper_work: DamperWork::default(),
             kick_pending: false,
+            refresh_watch: None,
         }
     }
 
@@ -335,7 +355,14 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let measure_skin = self.clumps.list.is_empty() && !self.hook.moves_spheres();
         let pass = if self.kick_pending { Pass::Fused } else { Pass::KickDrift };
         self.kick_pending = false;
-        let (finite, skin_used) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
+        let (finite, skin_top, moved) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
+        // A part's list watches ghosts too, which the part measures once it has moved them.
+        let skin_used = match skin_top {
+            Some(top) if self.contacts.watched.is_empty() => {
+                self.contacts.list().skin_probe(&self.world.space, self.world.spheres.len()).map(|p| p.skin_used(top))
+            }
+            _ => None,
+        };
         clock.charge(Phase::Integration);
         let orientations = self.tracks_orientations();
         let finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && finite;
@@ -345,7 +372,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
-        Ok(Drifted { finite, skin_used })
+        Ok(Drifted { finite, skin_used, skin_top, moved })
     }
 
     /// The rest of a step after [`Simulation::drift_half`]: the loads at the new positions, the second half
@@ -393,7 +420,16 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// else moves a sphere before the forces. Returns whether every sphere it moved is finite, and the skin
     /// used if it measured it; a fused pass that finds the last step's kick not finite returns that step's
     /// error, as the step would have.
-    fn kick_pass(&mut self, h: f64, pass: Pass, measure_skin: bool) -> Result<(bool, Option<f64>), StepError> {
+    /// On a part of a decomposed domain (a list watching only some spheres) a drift measures the own spheres
+    /// only, and also their displacements since the parts' last refresh ([`RefreshWatch`]); it returns the
+    /// two largest squared displacements of each measure instead of the skin used.
+    #[allow(clippy::type_complexity)]
+    fn kick_pass(
+        &mut self,
+        h: f64,
+        pass: Pass,
+        measure_skin: bool,
+    ) -> Result<(bool, Option<(f64, f64)>, Option<(f64, f64)>), StepError> {
         let damped = self.bonds.damped();
         let dt = self.time_step;
         let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
@@ -401,10 +437,11 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let drift = Drift { dt, space: &self.world.space, turn_orientations: self.tracks_orientations() };
         let s = &mut self.world.spheres;
         let n = s.len();
-        let probe = match pass {
-            Pass::KickDrift | Pass::Fused if measure_skin => self.contacts.list().skin_probe(drift.space, n),
-            _ => None,
-        };
+        let drifts = measure_skin && pass != Pass::Kick;
+        let probe = if drifts { self.contacts.list().skin_probe(drift.space, n) } else { None };
+        let refresh = (self.refresh_watch.as_ref().filter(|_| drifts))
+            .map(|w| SkinProbe::since(drift.space, &w.reference, w.sliding, w.range));
+        let (owned, own_only) = (&self.owned, !self.contacts.watched.is_empty());
         let (force, torque) = (&s.force, &s.torque);
         // Written only with dampers; sized once (8 bytes per sphere, twice for a fused pass's two kicks).
         let (sphere_work, synced_work) = self.damper_work.scratch(n);
@@ -418,13 +455,20 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         };
         let chunk_of = |chunk: usize, len: usize| chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + len;
         let measure = |range: std::ops::Range<usize>, positions: &[Vec3]| {
-            let mut top = (0.0, 0.0);
+            let (mut top, mut moved) = ((0.0, 0.0), (0.0, 0.0));
             if let Some(probe) = &probe {
-                for (k, x) in range.zip(positions) {
-                    top = SkinProbe::insert(top, probe.displacement_squared(drift.space, k, x));
+                for (k, x) in range.clone().zip(positions) {
+                    if !own_only || owned[k] {
+                        top = SkinProbe::insert(top, probe.displacement_squared(drift.space, k, x));
+                    }
                 }
             }
-            top
+            if let Some(refresh) = &refresh {
+                for (k, x) in range.zip(positions).filter(|(k, _)| owned[*k]) {
+                    moved = SkinProbe::insert(moved, refresh.displacement_squared(drift.space, k, x));
+                }
+            }
+            (top, moved)
         };
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)
@@ -442,7 +486,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                 let finite = kick_chunk(&mut state, &loads, work, h, (pass != Pass::Kick).then_some(&drift));
                 // The skin in a loop of its own over the chunk's positions, still in cache: in the loop of
                 // the kick it cost more than a pass of its own over all spheres.
-                ChunkOutcome { finite, top: measure(range, state.positions), stopped: false }
+                let (top, moved) = measure(range, state.positions);
+                ChunkOutcome { finite, top, moved, stopped: false }
             })
             .collect_into_vec(&mut self.partials);
         if self.partials.iter().any(|outcome| outcome.stopped) {
@@ -465,8 +510,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     };
                     let work = &mut sphere_work[range.clone()];
                     let finite = kick_chunk(&mut state, &loads, work, h, Some(&drift));
-                    self.partials[chunk] =
-                        ChunkOutcome { finite, top: measure(range, state.positions), stopped: false };
+                    let (top, moved) = measure(range, state.positions);
+                    self.partials[chunk] = ChunkOutcome { finite, top, moved, stopped: false };
                 }
             }
         }
@@ -483,10 +528,12 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             self.ledger.dissipated_bond.merge(&work.negated());
         }
         let finite = self.partials.iter().all(|outcome| outcome.finite);
-        let skin_used = probe.map(|probe| {
-            probe.skin_used(self.partials.iter().fold((0.0, 0.0), |top, outcome| SkinProbe::merge(top, outcome.top)))
-        });
-        Ok((finite, skin_used))
+        let tops = |of: fn(&ChunkOutcome) -> (f64, f64)| {
+            self.partials.iter().fold((0.0, 0.0), |top, outcome| SkinProbe::merge(top, of(outcome)))
+        };
+        let skin_top = probe.map(|_| tops(|outcome| outcome.top));
+        let moved = refresh.map(|_| tops(|outcome| outcome.moved));
+        Ok((finite, skin_top, moved))
     }
 
     /// Books the contact dampers' work on the spheres over `span` of the velocities now: after a step's

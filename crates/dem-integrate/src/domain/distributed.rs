@@ -2,16 +2,22 @@
 //! and the ghosts around them, and the parts together give the one-part run's bits.
 //!
 //! One step of a part: the first half kick and drift of its own spheres and clumps ([`Simulation`]'s own),
-//! then the ghosts' positions, velocities, spins and orientations set to their owners' (one exchange: ghosts
-//! are never integrated), then the loads, the second half kick and the guard, then one gather of a small status: the first non-finite
-//! own sphere (the lowest global index wins, as on one part), the energy sums on the guard's steps, and how
-//! far the own spheres have moved since the last refresh. When they could have used up the margin, the parts
-//! are refreshed (the Verlet list's rule with the margin as its skin, `dem_geometry::verlet`: the two largest
-//! displacements apart from the mean shear, whose own drift is along x, an axis never cut, and changes no
-//! pair's distance much within the ghost range): cut again from a census of their spheres (rebalanced by sphere count), each part's own bodies
-//! sent to the parts that need them (`migrate`: work and memory of one part, not of the whole). When the
-//! whole is read ([`Distributed::whole`]), each part hands its own state to all ([`PartState`]) and each
-//! assembles the whole; the parts go on as they were.
+//! then the ghosts' positions, velocities and spins set to their owners' (one exchange: ghosts
+//! are never integrated), then the loads, the second half kick and the guard, then one gather of a small
+//! status: the first non-finite own sphere (the lowest global index wins, as on one part), the energy sums
+//! on the guard's steps, and how far the own spheres have moved since the last refresh. The drift measures
+//! the own spheres' displacements as it moves them (since the list's build, and since the refresh), the
+//! exchange the followers' as it writes them, so no pass over the spheres is spent on either (with clumps,
+//! which their own pass moves, the list and the refresh rule measure in passes of their own). When they
+//! could have used up the margin, the parts are refreshed (the Verlet list's rule with the margin as its
+//! skin, `dem_geometry::verlet`: the two largest displacements apart from the mean shear, whose own drift is
+//! along x, an axis never cut, and changes no pair's distance much within the ghost range): cut again from a
+//! census of their spheres (rebalanced by sphere count), each part's own bodies sent to the parts that need
+//! them (`migrate`: work and memory of one part, not of the whole).
+//!
+//! What is sampled is summed part by part ([`Distributed::sum`], exact sums, one gather); when the whole is
+//! read ([`Distributed::whole`]: a snapshot, a checkpoint), each part hands its own state to all
+//! ([`PartState`]) and each assembles the whole; the parts go on as they were.
 //!
 //! Energies and the ledger are exact sums ([`dem_core::ExactSum`]): each part books its own spheres, rods and
 //! the pairs whose first sphere it owns, and the parts' sums add to the whole's bits.
@@ -28,7 +34,7 @@ use crate::energy::EnergySums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
-use crate::stepper::{Drifted, Simulation};
+use crate::stepper::{Drifted, RefreshWatch, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::Vec3;
@@ -137,9 +143,6 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     walls: crate::walls::WallSets,
     part: Simulation<S, C, B, H>,
     map: PartMap,
-    /// Own spheres' positions at the last refresh, and how far the images had slid then, m.
-    reference: Vec<Vec3>,
-    reference_sliding: f64,
     /// The ghost range beyond contact: how far two spheres may close in between refreshes, m.
     margin: f64,
     parts: usize,
@@ -174,8 +177,6 @@ where
             walls: simulation.contacts.walls.clone(),
             part: simulation,
             map: PartMap::default(),
-            reference: Vec::new(),
-            reference_sliding: 0.0,
             margin,
             parts: transport.parts(),
             view: None,
@@ -216,8 +217,11 @@ where
             simulation.inverse_mass[k] = 0.0;
             simulation.inverse_inertia[k] = 0.0;
         }
-        self.reference = simulation.world.spheres.position.clone();
-        self.reference_sliding = simulation.world.space.image_sliding();
+        simulation.refresh_watch = Some(RefreshWatch {
+            reference: simulation.world.spheres.position.clone(),
+            sliding: simulation.world.space.image_sliding(),
+            range: self.reach(),
+        });
         let own = map.own_per_part[self.transport.rank()];
         let total: usize = map.own_per_part.iter().sum();
         let mean = total as f64 / self.parts as f64;
@@ -289,12 +293,21 @@ where
         self.view = None;
         let mut times = self.phase_times;
         let mut clock = PhaseClock::start(&mut times);
-        // The ghosts' refresh moves spheres: the list measures its skin itself.
-        let drifted = self.part.drift_half(&mut clock).map(|drifted| Drifted { skin_used: None, ..drifted });
+        // The drift measures the own spheres' displacements, the exchange the followers' as it moves them:
+        // the list's skin is the two merged (without the drift's measure, the list measures it itself).
+        let drifted = self.part.drift_half(&mut clock);
         let exchange = Instant::now();
-        self.exchange_ghosts();
+        let followers = self.exchange_ghosts();
         self.stats.exchange_time += exchange.elapsed();
         clock.restart();
+        let drifted = drifted.map(|drifted| {
+            let n = self.part.world.spheres.len();
+            let probe = self.part.contacts.list().skin_probe(&self.part.world.space, n);
+            let skin_used =
+                (drifted.skin_top.zip(probe)).map(|(own, probe)| probe.skin_used(SkinProbe::merge(own, followers)));
+            Drifted { skin_used, ..drifted }
+        });
+        let moved = drifted.as_ref().ok().and_then(|drifted| drifted.moved);
         let outcome = drifted.and_then(|drifted| self.part.force_half(&mut clock, drifted, false));
         times.steps += 1;
         self.phase_times = times;
@@ -304,11 +317,7 @@ where
             Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
             Err(other) => status.failed = Some(other.to_string()),
         }
-        let (space, positions) = (&self.part.world.space, &self.part.world.spheres.position);
-        let probe = SkinProbe::since(space, &self.reference, self.reference_sliding, self.reach());
-        status.moved = (0..positions.len())
-            .filter(|&k| self.map.owned[k])
-            .fold((0.0, 0.0), |top, k| SkinProbe::insert(top, probe.displacement_squared(space, k, &positions[k])));
+        status.moved = moved.unwrap_or_else(|| self.moved_since_refresh());
         let step = self.part.world.step;
         let check_energy = self.guard.energy_growth_factor.is_some()
             && step.is_multiple_of(self.guard.energy_check_interval.max(1))
@@ -345,8 +354,7 @@ where
             }
         }
         let moved = all.iter().fold((0.0, 0.0), |top, s| SkinProbe::merge(top, s.moved));
-        let probe = SkinProbe::since(&self.part.world.space, &self.reference, self.reference_sliding, self.reach());
-        if probe.skin_used(moved) >= self.margin {
+        if self.refresh_probe().skin_used(moved) >= self.margin {
             self.refresh().map_err(|e| StepError::Rank {
                 step,
                 rank: self.transport.rank(),
@@ -354,6 +362,22 @@ where
             })?;
         }
         Ok(())
+    }
+
+    /// The probe of the own spheres' displacements since the last refresh.
+    fn refresh_probe(&self) -> SkinProbe<'_> {
+        let watch = self.part.refresh_watch.as_ref().expect("a part watches its refresh");
+        SkinProbe::since(&self.part.world.space, &watch.reference, watch.sliding, watch.range)
+    }
+
+    /// The two largest squared displacements of own spheres since the last refresh, in a pass of its own
+    /// (where the drift did not measure them: clumps).
+    fn moved_since_refresh(&self) -> (f64, f64) {
+        let (space, positions, probe) =
+            (&self.part.world.space, &self.part.world.spheres.position, self.refresh_probe());
+        (0..positions.len())
+            .filter(|&k| self.map.owned[k])
+            .fold((0.0, 0.0), |top, k| SkinProbe::insert(top, probe.displacement_squared(space, k, &positions[k])))
     }
 
     /// The first own sphere (lowest global index) with a non-finite position, velocity or spin.
@@ -399,11 +423,15 @@ where
     }
 
     /// Overwrites the position, velocity and spin of every ghost within reach with its owner's. A ghost's
-    /// orientation is not sent: only bonds read orientations, and a ghost has none here.
-    fn exchange_ghosts(&mut self) {
+    /// orientation is not sent: only bonds read orientations, and a ghost has none here. Returns the two
+    /// largest squared displacements of the ghosts moved since the list's build (zero without a list).
+    fn exchange_ghosts(&mut self) -> (f64, f64) {
         if self.parts == 1 {
-            return;
+            return (0.0, 0.0);
         }
+        let n = self.part.world.spheres.len();
+        let (space, probe) = (&self.part.world.space, self.part.contacts.list().skin_probe(&self.part.world.space, n));
+        let mut top = (0.0, 0.0);
         let s = &mut self.part.world.spheres;
         let outgoing: Vec<Vec<f64>> = self
             .map
@@ -429,8 +457,12 @@ where
                 s.position[k] = Vec3::new(v[0], v[1], v[2]);
                 s.velocity[k] = Vec3::new(v[3], v[4], v[5]);
                 s.angular_velocity[k] = Vec3::new(v[6], v[7], v[8]);
+                if let Some(probe) = &probe {
+                    top = SkinProbe::insert(top, probe.displacement_squared(space, k, &s.position[k]));
+                }
             }
         }
+        top
     }
 
     /// The parts cut again and the bodies moved to their new parts (collective; see `migrate`).
