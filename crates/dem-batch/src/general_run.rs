@@ -10,24 +10,23 @@ use dem_core::ContactMaterial;
 use dem_files::{WithLaws, folder_of, memory_limit, with_laws};
 use dem_output::{Chart, Curve, SeriesLabelPosition, SnapshotFormat, Snapshots, draw, write_atomically, write_csv};
 use dem_scene::run::GeneralError;
-use dem_scene::run::SphereObserver;
-use dem_scene::{GeneralResult, GeneralScene, run_general};
+use dem_scene::{GeneralResult, GeneralScene, SphereWatch, SpheresUnwatched, run_general_watched};
 use std::path::Path;
 use std::time::Instant;
 
 /// A general scene on an MPI rank other than 0: the same steps and collectives as rank 0 (which writes
 /// everything), nothing observed or written here.
 pub fn compute_only(scene: &GeneralScene, origin: &str) -> Result<()> {
-    run_observed(scene, origin, &mut |_, _, _| {})?;
+    run_watched(scene, origin, &mut SpheresUnwatched)?;
     Ok(())
 }
 
-/// Runs a general scene read from `origin` with the laws it asks for; `observe` sees every sample.
-fn run_observed(scene: &GeneralScene, origin: &str, observe: &mut SphereObserver<'_>) -> Result<GeneralResult> {
+/// Runs a general scene read from `origin` with the laws it asks for; `watch` sees every sample.
+fn run_watched(scene: &GeneralScene, origin: &str, watch: &mut dyn SphereWatch) -> Result<GeneralResult> {
     struct Run<'a, 'o> {
         scene: &'a GeneralScene,
         folder: &'a Path,
-        observe: &'a mut SphereObserver<'o>,
+        watch: &'a mut (dyn SphereWatch + 'o),
     }
     impl WithLaws for Run<'_, '_> {
         type Output = Result<GeneralResult, GeneralError>;
@@ -36,10 +35,43 @@ fn run_observed(scene: &GeneralScene, origin: &str, observe: &mut SphereObserver
             contact: &F,
             bond: &B,
         ) -> Self::Output {
-            run_general(self.scene, self.folder, contact, bond, memory_limit(), self.observe)
+            run_general_watched(self.scene, self.folder, contact, bond, memory_limit(), self.watch)
         }
     }
-    Ok(with_laws(&scene.contact_law(), scene.bond_law, Run { scene, folder: folder_of(origin), observe })?)
+    Ok(with_laws(&scene.contact_law(), scene.bond_law, Run { scene, folder: folder_of(origin), watch })?)
+}
+
+/// What a general run shows as it goes: a progress line every tenth of the run (with `log`), a snapshot
+/// where one is due (the samples it asks the whole for), and the last state seen, for the picture.
+struct GeneralWatch {
+    snapshots: Snapshots,
+    start: Instant,
+    duration: f64,
+    log: bool,
+    next_tenth: usize,
+    last: Option<(dem_core::Spheres, f64)>,
+}
+
+impl SphereWatch for GeneralWatch {
+    fn wants_whole(&self) -> bool {
+        self.snapshots.due()
+    }
+
+    fn observe(&mut self, time: f64, whole: Option<(&dem_core::Spheres, &dyn dem_integrate::Sample)>) {
+        match whole {
+            Some((spheres, sample)) => {
+                self.snapshots.observe_sample(spheres, sample, time);
+                self.last = Some((spheres.clone(), time));
+            }
+            None => self.snapshots.pass(),
+        }
+        let duration = self.duration;
+        if self.log && time >= 0.1 * self.next_tenth as f64 * duration && self.next_tenth < 10 {
+            let elapsed = self.start.elapsed().as_secs_f64();
+            eprintln!("t = {time:.4} of {duration} s, {elapsed:.1} s so far");
+            self.next_tenth = (10.0 * time / duration).floor() as usize + 1;
+        }
+    }
 }
 
 /// Runs a general scene read from `origin` (its files are read relative to it) and writes its results
@@ -53,28 +85,14 @@ pub fn run_in(
     format: SnapshotFormat,
     log: bool,
 ) -> Result<(GeneralResult, String)> {
-    let mut snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every).format(format);
+    let snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every).format(format);
     let start = Instant::now();
-    let duration = scene.duration;
-    let mut next_tenth = 1;
-    let mut progress = |time: f64| {
-        if log && time >= 0.1 * next_tenth as f64 * duration && next_tenth < 10 {
-            let elapsed = start.elapsed().as_secs_f64();
-            eprintln!("t = {time:.4} of {duration} s, {elapsed:.1} s so far");
-            next_tenth = (10.0 * time / duration).floor() as usize + 1;
-        }
-    };
-    let mut last = None;
-    let observe = &mut |spheres: &dem_core::Spheres, sample: &dyn dem_integrate::Sample, time: f64| {
-        snapshots.observe_sample(spheres, sample, time);
-        progress(time);
-        last = Some((spheres.clone(), time));
-    };
-    let result = run_observed(scene, origin, observe)?;
+    let mut watch = GeneralWatch { snapshots, start, duration: scene.duration, log, next_tenth: 1, last: None };
+    let result = run_watched(scene, origin, &mut watch)?;
     let wall = start.elapsed().as_secs_f64();
-    snapshots.finish()?;
+    watch.snapshots.finish()?;
     write_outputs(scene, &result, out)?;
-    if let Some((spheres, time)) = &last {
+    if let Some((spheres, time)) = &watch.last {
         dem_output::scene_picture::write(&out.join("scene.svg"), scene, spheres, *time)?;
     }
     let mut text = format!(

@@ -40,7 +40,7 @@ use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
 use crate::kick::{ChunkLoads, ChunkOutcome, ChunkState, Drift, Pass, kick_chunk};
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
-use crate::walls::{WallLoad, WallSet};
+use crate::walls::{WallLoad, WallLoadSums, WallSet};
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -227,6 +227,13 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// summed exactly).
     pub fn wall_work(&self) -> f64 {
         self.contacts.walls.work.value()
+    }
+
+    /// The exact sums behind [`Simulation::walls`]'s loads, wall by wall in the same order, and behind
+    /// [`Simulation::wall_work`]: on a part of a decomposed domain, its own spheres' share.
+    pub fn wall_sums(&self) -> (impl Iterator<Item = &WallLoadSums>, &ExactSum) {
+        let loads = self.contacts.walls.groups.iter().flat_map(|group| group.sums().iter());
+        (loads, &self.contacts.walls.work)
     }
 
     /// Sets the blow-up guard.

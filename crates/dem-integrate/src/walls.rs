@@ -319,6 +319,8 @@ pub trait WallGroup: Send + Sync {
     fn walls(&self) -> &[Wall];
     /// Their loads in the last evaluation.
     fn loads(&self) -> &[WallLoad];
+    /// Their loads' exact sums in the last evaluation (a part of a decomposed domain: its own spheres').
+    fn sums(&self) -> &[WallLoadSums];
     /// A copy, boxed.
     fn boxed_clone(&self) -> Box<dyn WallGroup>;
 }
@@ -357,6 +359,10 @@ impl<L: ContactLaw + Clone + 'static> WallGroup for WallSet<L> {
 
     fn loads(&self) -> &[WallLoad] {
         &self.loads
+    }
+
+    fn sums(&self) -> &[WallLoadSums] {
+        WallSet::sums(self)
     }
 
     fn boxed_clone(&self) -> Box<dyn WallGroup> {

@@ -19,6 +19,7 @@
 pub mod budget;
 pub mod cell_placement;
 pub mod collision;
+mod general_sample;
 pub mod impact_range;
 pub mod law_choice;
 pub mod measure;
@@ -50,7 +51,10 @@ pub use placement::{Placement, place_kind};
 pub use restitution::RestitutionMeter;
 pub use rod_model::{BondLawChoice, EverySample, Observer, RodModel, Unwatched, Watch};
 pub use rods::{RodGeometry, push_rod};
-pub use run::{GeneralError, GeneralResult, GeneralSample, general_simulation, run_general};
+pub use run::{
+    EverySphereSample, GeneralError, GeneralResult, GeneralSample, SphereWatch, SpheresUnwatched, general_simulation,
+    run_general, run_general_watched,
+};
 pub use scene::{AxisBoundary, Boundaries, GeneralScene, Measurement, ParticleKind};
 pub use scene_error::SceneError;
 pub use shear_bench::{ShearBench, bench_shear_cell};

@@ -7,12 +7,16 @@
 //!   principal axis `e` of their second-moment tensor there lies along the bed's free surface (a bed
 //!   filling up to half the drum is a circular segment, elongated along its chord); the angle is
 //!   `asin(|e . g^|)`, `g^` the unit gravity, in degrees.
+//!
+//! Each is built from exact sums over the spheres (two passes for the angle: the mean, then the moment
+//! about it), so that the parts of a decomposed domain each sum their own and give the one-part values.
 //! - Stress: `dem_shear::rod_stress` (docs/physics.md §6) over the box; reported as the pressure
 //!   `p = tr P / 3`, the shear stress `tau = -P_xy` and `P_xx, P_yy, P_zz`, each total, kinetic and
 //!   collisional ([`STRESS_COLUMNS`]).
 
-use dem_core::{Mat3, Spheres, Vec3};
+use dem_core::{ExactAccumulator, ExactSum, Mat3, Spheres, Vec3};
 use dem_shear::StressTensor;
+use serde::{Deserialize, Serialize};
 
 /// The columns of a stress measurement, in the order of [`stress_values`].
 pub const STRESS_COLUMNS: [&str; 12] = [
@@ -55,31 +59,95 @@ pub fn stress_values(stress: &StressTensor) -> [f64; 12] {
 
 /// Solid fraction of the spheres whose centres lie in `[min, max]`.
 pub fn packing_fraction(spheres: &Spheres, min: &Vec3, max: &Vec3) -> f64 {
+    packed_volume(spheres, &[], min, max).value() / (max - min).product()
+}
+
+/// `sum V_s` of the spheres marked in `owned` (all when it is empty) whose centres lie in `[min, max]`, an
+/// exact sum: a decomposed domain's parts each sum their own.
+pub fn packed_volume(spheres: &Spheres, owned: &[bool], min: &Vec3, max: &Vec3) -> ExactSum {
     let inside = |x: &Vec3| (0..3).all(|a| x[a] >= min[a] && x[a] <= max[a]);
-    let volume: f64 = spheres
-        .position
-        .iter()
-        .zip(&spheres.radius)
-        .filter(|(x, _)| inside(x))
-        .map(|(_, r)| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
-        .sum();
-    volume / (max - min).product()
+    let mut volume = ExactAccumulator::new();
+    for k in (0..spheres.len()).filter(|&k| owned.is_empty() || owned[k]) {
+        if inside(&spheres.position[k]) {
+            volume.add(4.0 / 3.0 * std::f64::consts::PI * spheres.radius[k].powi(3));
+        }
+    }
+    volume.sum()
 }
 
 /// The angle between the free surface of the bed in a drum of axis `axis` and the plane normal to
 /// `gravity`, degrees (`NaN` with fewer than 3 spheres).
 pub fn angle_of_repose(spheres: &Spheres, axis: &Vec3, gravity: &Vec3) -> f64 {
-    let n = spheres.len();
-    if n < 3 {
-        return f64::NAN;
+    let centre = ReposeCentre::of(spheres, &[], axis);
+    repose_angle(&ReposeMoment::of(spheres, &[], axis, &centre).moment(), centre.count, gravity)
+}
+
+/// The first pass of an angle of repose over the spheres marked in `owned` (all when empty): the sum of the
+/// projected centres and their count, exact (parts of a decomposed domain merge theirs).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReposeCentre {
+    sum: [ExactSum; 3],
+    pub count: u64,
+}
+
+impl ReposeCentre {
+    pub fn of(spheres: &Spheres, owned: &[bool], axis: &Vec3) -> Self {
+        let a = axis.normalize();
+        let mut sum: [ExactAccumulator; 3] = Default::default();
+        let mut count = 0;
+        for k in (0..spheres.len()).filter(|&k| owned.is_empty() || owned[k]) {
+            let x = &spheres.position[k];
+            let projected = x - a * a.dot(x);
+            (0..3).for_each(|c| sum[c].add(projected[c]));
+            count += 1;
+        }
+        ReposeCentre { sum: sum.map(ExactAccumulator::sum), count }
     }
-    let a = axis.normalize();
-    let project = |x: &Vec3| x - a * a.dot(x);
-    let centre = spheres.position.iter().map(project).sum::<Vec3>() / n as f64;
-    let mut moment = Mat3::zeros();
-    for x in &spheres.position {
-        let d = project(x) - centre;
-        moment += d * d.transpose();
+
+    pub fn merge(&mut self, other: &ReposeCentre) {
+        (0..3).for_each(|c| self.sum[c].merge(&other.sum[c]));
+        self.count += other.count;
+    }
+
+    /// The mean projected centre, m.
+    pub fn centre(&self) -> Vec3 {
+        Vec3::new(self.sum[0].value(), self.sum[1].value(), self.sum[2].value()) / self.count as f64
+    }
+}
+
+/// The second pass: `sum d (x) d` of the projected centres about their mean `d = x - a (a . x) - c`, exact.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReposeMoment {
+    sum: [ExactSum; 9],
+}
+
+impl ReposeMoment {
+    pub fn of(spheres: &Spheres, owned: &[bool], axis: &Vec3, centre: &ReposeCentre) -> Self {
+        let (a, c) = (axis.normalize(), centre.centre());
+        let mut sum: [ExactAccumulator; 9] = Default::default();
+        for k in (0..spheres.len()).filter(|&k| owned.is_empty() || owned[k]) {
+            let x = &spheres.position[k];
+            let d = x - a * a.dot(x) - c;
+            (0..9).for_each(|e| sum[e].add(d[e / 3] * d[e % 3]));
+        }
+        ReposeMoment { sum: sum.map(ExactAccumulator::sum) }
+    }
+
+    pub fn merge(&mut self, other: &ReposeMoment) {
+        (0..9).for_each(|e| self.sum[e].merge(&other.sum[e]));
+    }
+
+    /// The second-moment tensor, m².
+    pub fn moment(&self) -> Mat3 {
+        Mat3::from_fn(|r, c| self.sum[3 * r + c].value())
+    }
+}
+
+/// The angle of repose from the second-moment tensor of `count` projected centres, degrees (`NaN` with fewer
+/// than 3).
+pub fn repose_angle(moment: &Mat3, count: u64, gravity: &Vec3) -> f64 {
+    if count < 3 {
+        return f64::NAN;
     }
     let eigen = moment.symmetric_eigen();
     let longest = (0..3).max_by(|&i, &j| eigen.eigenvalues[i].total_cmp(&eigen.eigenvalues[j])).unwrap_or(0);

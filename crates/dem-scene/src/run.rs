@@ -7,7 +7,6 @@
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
 use crate::budget::{BudgetError, Cost, RunPlan};
-use crate::measure::{angle_of_repose, packing_fraction, stress_values};
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
 use crate::{RodModel, SceneError, push_rod};
@@ -19,7 +18,7 @@ use dem_integrate::domain::{Distributed, DomainError, Stepper};
 use dem_integrate::{
     Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
 };
-use dem_shear::{Estimate, LeesEdwards, ShearFrame, rod_stress};
+use dem_shear::{Estimate, LeesEdwards};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
@@ -137,6 +136,42 @@ pub struct GeneralResult {
 /// the fields) and the time.
 pub type SphereObserver<'a> = dyn FnMut(&Spheres, &dyn dem_integrate::Sample, f64) + 'a;
 
+/// What a general scene shows at its samples: each sample's time, and the spheres (with the bond pairs and
+/// fields) at the samples it asks for and at the last. A scene decomposed over ranks sums its samples part
+/// by part and assembles the whole only when some rank's watch asks for it.
+pub trait SphereWatch {
+    /// Whether the whole is wanted at the next sample.
+    fn wants_whole(&self) -> bool;
+    /// A sample at `time`, s, with the whole when some rank wanted it (always at the last sample).
+    fn observe(&mut self, time: f64, whole: Option<(&Spheres, &dyn dem_integrate::Sample)>);
+}
+
+/// A [`SphereObserver`] as a [`SphereWatch`] that wants the whole at every sample.
+pub struct EverySphereSample<'a, 'o>(pub &'a mut SphereObserver<'o>);
+
+impl SphereWatch for EverySphereSample<'_, '_> {
+    fn wants_whole(&self) -> bool {
+        true
+    }
+
+    fn observe(&mut self, time: f64, whole: Option<(&Spheres, &dyn dem_integrate::Sample)>) {
+        if let Some((spheres, sample)) = whole {
+            (self.0)(spheres, sample, time);
+        }
+    }
+}
+
+/// A watch that wants nothing but the last sample (a rank that computes only).
+pub struct SpheresUnwatched;
+
+impl SphereWatch for SpheresUnwatched {
+    fn wants_whole(&self) -> bool {
+        false
+    }
+
+    fn observe(&mut self, _time: f64, _whole: Option<(&Spheres, &dyn dem_integrate::Sample)>) {}
+}
+
 /// The built world's parts: spheres, bodies, and what the advisor designs for.
 struct Built {
     spheres: Spheres,
@@ -192,14 +227,6 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
     let sheared = scene.boundaries.shear().map_or(0.0, |(shear_rate, _)| 2.0 * shear_rate * longest_rod);
     let impact_speed = scene.impact_speed.unwrap_or((fall + initial + walls + sheared).max(0.1));
     Ok(Built { spheres, bodies, kinds: body_kinds, impact_speed })
-}
-
-/// The frame a periodic box's stress is measured in: its volume, and the mean shear flow where the y-images
-/// slide (zero at mid-height, as the rods start). Only asked of boxes periodic on every axis (validated).
-fn stress_frame(boundaries: &Boundaries) -> ShearFrame {
-    let volume = boundaries.periodic_lengths().iter().map(|l| l.unwrap_or(f64::NAN)).product();
-    let (shear_rate, height) = boundaries.shear().unwrap_or((0.0, 0.0));
-    ShearFrame { shear_rate, zero_flow_height: 0.5 * height, volume }
 }
 
 /// A general scene ready to step: the simulation, the advisor's answer and the plan.
@@ -302,37 +329,6 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
     Ok((simulation, advice, plan))
 }
 
-fn sample_of<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
-    scene: &GeneralScene,
-    simulation: &Simulation<S, C, B, H>,
-) -> GeneralSample {
-    let world = &simulation.world;
-    let energy = simulation.energy();
-    let s = &world.spheres;
-    let gravity_potential = -s.position.iter().zip(&s.mass).map(|(x, m)| m * scene.gravity.dot(x)).sum::<f64>();
-    let mut measurements = Vec::with_capacity(scene.measurements.iter().map(|m| m.columns().len()).sum());
-    for m in &scene.measurements {
-        match m {
-            Measurement::PackingFraction { min, max } => measurements.push(packing_fraction(s, min, max)),
-            Measurement::AngleOfRepose { axis, .. } => measurements.push(angle_of_repose(s, axis, &scene.gravity)),
-            Measurement::Stress { .. } => {
-                measurements.extend(stress_values(&rod_stress(simulation, &stress_frame(&scene.boundaries))));
-            }
-        }
-    }
-    GeneralSample {
-        time: world.time,
-        kinetic: energy.kinetic(),
-        bond_potential: energy.bond_potential,
-        contact_elastic: energy.contact_elastic,
-        dissipated: energy.dissipated_contact + energy.dissipated_bond,
-        gravity_potential,
-        wall_work: simulation.wall_work(),
-        wall_forces: simulation.walls().map(|(_, load)| load.force).collect(),
-        measurements,
-    }
-}
-
 /// Runs a general scene with the laws given, reading files relative to `folder`; `observe` sees the spheres
 /// at every sample.
 pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
@@ -342,6 +338,20 @@ pub fn run_general<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
     bond_law: &B,
     memory_limit_bytes: f64,
     observe: &mut SphereObserver<'_>,
+) -> Result<GeneralResult, GeneralError> {
+    let watch = &mut EverySphereSample(observe);
+    run_general_watched(scene, folder, make_contact, bond_law, memory_limit_bytes, watch)
+}
+
+/// [`run_general`] with a [`SphereWatch`]: on ranks, the whole is assembled only at the samples some rank's
+/// watch asks for, and at the last.
+pub fn run_general_watched<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+    scene: &GeneralScene,
+    folder: &Path,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+    observe: &mut dyn SphereWatch,
 ) -> Result<GeneralResult, GeneralError> {
     match scene.boundaries {
         Boundaries::Open => {
@@ -449,7 +459,7 @@ fn finish<S, C, B, H>(
     scene: &GeneralScene,
     simulation: Simulation<S, C, B, H>,
     advice: &TimeStepAdvice,
-    observe: &mut SphereObserver<'_>,
+    observe: &mut dyn SphereWatch,
 ) -> Result<GeneralResult, GeneralError>
 where
     S: Space + Clone,
@@ -477,26 +487,35 @@ fn general_loop<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
     stepper: &mut impl Stepper<S, C, B, H>,
     dt: f64,
     advice: &TimeStepAdvice,
-    observe: &mut SphereObserver<'_>,
+    watch: &mut dyn SphereWatch,
 ) -> Result<GeneralResult, GeneralError> {
     let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
     let total_steps = (scene.duration / dt).ceil() as u64;
+    let first = crate::general_sample::general_sample(scene, stepper)?;
     let simulation = stepper.whole()?;
-    let mut samples = vec![sample_of(scene, simulation)];
-    observe(&simulation.world.spheres, simulation, simulation.world.time);
+    watch.observe(first.time, Some((&simulation.world.spheres, simulation)));
+    let mut samples = vec![first];
     let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
     while stepper.steps() < total_steps && !at_rest {
         stepper.run(steps_to_sample(stepper.steps(), sample_every, total_steps))?;
         if stepper.steps().is_multiple_of(sample_every) {
-            let simulation = stepper.whole()?;
-            let sample = sample_of(scene, simulation);
-            observe(&simulation.world.spheres, simulation, simulation.world.time);
+            // Summed part by part: the whole is read only where a snapshot wants it, and at the last sample.
+            let sample = crate::general_sample::general_sample(scene, stepper)?;
             most_kinetic = most_kinetic.max(sample.kinetic);
             if let Some(fraction) = scene.stop_when_at_rest {
                 quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
                 at_rest = quiet >= 10;
             }
+            // No sample after this one: the run rests, or ends before the next sample's step.
+            let last = at_rest || stepper.steps() + sample_every > total_steps;
+            let time = sample.time;
             samples.push(sample);
+            if stepper.any(watch.wants_whole() || last)? {
+                let simulation = stepper.whole()?;
+                watch.observe(time, Some((&simulation.world.spheres, simulation)));
+            } else {
+                watch.observe(time, None);
+            }
         }
     }
     let simulation = stepper.whole()?;

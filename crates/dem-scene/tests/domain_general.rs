@@ -15,8 +15,8 @@ use dem_core::{BondMaterial, ContactMaterial, Spheres, Vec3};
 use dem_geometry::WallMotion;
 use dem_integrate::domain::{InProcess, install};
 use dem_scene::{
-    AxisBoundary, BondLawChoice, Boundaries, GeneralResult, GeneralScene, ParticleKind, Placement, RodGeometry,
-    RodModel, WallShapeSpec, WallSpec, run_general,
+    AxisBoundary, BondLawChoice, Boundaries, GeneralResult, GeneralScene, Measurement, ParticleKind, Placement,
+    RodGeometry, RodModel, WallShapeSpec, WallSpec, run_general,
 };
 use std::path::Path;
 use std::rc::Rc;
@@ -57,7 +57,11 @@ fn scene(particles: Vec<ParticleKind>, walls: Vec<WallSpec>, boundaries: Boundar
         duration,
         sample_interval: 2e-4,
         stop_when_at_rest: None,
-        measurements: Vec::new(),
+        // Summed part by part at every sample (the angle in two gathers: the mean, then the moment about it).
+        measurements: vec![
+            Measurement::PackingFraction { min: Vec3::new(-0.004, -0.004, 0.0), max: Vec3::new(0.004, 0.004, 0.004) },
+            Measurement::AngleOfRepose { axis: Vec3::new(0.0, 1.0, 0.0), from_time: 0.0 },
+        ],
         max_estimated_hours: 24.0,
         replicas: 1,
     }
