@@ -1,11 +1,10 @@
-//! One sample of a general scene as sums over what a simulation owns: the energy ledger, the gravitational
-//! potential `-sum m g . x`, each wall's force and the walls' work, and each measurement (packing fraction,
-//! angle of repose, stress), so that the parts of a decomposed scene each sum their own and one gather (two
-//! with an angle of repose: its moment is taken about the mean of all parts) gives every rank the one-part
-//! sample, bit for bit, without the whole.
+//! One sample of a general scene ([`GeneralSample`]), made of sums over what a simulation owns: the energy
+//! ledger, the gravitational potential `-sum m g . x`, each wall's force and the walls' work, and each
+//! measurement (packing fraction, angle of repose, stress), so that the parts of a decomposed scene each sum
+//! their own and one gather (two with an angle of repose: its moment is taken about the mean of all parts)
+//! gives every rank the one-part sample, bit for bit, without the whole.
 
 use crate::measure::{ReposeCentre, ReposeMoment, packed_volume, repose_angle, stress_values};
-use crate::run::GeneralSample;
 use crate::scene::{GeneralScene, Measurement};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -15,6 +14,37 @@ use dem_integrate::domain::{PartSum, Stepper};
 use dem_integrate::{EnergySums, Simulation, StepError, StepHook};
 use dem_shear::{ShearFrame, StressSums, rod_stress_sums};
 use serde::{Deserialize, Serialize};
+
+/// One sample of a general run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeneralSample {
+    /// Time, s.
+    pub time: f64,
+    /// Kinetic energy, J.
+    pub kinetic: f64,
+    /// Bond potential energy, J.
+    pub bond_potential: f64,
+    /// Contact elastic energy (walls included), J.
+    pub contact_elastic: f64,
+    /// Work dissipated so far, J.
+    pub dissipated: f64,
+    /// Gravitational potential energy `-sum m g . x`, J.
+    pub gravity_potential: f64,
+    /// Work done by moving walls so far, J.
+    pub wall_work: f64,
+    /// Force on each wall, N.
+    pub wall_forces: Vec<Vec3>,
+    /// Each measurement's columns ([`Measurement::columns`]), now.
+    pub measurements: Vec<f64>,
+}
+
+impl GeneralSample {
+    /// The conserved total, `E_kin + E_bond + E_contact + W_dissipated + U_gravity - W_walls`, J.
+    pub fn total(&self) -> f64 {
+        self.kinetic + self.bond_potential + self.contact_elastic + self.dissipated + self.gravity_potential
+            - self.wall_work
+    }
+}
 
 /// One measurement's sums (boxed: a few hundred bytes to a few kilobytes each).
 #[derive(Clone, Debug, Serialize, Deserialize)]

@@ -7,6 +7,7 @@
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
 use crate::budget::{BudgetError, Cost, RunPlan};
+pub use crate::general_sample::GeneralSample;
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
 use crate::{RodModel, SceneError, push_rod};
@@ -74,37 +75,6 @@ impl GeneralError {
             GeneralError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
             GeneralError::Step(_) | GeneralError::Domain(_) => None,
         }
-    }
-}
-
-/// One sample of a general run.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GeneralSample {
-    /// Time, s.
-    pub time: f64,
-    /// Kinetic energy, J.
-    pub kinetic: f64,
-    /// Bond potential energy, J.
-    pub bond_potential: f64,
-    /// Contact elastic energy (walls included), J.
-    pub contact_elastic: f64,
-    /// Work dissipated so far, J.
-    pub dissipated: f64,
-    /// Gravitational potential energy `-sum m g . x`, J.
-    pub gravity_potential: f64,
-    /// Work done by moving walls so far, J.
-    pub wall_work: f64,
-    /// Force on each wall, N.
-    pub wall_forces: Vec<Vec3>,
-    /// Each measurement's columns ([`Measurement::columns`]), now.
-    pub measurements: Vec<f64>,
-}
-
-impl GeneralSample {
-    /// The conserved total, `E_kin + E_bond + E_contact + W_dissipated + U_gravity - W_walls`, J.
-    pub fn total(&self) -> f64 {
-        self.kinetic + self.bond_potential + self.contact_elastic + self.dissipated + self.gravity_potential
-            - self.wall_work
     }
 }
 

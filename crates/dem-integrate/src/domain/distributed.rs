@@ -24,9 +24,9 @@
 
 use super::migrate::migrate;
 use super::part_state::{PartState, assemble};
+use super::part_sum::PartSum;
 use super::slabs::{DomainError, Slabs};
 use super::split::{PartMap, split};
-use super::stepper::PartSum;
 use super::transport::Transport;
 use crate::checkpoint::Checkpoint;
 use crate::contacts::ContactRecord;

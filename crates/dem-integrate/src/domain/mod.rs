@@ -6,12 +6,14 @@
 //! - `migrate`: a refresh, each part's own bodies sent to the parts that need them under a new cut;
 //! - [`PartState`] and [`assemble`]: what a part hands the others when the whole is read, and the whole;
 //! - [`Distributed`]: a part stepping, exchanging ghosts and status, refreshing;
-//! - [`Stepper`]: what a run loop steps, one part or many; [`install`]: the transport of a front end;
+//! - [`Stepper`]: what a run loop steps, one part or many, and samples ([`PartSum`]: summed part by part);
+//!   [`install`]: the transport of a front end;
 //! - [`Transport`]: the three collective operations it needs ([`InProcess`] threads here, MPI in `dem-mpi`).
 
 mod distributed;
 mod migrate;
 mod part_state;
+mod part_sum;
 mod slabs;
 mod split;
 mod stepper;
@@ -19,7 +21,8 @@ mod transport;
 
 pub use distributed::{Distributed, DomainStats, ghost_range, initial_slabs};
 pub use part_state::{PartState, assemble};
+pub use part_sum::PartSum;
 pub use slabs::{BINS, Census, DomainError, Extents, Reach, Slabs};
 pub use split::{PartMap, split};
-pub use stepper::{PartSum, Stepper, install, installed};
+pub use stepper::{Stepper, install, installed};
 pub use transport::{Alone, InProcess, Transport};

@@ -4,6 +4,7 @@
 //! installs for the runs of this thread (`mpirun` of a binary built with MPI).
 
 use super::distributed::Distributed;
+use super::part_sum::PartSum;
 use super::transport::Transport;
 use crate::error::StepError;
 use crate::hooks::StepHook;
@@ -11,17 +12,9 @@ use crate::stepper::Simulation;
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_geometry::Space;
-use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::cell::RefCell;
 use std::rc::Rc;
-
-/// A sum over what a simulation owns (its spheres, bodies and the pairs booked with them) that merges, part
-/// by part, into the whole's to the bit: exact sums ([`dem_core::ExactSum`]) and counts.
-pub trait PartSum: Serialize + DeserializeOwned {
-    /// Adds another part's sum.
-    fn merge(&mut self, other: &Self);
-}
 
 /// Steps a simulation, and shows the whole of it.
 pub trait Stepper<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> {
