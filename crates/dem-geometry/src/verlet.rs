@@ -85,16 +85,7 @@ impl VerletList {
         let Some(probe) = self.skin_probe(space, positions.len()) else {
             return f64::INFINITY;
         };
-        let watch = |k: usize| watched.is_empty() || watched[k];
-        // The two largest squared displacements, per chunk then merged; NaN is kept as the largest.
-        let top = positions
-            .par_iter()
-            .enumerate()
-            .with_min_len(4096)
-            .filter(|(k, _)| watch(*k))
-            .fold(|| (0.0, 0.0), |top, (k, x)| SkinProbe::insert(top, probe.displacement_squared(space, k, x)))
-            .reduce(|| (0.0, 0.0), SkinProbe::merge);
-        probe.skin_used(top)
+        probe.skin_used(probe.top(space, positions, watched))
     }
 
     /// What the skin check needs to measure `n` spheres' displacements since the build, for a pass that moves
@@ -188,6 +179,19 @@ impl<'a> SkinProbe<'a> {
         let mut u = space.displacement(x, x0);
         u.x -= self.strain * (x0.y - self.mid_height);
         u.norm_squared()
+    }
+
+    /// The two largest squared displacements of the spheres at `positions` marked in `watched` (all when it
+    /// is empty), in a pass of its own (per chunk, then merged; NaN is kept as the largest).
+    pub fn top<S: Space>(&self, space: &S, positions: &[Vec3], watched: &[bool]) -> (f64, f64) {
+        let watch = |k: usize| watched.is_empty() || watched[k];
+        positions
+            .par_iter()
+            .enumerate()
+            .with_min_len(4096)
+            .filter(|(k, _)| watch(*k))
+            .fold(|| (0.0, 0.0), |top, (k, x)| SkinProbe::insert(top, self.displacement_squared(space, k, x)))
+            .reduce(|| (0.0, 0.0), SkinProbe::merge)
     }
 
     /// The skin used, `u'_1 + u'_2 + (1 - σ(ε)) r_c,max`, when `top` holds the two largest squared

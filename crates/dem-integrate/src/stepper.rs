@@ -51,15 +51,14 @@ use rayon::prelude::*;
 /// Spheres per parallel task in the kicks and drifts: below this, splitting costs more than it saves.
 const PARALLEL_GRAIN: usize = 1024;
 
-/// What the first part of a step leaves for the rest: whether every sphere moved is finite, and the
-/// neighbour list's skin used if the drift measured it. On a part of a decomposed domain (a list that
-/// watches only some spheres) the drift measures only the own spheres, and leaves the skin to the part,
-/// which measures its ghosts as it moves them: `skin_top` holds the own spheres' two largest squared
-/// displacements since the list's build, `moved` those since the parts' last refresh ([`RefreshWatch`]).
+/// What the first part of a step leaves for the rest: whether every sphere moved is finite, and, if the
+/// drift measured them, the two largest squared displacements since the neighbour list's build
+/// (`skin_top`, [`SkinProbe`]) and since the parts' last refresh (`moved`, [`RefreshWatch`]). On a part
+/// of a decomposed domain (a list that watches only some spheres) the drift measures only the own
+/// spheres, and the part adds its ghosts' as it moves them.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Drifted {
     pub(crate) finite: bool,
-    pub(crate) skin_used: Option<f64>,
     pub(crate) skin_top: Option<(f64, f64)>,
     pub(crate) moved: Option<(f64, f64)>,
 }
@@ -363,13 +362,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let pass = if self.kick_pending { Pass::Fused } else { Pass::KickDrift };
         self.kick_pending = false;
         let (finite, skin_top, moved) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
-        // A part's list watches ghosts too, which the part measures once it has moved them.
-        let skin_used = match skin_top {
-            Some(top) if self.contacts.watched.is_empty() => {
-                self.contacts.list().skin_probe(&self.world.space, self.world.spheres.len()).map(|p| p.skin_used(top))
-            }
-            _ => None,
-        };
         clock.charge(Phase::Integration);
         let orientations = self.tracks_orientations();
         let finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && finite;
@@ -379,7 +371,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
-        Ok(Drifted { finite, skin_used, skin_top, moved })
+        Ok(Drifted { finite, skin_top, moved })
     }
 
     /// The rest of a step after [`Simulation::drift_half`]: the loads at the new positions, the second half
@@ -394,7 +386,12 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     ) -> Result<(), StepError> {
         let dt = self.time_step;
         let drifted_finite = drifted.finite;
-        let contact_work = self.compute_forces(clock, drifted.skin_used)?;
+        // The space and the spheres are where the drift measured them (only then does it measure).
+        let skin_used = drifted.skin_top.and_then(|top| {
+            let probe = self.contacts.list().skin_probe(&self.world.space, self.world.spheres.len());
+            probe.map(|probe| probe.skin_used(top))
+        });
+        let contact_work = self.compute_forces(clock, skin_used)?;
         // The clumps' kick first: it moves other spheres than the spheres' kick, so the order changes no bit.
         let clumps_finite = self.clumps.second_half(&mut self.world, 0.5 * dt);
         clock.charge(Phase::Clumps);
@@ -424,12 +421,11 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// With `measure_skin`, a drift also measures each sphere's displacement since the neighbour list's
     /// build ([`dem_geometry::SkinProbe`]: the numbers the list's own check computes), in a loop over each
     /// chunk while it is in cache, which saves that check a pass over the spheres; only valid if nothing
-    /// else moves a sphere before the forces. Returns whether every sphere it moved is finite, and the skin
-    /// used if it measured it; a fused pass that finds the last step's kick not finite returns that step's
-    /// error, as the step would have.
-    /// On a part of a decomposed domain (a list watching only some spheres) a drift measures the own spheres
-    /// only, and also their displacements since the parts' last refresh ([`RefreshWatch`]); it returns the
-    /// two largest squared displacements of each measure instead of the skin used.
+    /// else moves a sphere before the forces. On a part of a decomposed domain (a list watching only some
+    /// spheres) a drift measures the own spheres only, and also their displacements since the parts' last
+    /// refresh ([`RefreshWatch`]). Returns whether every sphere it moved is finite, and the two largest
+    /// squared displacements of each measure it made; a fused pass that finds the last step's kick not
+    /// finite returns that step's error, as the step would have.
     #[allow(clippy::type_complexity)]
     fn kick_pass(
         &mut self,

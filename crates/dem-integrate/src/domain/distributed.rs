@@ -300,13 +300,8 @@ where
         let followers = self.exchange_ghosts();
         self.stats.exchange_time += exchange.elapsed();
         clock.restart();
-        let drifted = drifted.map(|drifted| {
-            let n = self.part.world.spheres.len();
-            let probe = self.part.contacts.list().skin_probe(&self.part.world.space, n);
-            let skin_used =
-                (drifted.skin_top.zip(probe)).map(|(own, probe)| probe.skin_used(SkinProbe::merge(own, followers)));
-            Drifted { skin_used, ..drifted }
-        });
+        let drifted =
+            drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d });
         let moved = drifted.as_ref().ok().and_then(|drifted| drifted.moved);
         let outcome = drifted.and_then(|drifted| self.part.force_half(&mut clock, drifted, false));
         times.steps += 1;
@@ -373,11 +368,8 @@ where
     /// The two largest squared displacements of own spheres since the last refresh, in a pass of its own
     /// (where the drift did not measure them: clumps).
     fn moved_since_refresh(&self) -> (f64, f64) {
-        let (space, positions, probe) =
-            (&self.part.world.space, &self.part.world.spheres.position, self.refresh_probe());
-        (0..positions.len())
-            .filter(|&k| self.map.owned[k])
-            .fold((0.0, 0.0), |top, k| SkinProbe::insert(top, probe.displacement_squared(space, k, &positions[k])))
+        let (space, positions) = (&self.part.world.space, &self.part.world.spheres.position);
+        self.refresh_probe().top(space, positions, self.part.owned())
     }
 
     /// The first own sphere (lowest global index) with a non-finite position, velocity or spin.
@@ -484,8 +476,7 @@ where
         let start = Instant::now();
         let part = self.part.checkpoint();
         let records = self.part.contacts.touching_records();
-        let energy = self.part.energy_sums();
-        let state = PartState::of(&part, &self.map, &records, (energy.global_kinetic, energy.local_kinetic));
+        let state = PartState::of(&part, &self.map, &records);
         let bytes = postcard::to_stdvec(&state).expect("a part's state serialises");
         self.count_gather(bytes.len());
         let states = self
@@ -496,7 +487,7 @@ where
             .map(|(rank, b)| postcard::from_bytes(b).map_err(|e| DomainError::Message { rank, reason: e.to_string() }))
             .collect::<Result<Vec<PartState<C::History, B::State>>, _>>()?;
         let world = &self.part.world;
-        let (whole, records, _) = assemble(&self.whole, &states, world.time, world.step, world.space.clone());
+        let (whole, records) = assemble(&self.whole, &states, world.time, world.step, world.space.clone());
         self.whole = whole;
         self.stats.assemblies += 1;
         self.stats.assembly_time += start.elapsed();

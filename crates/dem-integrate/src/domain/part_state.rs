@@ -42,21 +42,14 @@ pub struct PartState<H, B> {
     pub clumps: Vec<Clump>,
     /// The part's share of the ledger.
     pub ledger: LedgerSums,
-    /// The kinetic energies of the own bodies (exact sums).
-    pub kinetic: (ExactSum, ExactSum),
     /// The part's share of the walls' sums and the wall histories of its own spheres, in global indices.
     pub walls: WallsCheckpoint,
 }
 
 impl<H: Clone, B: Clone> PartState<H, B> {
-    /// The own state of a part's checkpoint `part` (with its map), the touching records of its last
-    /// evaluation and its kinetic sums.
-    pub fn of<S>(
-        part: &Checkpoint<S, H, B>,
-        map: &PartMap,
-        records: &[ContactRecord],
-        kinetic: (ExactSum, ExactSum),
-    ) -> Self {
+    /// The own state of a part's checkpoint `part` (with its map) and the touching records of its last
+    /// evaluation.
+    pub fn of<S>(part: &Checkpoint<S, H, B>, map: &PartMap, records: &[ContactRecord]) -> Self {
         let s = &part.world.spheres;
         let own: Vec<usize> = (0..s.len()).filter(|&k| map.owned[k]).collect();
         let pick = |values: &[Vec3]| own.iter().map(|&k| values[k]).collect::<Vec<Vec3>>();
@@ -81,7 +74,6 @@ impl<H: Clone, B: Clone> PartState<H, B> {
             records: Vec::new(),
             clumps: Vec::new(),
             ledger: part.ledger.clone(),
-            kinetic,
             walls: part.walls.relabelled(|k| map.owned[k as usize].then(|| global(k))),
         };
         for (k, &(i, _)) in part.bonds.pairs.iter().enumerate() {
@@ -112,15 +104,15 @@ impl<H: Clone, B: Clone> PartState<H, B> {
 }
 
 /// The whole at present: `template` (the whole last assembled) with every part's own state written in,
-/// the touching pairs, records and clumps merged in global order, the ledger and kinetic sums added. Returns
-/// the whole, its touching records and its kinetic sums.
+/// the touching pairs, records and clumps merged in global order, the ledger added. Returns the whole and
+/// its touching records.
 pub fn assemble<S: Clone, H: Clone, B: Clone>(
     template: &Checkpoint<S, H, B>,
     parts: &[PartState<H, B>],
     time: f64,
     step: u64,
     space: S,
-) -> (Checkpoint<S, H, B>, Vec<ContactRecord>, (ExactSum, ExactSum)) {
+) -> (Checkpoint<S, H, B>, Vec<ContactRecord>) {
     let mut whole = template.clone();
     whole.world.time = time;
     whole.world.step = step;
@@ -129,7 +121,6 @@ pub fn assemble<S: Clone, H: Clone, B: Clone>(
     let mut ledger = LedgerSums::default();
     let mut jump = ExactSum::new();
     let (mut pairs, mut records, mut clumps) = (Vec::new(), Vec::new(), Vec::new());
-    let (mut global_kinetic, mut local_kinetic) = (ExactSum::new(), ExactSum::new());
     for part in parts {
         for (k, &g) in part.spheres.iter().enumerate() {
             let g = g as usize;
@@ -153,8 +144,6 @@ pub fn assemble<S: Clone, H: Clone, B: Clone>(
         records.extend(part.records.iter().copied());
         clumps.extend(part.clumps.iter().cloned());
         ledger.merge(&part.ledger);
-        global_kinetic.merge(&part.kinetic.0);
-        local_kinetic.merge(&part.kinetic.1);
     }
     pairs.sort_by_key(|(pair, _)| *pair);
     records.sort_by_key(|r| (r.i, r.j));
@@ -165,5 +154,5 @@ pub fn assemble<S: Clone, H: Clone, B: Clone>(
     whole.bonds.damper_jump_work = jump;
     whole.ledger = ledger;
     whole.walls = WallsCheckpoint::merged(parts.iter().map(|p| &p.walls));
-    (whole, records, (global_kinetic, local_kinetic))
+    (whole, records)
 }
