@@ -4,7 +4,8 @@
 # `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv or energy.csv and walls.csv, the charts,
 # summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be the same byte
 # for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
-# uninterrupted run's files; `dem bench` on 2 and 3 ranks ends in the one-rank state; and a job whose rank 1
+# uninterrupted run's files; `dem bench` on 2 and 3 ranks ends in the one-rank state; a cube cut as a grid
+# of 3 x 2 ranks gives the one-rank files and resumes on 4; and a job whose rank 1
 # is killed ends, leaves no result, and resumes from its last checkpoint to the uninterrupted run's files.
 # Needs Open MPI (Debian: libopenmpi-dev openmpi-bin libclang-dev).
 #
@@ -79,6 +80,25 @@ for n in 2 3; do
         echo "dem bench on $n ranks: '$got' against '$alone' alone"; status=1
     fi
 done
+# A grid of ranks: a cube's shear flow on 6 ranks is cut 3 x 2 across y and z (six slabs would have more
+# boundary); its files are the one-rank run's, and its checkpoint resumes on 4 ranks (slabs) to the same files.
+echo "== a grid of ranks"
+cube=tests/mpi/grid/shear_cube.ron
+mkdir -p "$work/grid"
+"$dem" run "$cube" --out "$work/grid/alone" --checkpoint-every 4 --snapshot-every 5 > /dev/null
+mpi 6 "$dem" run "$cube" --out "$work/grid/np6" --checkpoint-every 4 --snapshot-every 5 > /dev/null
+if same "$work/grid/alone" "$work/grid/np6"; then echo "   6 ranks (y 3 x z 2): the same files"; else status=1; fi
+cp -r "$work/grid/np6" "$work/grid/resume4"
+rm -f "$work/grid/resume4"/*.lock
+mpi 4 "$dem" run --resume "$work/grid/resume4/checkpoint.ron" > /dev/null
+if same "$work/grid/alone" "$work/grid/resume4"; then echo "   its checkpoint resumed on 4 ranks: the same files"; else status=1; fi
+got="$(mpi 6 "$dem" bench "$cube" --steps 30 --warmup 5 --threads 1 | tee "$work/bench-grid.out" | digest)"
+alone="$("$dem" bench "$cube" --steps 30 --warmup 5 --threads 1 | digest)"
+if [[ -n "$alone" && "$got" == "$alone" ]] && grep -q "on 6 ranks (cut y 3 x z 2)" "$work/bench-grid.out"; then
+    echo "   dem bench on 6 ranks: the grid printed, the same final state"
+else
+    echo "dem bench on 6 ranks: '$got' against '$alone' alone"; cat "$work/bench-grid.out"; status=1
+fi
 # A rank that dies (SIGKILL to rank 1, mid-run) ends the job, the launcher naming that rank; the run leaves
 # no result file, and its last checkpoint resumes on one rank to the uninterrupted run's files.
 echo "== a rank that dies"

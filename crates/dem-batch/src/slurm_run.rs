@@ -1,8 +1,8 @@
 //! `dem run SCENE.ron --slurm --nodes N --ntasks-per-node K --out DIR`: one scene as one SLURM job on
 //! `N x K` MPI ranks (`C` threads each), into `DIR`. `DIR/run.sbatch` is written (and printed) after every
 //! check the run itself makes before its first step, and the decomposition's: the scene kind runs on that
-//! many ranks, its domain can be cut into that many slabs, and the binary was built with MPI. `--submit`
-//! submits it with `sbatch`. The job's log goes to `DIR/logs/run.log`; the run writes its results into `DIR`
+//! many ranks, its domain can be cut into a grid of that many boxes, and the binary was built with MPI.
+//! `--submit` submits it with `sbatch`. The job's log goes to `DIR/logs/run.log`; the run writes its results into `DIR`
 //! beside the script (the folder's part `slurm` is kept, as the same scene's).
 //!
 //! The default `--time` is three times the plan's estimate scaled from this machine's 2 cores to the job's
@@ -70,7 +70,7 @@ fn check_ranks(file: &SceneFile, origin: &str, ranks: usize, built_with_mpi: boo
         SceneFile::ShearFlow(scene) => {
             let world =
                 dem_scene::build_shear_cell(scene).map_err(|e| BatchError::Refused(format!("{origin}: {e}")))?;
-            dem_integrate::domain::initial_slabs(&world, ranks)
+            dem_integrate::domain::initial_cut(&world, ranks)
                 .map(|_| ())
                 .map_err(|e| BatchError::Refused(format!("{origin} on {ranks} ranks: {e}")))
         }

@@ -61,10 +61,11 @@ fn the_job_script_names_the_ranks_the_launcher_and_the_run() {
 
 #[test]
 fn a_job_the_scene_cannot_run_on_is_refused_before_anything_is_written() {
-    // 36 mm across y, a ghost range of 1.5 mm (three radii): at most 24 slabs.
+    // 36 mm across y and 12 mm across z, a ghost range of 1.5 mm (three radii): a grid of at most 24 x 8.
     let out = folder("thin");
-    let error = run_slurm(&shear_rods(), &out.join("job"), &options(5, 5)).unwrap_err().to_string();
-    assert!(error.contains("on 25 ranks") && error.contains("run on at most 24 ranks"), "{error}");
+    let error = run_slurm(&shear_rods(), &out.join("job"), &options(1, 193)).unwrap_err().to_string();
+    assert!(error.contains("on 193 ranks") && error.contains("run on at most 192 ranks"), "{error}");
+    assert!(error.contains("fit at most 24 across y (3.600e-2 m) and 8 across z (1.200e-2 m)"), "{error}");
     assert!(!out.join("job").exists(), "a refused job wrote {}", out.join("job").display());
     let without_mpi = RunSlurmOptions { built_with_mpi: false, ..options(1, 2) };
     let error = run_slurm(&shear_rods(), &out.join("job"), &without_mpi).unwrap_err().to_string();
@@ -72,11 +73,12 @@ fn a_job_the_scene_cannot_run_on_is_refused_before_anything_is_written() {
     // One rank needs no MPI.
     run_slurm(&shear_rods(), &out.join("alone"), &RunSlurmOptions { built_with_mpi: false, ..options(1, 1) }).unwrap();
     let pour = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/tiny_pour.ron");
-    // A general scene (walls, gravity, open axes) runs on ranks too; its rods span at most 7 mm, which 8
-    // slabs as thick as the ghost range (1.5 mm) do not fit in.
+    // A general scene (walls, gravity, open axes) runs on ranks too, eight of them as a grid; its rods span
+    // at most 8 mm on each axis, which a grid of 128 boxes as thick as the ghost range (1.5 mm) does not fit.
     run_slurm(&pour, &out.join("pour"), &options(1, 2)).unwrap();
-    let error = run_slurm(&pour, &out.join("job"), &options(2, 4)).unwrap_err().to_string();
-    assert!(error.contains("on 8 ranks") && error.contains("run on at most"), "{error}");
+    run_slurm(&pour, &out.join("pour8"), &options(2, 4)).unwrap();
+    let error = run_slurm(&pour, &out.join("job"), &options(2, 64)).unwrap_err().to_string();
+    assert!(error.contains("on 128 ranks") && error.contains("run on at most"), "{error}");
     let error =
         run_slurm(&shear_rods(), &out.join("job"), &RunSlurmOptions { time: Some("1h".into()), ..options(1, 2) })
             .unwrap_err()

@@ -159,8 +159,9 @@ fn report(name: &str, threads: usize, result: &ShearBench) {
     }
     let steps = result.steps as f64;
     println!(
-        "  on {} ranks, imbalance {:.3} (largest part's own spheres over the mean); per rank, ms/step:",
+        "  on {} ranks ({}), imbalance {:.3} (largest part's own spheres over the mean); per rank, ms/step:",
         result.ranks.len(),
+        grid_label(&result.ranks[0].stats.grid),
         result.ranks[0].stats.imbalance
     );
     for (rank, r) in result.ranks.iter().enumerate() {
@@ -195,4 +196,13 @@ fn peak_memory() -> Option<u64> {
     let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
     let kib: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
     Some(kib * 1024)
+}
+
+/// A grid of parts as a person reads it: `y 3 x z 2`, or `one part`.
+fn grid_label(grid: &[(usize, usize)]) -> String {
+    if grid.is_empty() {
+        return "one part".to_string();
+    }
+    let axes: Vec<String> = grid.iter().map(|&(axis, parts)| format!("{} {parts}", ['x', 'y', 'z'][axis])).collect();
+    format!("cut {}", axes.join(" x "))
 }

@@ -30,7 +30,8 @@ struct Cli {
 #[derive(clap::Args)]
 struct RunSlurmArgs {
     /// Write `OUT/run.sbatch`: the scene as one SLURM job of `--nodes` x `--ntasks-per-node` MPI ranks, after
-    /// every check the run makes (the domain cut into that many slabs included); the run then writes into OUT.
+    /// every check the run makes (the domain cut into a grid of that many boxes included); the run then
+    /// writes into OUT.
     #[arg(long, requires = "scene", conflicts_with_all = ["resume", "force"])]
     slurm: bool,
     /// Nodes of the job.

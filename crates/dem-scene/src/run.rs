@@ -369,14 +369,14 @@ fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), General
     Ok((space, driver))
 }
 
-/// Whether a general scene can start on `ranks` MPI ranks: its domain cut into as many slabs, each at least
-/// as thick as the ghost range ([`DomainError::TooThin`] names the most ranks it allows). What `dem run
+/// Whether a general scene can start on `ranks` MPI ranks: its domain cut into a grid of as many boxes, each
+/// at least as thick as the ghost range ([`DomainError::TooThin`] names the most ranks it allows). What `dem run
 /// --slurm` checks before it writes a job; builds the rods, nothing else.
 pub fn check_general_ranks(scene: &GeneralScene, folder: &Path, ranks: usize) -> Result<(), GeneralError> {
     scene.validate()?;
     let Built { spheres, bodies, .. } = build(scene, folder)?;
     fn cut<S: Space>(world: World<S>, ranks: usize) -> Result<(), GeneralError> {
-        Ok(dem_integrate::domain::initial_slabs(&world, ranks).map(|_| ())?)
+        Ok(dem_integrate::domain::initial_cut(&world, ranks).map(|_| ())?)
     }
     match scene.boundaries {
         Boundaries::Open => cut(World::new(spheres, bodies, OpenSpace), ranks),

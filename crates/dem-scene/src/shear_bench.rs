@@ -80,6 +80,8 @@ impl RankBench {
         let mut bytes: Vec<u8> = seconds.iter().flat_map(|d| d.as_secs_f64().to_le_bytes()).collect();
         bytes.extend(counts.iter().flat_map(|c| c.to_le_bytes()));
         bytes.extend(s.imbalance.to_le_bytes());
+        bytes.extend((s.grid.len() as u64).to_le_bytes());
+        bytes.extend(s.grid.iter().flat_map(|&(axis, parts)| [axis as u64, parts as u64]).flat_map(u64::to_le_bytes));
         bytes
     }
 
@@ -109,6 +111,9 @@ impl RankBench {
                 messages: count(14),
                 assemblies: count(16),
                 imbalance: f64::from_le_bytes(word(17)),
+                grid: (0..count(18) as usize)
+                    .map(|k| (count(19 + 2 * k) as usize, count(20 + 2 * k) as usize))
+                    .collect(),
                 list_builds: 0, // the run's total is in `ShearBench::list_builds`
             },
         }

@@ -9,7 +9,8 @@
 //! overhang and the ghost range, 1.5 mm, out of 36 mm); 1800 steps at `dt = 2e-6 s` (a strain of 0.36)
 //! refresh the parts 4 or 5 times (when the two largest displacements apart from the mean shear, and the
 //! shear's own closing of pairs, could have used up the margin of half a sphere diameter), so rods migrate
-//! between parts again and again.
+//! between parts again and again. Short rods (two spheres) in a 16 mm cube, sheared at 300 1/s, run on six
+//! parts cut as a grid of 3 x 2 across y and z.
 
 use dem_bond::{BondLaw, PotyondyCundall};
 use dem_contact::{ContactLaw, frictionless_hertz, hertz_mindlin};
@@ -94,6 +95,19 @@ where
     C: ContactLaw + Clone,
     B: BondLaw + Clone + Sync,
 {
+    compare_on(scene, make_contact, bond_law, &[2, 3]);
+}
+
+/// [`compare`] on each count of `parts`.
+fn compare_on<C, B>(
+    scene: &ShearCellScene,
+    make_contact: &(impl Fn(&ContactMaterial) -> C + Sync),
+    bond_law: &B,
+    part_counts: &[usize],
+) where
+    C: ContactLaw + Clone,
+    B: BondLaw + Clone + Sync,
+{
     let (mut one, _) = shear_cell_simulation(scene, make_contact, bond_law).unwrap();
     let frame = ShearFrame::of_box(&one.world.space, scene.shear_rate);
     one.prepare().unwrap();
@@ -102,7 +116,7 @@ where
     let middle_sums = PartSample::of(&one, &frame).bits(&frame);
     one.run(STEPS / 2).unwrap();
     let end = fingerprint(&one, &frame);
-    for parts in [2, 3] {
+    for &parts in part_counts {
         let results: Vec<_> = std::thread::scope(|scope| {
             let handles: Vec<_> = InProcess::parts(parts)
                 .into_iter()
@@ -162,14 +176,42 @@ fn rigid_clumps_on_two_and_three_parts_match_one_bit_for_bit() {
     compare(&scene(RodModel::Rigid, 0.3), &hertz_mindlin, &PotyondyCundall);
 }
 
+/// Rods of two spheres in a 16 mm cube: six parts are a grid of 3 x 2 across y and z (fewer boundary
+/// faces than six slabs), whose boxes (5.3 x 8 mm) are wider than the ghost range and a rod on each axis, so
+/// that ghosts are held and followed across both cuts and the sliding faces. Sheared three times as fast,
+/// so that the spheres move far enough for the parts to be refreshed (bodies migrating) several times.
+fn short_rods(model: RodModel, friction: f64) -> ShearCellScene {
+    ShearCellScene {
+        rod: RodGeometry { spheres: 2, ..ROD },
+        box_edges: BoxEdges::RodLengths(8.0, 8.0, 8.0),
+        shear_rate: 300.0,
+        ..scene(model, friction)
+    }
+}
+
+#[test]
+fn frictional_flexible_rods_on_a_grid_of_parts_match_one_bit_for_bit() {
+    let bonds = BondMaterial::new(1e7, 0.3, 0.676).unwrap();
+    let scene = short_rods(RodModel::Flexible(bonds), 0.5);
+    let (simulation, _) = shear_cell_simulation(&scene, &hertz_mindlin, &PotyondyCundall).unwrap();
+    let grid = dem_integrate::domain::initial_cut(&simulation.world, 6).unwrap().grid.axes;
+    assert_eq!(grid, vec![(1, 3), (2, 2)], "six parts of a cube are a 3 x 2 grid across y and z");
+    compare_on(&scene, &hertz_mindlin, &PotyondyCundall, &[6]);
+}
+
+#[test]
+fn rigid_clumps_on_a_grid_of_parts_match_one_bit_for_bit() {
+    compare_on(&short_rods(RodModel::Rigid, 0.3), &hertz_mindlin, &PotyondyCundall, &[6]);
+}
+
 #[test]
 fn a_domain_too_thin_for_the_parts_is_refused_with_the_most_it_allows() {
     let scene = scene(RodModel::Rigid, 0.0);
-    let transports = InProcess::parts(25);
+    let transports = InProcess::parts(193);
     let (simulation, _) = shear_cell_simulation(&scene, &frictionless_hertz, &PotyondyCundall).unwrap();
-    // The longest edge that may be cut is y, 36 mm; ghost range 2 r + r = 1.5 mm: at most 24 slabs.
+    // The edges that may be cut are y, 36 mm, and z, 12 mm; ghost range 2 r + r = 1.5 mm: at most 24 x 8.
     match Distributed::new(simulation, &transports[0]) {
-        Err(DomainError::TooThin { most, parts, .. }) => assert_eq!((most, parts), (24, 25)),
+        Err(DomainError::TooThin { most, parts, .. }) => assert_eq!((most, parts), (192, 193)),
         other => panic!("expected TooThin, got {:?}", other.err()),
     }
 }

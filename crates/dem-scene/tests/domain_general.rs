@@ -98,6 +98,11 @@ fn on_parts(scene: &GeneralScene, parts: usize) -> Vec<(String, Vec<u64>, Genera
 }
 
 fn compare(scene: &GeneralScene, what: &str) {
+    compare_on(scene, what, &[2, 3]);
+}
+
+/// [`compare`] on each count of `parts`.
+fn compare_on(scene: &GeneralScene, what: &str, part_counts: &[usize]) {
     let one = run(scene);
     // The scene must exercise what the comparison is about: every wall pushed on at a fifth of the samples
     // at least (the sums at the samples are what is compared; the rods reach some walls late).
@@ -108,7 +113,7 @@ fn compare(scene: &GeneralScene, what: &str) {
     }
     let moving = scene.walls.iter().any(|w| w.motion != WallMotion::Fixed);
     assert_eq!(samples.last().unwrap().wall_work != 0.0, moving, "{what}: the walls' work");
-    for parts in [2, 3] {
+    for &parts in part_counts {
         for (rank, many) in on_parts(scene, parts).iter().enumerate() {
             assert!(many.1 == one.1, "{what}, {parts} parts, rank {rank}: a sphere's state differs at a sample");
             assert!(many.0 == one.0, "{what}, {parts} parts, rank {rank}: the result differs:\n{}\n{}", many.0, one.0);
@@ -121,7 +126,9 @@ fn rods_poured_on_a_moving_frictional_floor_between_walls_match_one_part_bit_for
     // Open on every axis: 20 rigid and 20 flexible rods fall onto a floor sliding at 5 cm/s (its friction
     // drags the bed, and it does work on it) while the two side walls close in on them at 20 cm/s each,
     // pistons; the longest extent (z, 13 mm, the height the rods start over, against the walls'
-    // 8 mm) is cut, and cut again as they fall.
+    // 8 mm) is cut, and cut again as they fall. Eight parts start as a grid of 4 x 2 across z and x (less
+    // boundary than eight slabs), planned afresh at each refresh as the rods fall and the walls close in:
+    // 4 x 2 across z and y, then across y and z (seen in this test's run).
     let (min, max) = (Vec3::new(0.0, 0.0, 0.0006), Vec3::new(0.008, 0.008, 0.014));
     let walls = vec![
         plane(Vec3::zeros(), Vec3::z(), WallMotion::Translating { velocity: Vec3::new(0.05, 0.0, 0.0) }),
@@ -130,7 +137,7 @@ fn rods_poured_on_a_moving_frictional_floor_between_walls_match_one_part_bit_for
     ];
     let particles = vec![kind(RodModel::Rigid, 20, min, max), kind(flexible(), 20, min, max)];
     let pour = scene(particles, walls, Boundaries::Open, 0.01);
-    compare(&pour, "poured mixture");
+    compare_on(&pour, "poured mixture", &[2, 3, 8]);
 }
 
 #[test]

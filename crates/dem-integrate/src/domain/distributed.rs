@@ -22,10 +22,10 @@
 //! Energies and the ledger are exact sums ([`dem_core::ExactSum`]): each part books its own spheres, rods and
 //! the pairs whose first sphere it owns, and the parts' sums add to the whole's bits.
 
+use super::cut::{Cut, DomainError};
 use super::migrate::migrate;
 use super::part_state::{PartState, assemble};
 use super::part_sum::PartSum;
-use super::slabs::{DomainError, Slabs};
 use super::split::{PartMap, split};
 use super::transport::Transport;
 use crate::checkpoint::Checkpoint;
@@ -70,15 +70,15 @@ pub fn ghost_range<S: Space>(world: &crate::world::World<S>) -> f64 {
     2.0 * world.spheres.max_radius() + ghost_margin(&world.spheres)
 }
 
-/// The slabs a decomposed run of `world` on `parts` ranks starts from, or why it cannot start (a domain
+/// The cut a decomposed run of `world` on `parts` ranks starts from, or why it cannot start (a domain
 /// too thin: [`DomainError::TooThin`] names the most ranks it allows). What `dem run --slurm` checks before
 /// it writes a job.
-pub fn initial_slabs<S: Space>(world: &crate::world::World<S>, parts: usize) -> Result<Slabs, DomainError> {
-    Slabs::balanced(world, parts, ghost_range(world))
+pub fn initial_cut<S: Space>(world: &crate::world::World<S>, parts: usize) -> Result<Cut, DomainError> {
+    Cut::balanced(world, parts, ghost_range(world))
 }
 
 /// Counters of a decomposed run.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct DomainStats {
     /// Refreshes so far (migrations and rebalancing).
     pub refreshes: u64,
@@ -88,6 +88,8 @@ pub struct DomainStats {
     pub ghost_spheres: usize,
     /// The largest part's own spheres over the mean (1 = balanced).
     pub imbalance: f64,
+    /// The grid of parts: each axis cut (0 x, 1 y, 2 z) with its parts, most parts first.
+    pub grid: Vec<(usize, usize)>,
     /// Bytes this part sent in ghost exchanges so far.
     pub halo_bytes: u64,
     /// Bytes this part sent in the status gathers and refreshes so far (its own share, once per other part).
@@ -123,7 +125,7 @@ impl DomainStats {
             assemblies: self.assemblies - earlier.assemblies,
             assembly_time: self.assembly_time - earlier.assembly_time,
             list_builds: self.list_builds - earlier.list_builds,
-            ..*self
+            ..self.clone()
         }
     }
 }
@@ -195,8 +197,8 @@ where
 
     /// Cuts this part out of `self.whole` afresh.
     fn cut(&mut self) -> Result<(), DomainError> {
-        let slabs = Slabs::balanced(&self.whole.world, self.parts, self.reach())?;
-        let (part, map) = split(&self.whole, &slabs, self.transport.rank());
+        let cut = Cut::balanced(&self.whole.world, self.parts, self.reach())?;
+        let (part, map) = split(&self.whole, &cut, self.transport.rank());
         self.install(part, map)
     }
 
@@ -226,6 +228,7 @@ where
         let total: usize = map.own_per_part.iter().sum();
         let mean = total as f64 / self.parts as f64;
         self.stats.own_spheres = own;
+        self.stats.grid = map.grid.clone();
         self.stats.ghost_spheres = map.owned.len() - own;
         self.stats.imbalance = map.own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
         self.stats.list_builds += self.part.contacts().list().builds();
@@ -250,7 +253,7 @@ where
 
     /// Counters of the run so far.
     pub fn stats(&self) -> DomainStats {
-        self.stats
+        self.stats.clone()
     }
 
     /// This part's own simulation (own bodies and ghosts, local indices).

@@ -1,9 +1,9 @@
 //! A refresh that moves only what must move, in work and memory of one part's bodies (O(N/P)), not the
 //! whole's:
 //!
-//! 1. a census of the parts' own spheres, in three small gathers: their extent on each axis (which axis
-//!    to cut), the spheres per bin along it ([`Census`]: where to cut), then the span of each new part's
-//!    own spheres ([`Reach`]: which bodies each part needs);
+//! 1. a census of the parts' own spheres, in small gathers: their extent on each axis (the grid of parts),
+//!    per axis of the grid the spheres per bin along it in each box cut so far ([`Census`](super::cut::Census): where to cut),
+//!    then the box spanned by each new part's own spheres ([`Reach`]: which bodies each part needs);
 //! 2. each part sends each of its own bodies, whole, with its spheres' state and its touching pairs'
 //!    history, to every part that needs it under the new cut (its new owner, and each part within whose
 //!    reach one of its spheres lies; one `MPI_Alltoallv`); the new owner also gets its bonds, clump and
@@ -11,10 +11,10 @@
 //! 3. each part builds its new part from what it received, in global order.
 //!
 //! The part built is the one [`split`](super::split) would cut from the assembled whole with the same
-//! slabs, but for the running sums (the ledger, the dampers' pending work, the walls' sums), which each part
+//! cut, but for the running sums (the ledger, the dampers' pending work, the walls' sums), which each part
 //! keeps: they are exact sums ([`dem_core::ExactSum`]), so the parts' still add up to the whole's bits.
 
-use super::slabs::{Census, DomainError, Extents, Reach, Slabs};
+use super::cut::{Cut, DomainError, Extents, Grid, Reach, Span};
 use super::split::{PartMap, exchange_lists};
 use super::transport::Transport;
 use crate::bonds::BondsCheckpoint;
@@ -121,33 +121,36 @@ where
     let own_positions = own.iter().flat_map(|&b| bodies[b].spheres()).map(|s| &world.spheres.position[s]);
     let mut extents = Extents::of(own_positions);
     gather(transport, &extents, &mut bytes)?.iter().for_each(|e| extents.merge(e));
-    let axis = Slabs::axis(&world.space, &extents, parts, reach)?;
-    let mut census = Census::new(&extents, axis);
-    census.count(world, own.iter().copied());
-    let mut whole_census = Census::new(&extents, axis);
-    gather(transport, &census, &mut bytes)?.iter().for_each(|c| whole_census.merge(c));
-    let slabs = Slabs::from_census(&whole_census, parts, reach, world.space.periodic_lengths()[axis]);
-    let owner_of = |b: usize| slabs.owner(world.spheres.position[bodies[b].first][axis]);
-    let mut spans = vec![(f64::MAX, f64::MIN, 0u64); parts];
+    let grid = Grid::plan(&world.space, &extents, parts, reach)?;
+    let periods = world.space.periodic_lengths();
+    let cut = Cut::by_levels(grid, &extents, periods, reach, |above, mut census| {
+        let mut whole = census.clone();
+        census.count(world, own.iter().copied(), above);
+        gather(transport, &census, &mut bytes)?.iter().for_each(|c| whole.merge(c));
+        Ok(whole)
+    })?;
+    let owner_of = |b: usize| cut.owner(&world.spheres.position[bodies[b].first]);
+    let mut spans = vec![(Span::EMPTY, 0u64); parts];
     for &b in &own {
-        let (lo, hi) = slabs.span_of(world, b);
         let span = &mut spans[owner_of(b)];
-        *span = (span.0.min(lo), span.1.max(hi), span.2 + bodies[b].count as u64);
+        span.0.merge(&Cut::span_of(world, b));
+        span.1 += bodies[b].count as u64;
     }
-    let mut whole_spans = vec![(f64::MAX, f64::MIN, 0u64); parts];
+    let mut whole_spans = vec![(Span::EMPTY, 0u64); parts];
     for theirs in gather(transport, &spans, &mut bytes)? {
         for (into, from) in whole_spans.iter_mut().zip(&theirs) {
-            *into = (into.0.min(from.0), into.1.max(from.1), into.2 + from.2);
+            into.0.merge(&from.0);
+            into.1 += from.1;
         }
     }
-    let own_per_part = whole_spans.iter().map(|s| s.2 as usize).collect();
-    let reach = Reach::of_spans(&slabs, whole_spans.iter().map(|s| (s.0, s.1)).collect());
+    let own_per_part = whole_spans.iter().map(|s| s.1 as usize).collect();
+    let reach = Reach::of_spans(&cut, whole_spans.iter().map(|s| s.0).collect());
     // 2. The own bodies to the parts that need them.
     let mut outgoing: Vec<Vec<Parcel<H, B>>> = (0..parts).map(|_| Vec::new()).collect();
     let packer = Packer::new(part, map);
     for &b in &own {
         let new_owner = owner_of(b);
-        let covered = |q: usize| bodies[b].spheres().any(|s| reach.covers(q, world.spheres.position[s][axis]));
+        let covered = |q: usize| bodies[b].spheres().any(|s| reach.covers(q, &world.spheres.position[s]));
         let needed: Vec<usize> = (0..parts).filter(|&q| q == new_owner || covered(q)).collect();
         let parcel = packer.parcel(b);
         for &q in &needed {
@@ -168,7 +171,8 @@ where
         )
         .collect();
     bytes += encoded.iter().map(|e| e.len() as u64).sum::<u64>();
-    let messages = (parts as u64 - 1) * 3 + encoded.iter().filter(|e| !e.is_empty()).count() as u64;
+    let messages =
+        (parts as u64 - 1) * (2 + cut.grid.axes.len() as u64) + encoded.iter().filter(|e| !e.is_empty()).count() as u64;
     let mut received = mine;
     for (from, message) in transport.exchange_bytes(&encoded).iter().enumerate() {
         if !message.is_empty() {
@@ -178,7 +182,7 @@ where
         }
     }
     // 3. The new part, in global order.
-    let (part, map) = build(part, received, &slabs, &reach, rank, own_per_part);
+    let (part, map) = build(part, received, &cut, &reach, rank, own_per_part);
     Ok(Migrated { part, map, bytes, messages })
 }
 
@@ -285,7 +289,7 @@ impl<'a, S, H: Clone, B: Clone> Packer<'a, S, H, B> {
 fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
     current: &Checkpoint<S, H, B>,
     mut parcels: Vec<Parcel<H, B>>,
-    slabs: &Slabs,
+    cut: &Cut,
     reach: &Reach,
     rank: usize,
     own_per_part: Vec<usize>,
@@ -390,11 +394,13 @@ fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
         gravity: current.world.gravity,
     };
     let body_owner: Vec<usize> =
-        world.bodies.list.iter().map(|b| slabs.owner(world.spheres.position[b.first][slabs.axis])).collect();
+        world.bodies.list.iter().map(|b| cut.owner(&world.spheres.position[b.first])).collect();
     let sphere_owner = |s: usize| body_owner[world.spheres.body[s] as usize];
     let parts = own_per_part.len();
-    let (sends, receives) = exchange_lists(&world, reach, slabs.reach, &sphere_owner, rank, parts, &|s| Some(s as u32));
-    let map = PartMap { sphere: sphere_ids, body: body_ids, bond: bond_ids, owned, sends, receives, own_per_part };
+    let (sends, receives) = exchange_lists(&world, reach, cut.reach, &sphere_owner, rank, parts, &|s| Some(s as u32));
+    let grid = cut.grid.axes.clone();
+    let map =
+        PartMap { sphere: sphere_ids, body: body_ids, bond: bond_ids, owned, sends, receives, own_per_part, grid };
     let part = Checkpoint {
         world,
         bonds,

@@ -8,7 +8,7 @@
 //! each owned sphere sums its loads in the order the whole would: the part's owned spheres get the bits of
 //! the one-part run.
 
-use super::slabs::{Reach, Slabs};
+use super::cut::{Cut, Reach};
 use crate::bonds::BondsCheckpoint;
 use crate::checkpoint::Checkpoint;
 use crate::clump::Clumps;
@@ -35,17 +35,19 @@ pub struct PartMap {
     pub receives: Vec<Vec<u32>>,
     /// Per part: how many spheres it owns (the balance of the cut).
     pub own_per_part: Vec<usize>,
+    /// The grid of the cut: each axis cut (0 x, 1 y, 2 z) with its parts ([`Grid`](super::cut::Grid)).
+    pub grid: Vec<(usize, usize)>,
 }
 
-/// Cuts part `rank` out of `whole` with `slabs`. The running sums of the ledger (and the dampers' pending
+/// Cuts part `rank` out of `whole` with `cut`. The running sums of the ledger (and the dampers' pending
 /// work) go to part 0 alone, so that the parts' sums add up to the whole's.
 pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     whole: &Checkpoint<S, H, B>,
-    slabs: &Slabs,
+    cut: &Cut,
     rank: usize,
 ) -> (Checkpoint<S, H, B>, PartMap) {
     let world = &whole.world;
-    let (needed, owner, reach) = slabs.assign(world);
+    let (needed, owner, reach) = cut.assign(world);
     let parts = needed.len();
     let mine = &needed[rank];
     let mut own_per_part = vec![0; parts];
@@ -55,7 +57,7 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     let n = world.spheres.len();
     // Global sphere -> local sphere (u32::MAX: not here).
     let mut local_sphere = vec![u32::MAX; n];
-    let mut map = PartMap { own_per_part, ..PartMap::default() };
+    let mut map = PartMap { own_per_part, grid: cut.grid.axes.clone(), ..PartMap::default() };
     let mut spheres = Spheres::with_capacity(mine.iter().map(|&b| world.bodies.list[b].count).sum());
     let mut bodies = Bodies::default();
     let g = &world.spheres;
@@ -88,7 +90,7 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     // reach of every own sphere until the next refresh, so it touches none of them.
     let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
     let here = |s: usize| Some(local_sphere[s]).filter(|&k| k != u32::MAX);
-    (map.sends, map.receives) = exchange_lists(world, &reach, slabs.reach, &sphere_owner, rank, parts, &here);
+    (map.sends, map.receives) = exchange_lists(world, &reach, cut.reach, &sphere_owner, rank, parts, &here);
     let local = |s: u32| local_sphere[s as usize];
     let bonds = &whole.bonds;
     let mut part_bonds = BondsCheckpoint {
@@ -204,8 +206,8 @@ pub(super) fn exchange_lists<S: Space>(
 /// Which spheres follow their owners into which other parts, as ascending `(sphere, part)`: sphere `s`
 /// follows into part `q` when one of `q`'s own spheres is closer than `r_s + r_o + margin` (through periodic
 /// and sheared faces), `margin = reach - 2 r_max`, the most the two can close in before the next refresh.
-/// Only spheres within the slab reach of another part ([`Reach::covers`]) can; the pairs among them are
-/// found on a cell grid. If the grid cannot be built, every sphere within the slab reach follows.
+/// Only spheres within the reach of another part's box ([`Reach::covers`]) can; the pairs among them are
+/// found on a cell grid. If the grid cannot be built, every sphere within the reach of another part's box follows.
 fn followers<S: Space>(
     world: &World<S>,
     reach: &Reach,
@@ -214,8 +216,7 @@ fn followers<S: Space>(
     parts: usize,
 ) -> Vec<(u32, u32)> {
     let g = &world.spheres;
-    let axis = reach.axis();
-    let covered = |s: usize| (0..parts).filter(move |&q| q != owner(s) && reach.covers(q, g.position[s][axis]));
+    let covered = |s: usize| (0..parts).filter(move |&q| q != owner(s) && reach.covers(q, &g.position[s]));
     let candidates: Vec<usize> = (0..g.len()).filter(|&s| covered(s).next().is_some()).collect();
     let positions: Vec<_> = candidates.iter().map(|&s| g.position[s]).collect();
     let radii: Vec<f64> = candidates.iter().map(|&s| g.radius[s]).collect();
@@ -265,9 +266,11 @@ mod tests {
         }
         let world = World::new(spheres, bodies, PeriodicBox::new(Vec3::repeat(0.02)).unwrap());
         let range = 2.0 * world.spheres.max_radius() + world.spheres.max_radius();
-        for parts in [2, 3] {
-            let slabs = Slabs::balanced(&world, parts, range).unwrap();
-            let (_, owner, reach) = slabs.assign(&world);
+        // Slabs (2, 3 parts), a grid of 3 x 2 and one of 4 x 2 (the cube's cheapest).
+        for parts in [2, 3, 6, 8] {
+            let cut = Cut::balanced(&world, parts, range).unwrap();
+            assert_eq!(cut.parts(), parts);
+            let (_, owner, reach) = cut.assign(&world);
             let found = followers(&world, &reach, range, &|s| owner[s], parts);
             let (g, margin) = (&world.spheres, range - 2.0 * world.spheres.max_radius());
             let mut expected = Vec::new();
