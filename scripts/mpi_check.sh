@@ -85,12 +85,14 @@ done
 echo "== a grid of ranks"
 cube=tests/mpi/grid/shear_cube.ron
 mkdir -p "$work/grid"
-"$dem" run "$cube" --out "$work/grid/alone" --checkpoint-every 4 --snapshot-every 5 > /dev/null
-mpi 6 "$dem" run "$cube" --out "$work/grid/np6" --checkpoint-every 4 --snapshot-every 5 > /dev/null
+"$dem" run "$cube" --out "$work/grid/alone" --checkpoint-every 4 --snapshot-every 5 > /dev/null 2>&1
+mpi 6 "$dem" run "$cube" --out "$work/grid/np6" --checkpoint-every 4 --snapshot-every 5 > /dev/null 2> "$work/grid/np6.err" \
+    || { cat "$work/grid/np6.err"; status=1; }
 if same "$work/grid/alone" "$work/grid/np6"; then echo "   6 ranks (y 3 x z 2): the same files"; else status=1; fi
 cp -r "$work/grid/np6" "$work/grid/resume4"
 rm -f "$work/grid/resume4"/*.lock
-mpi 4 "$dem" run --resume "$work/grid/resume4/checkpoint.ron" > /dev/null
+mpi 4 "$dem" run --resume "$work/grid/resume4/checkpoint.ron" > /dev/null 2> "$work/grid/resume4.err" \
+    || { cat "$work/grid/resume4.err"; status=1; }
 if same "$work/grid/alone" "$work/grid/resume4"; then echo "   its checkpoint resumed on 4 ranks: the same files"; else status=1; fi
 got="$(mpi 6 "$dem" bench "$cube" --steps 30 --warmup 5 --threads 1 | tee "$work/bench-grid.out" | digest)"
 alone="$("$dem" bench "$cube" --steps 30 --warmup 5 --threads 1 | digest)"

@@ -8,8 +8,9 @@ across y and z (x, whose images slide, is never cut), L from N = phi L^3 / v_sph
 thinner than the ghost range is refused (P > (L / w)^2: no efficiency). With dims = 3 (a scene without
 sliding images, e.g. a cube of rods under gravity, cut on all three axes), a cube of side a = L / P^(1/3)
 and 26 neighbours; the shells below in d dimensions, ((a + 2 h)^d - a^d) / a^d.
-  compute   t_c n (1 + k_g g),  g = ((a + 2 h)^2 - a^2) / a^2 the held ghosts per own sphere (whole rods
-            within reach: h = rod length + ghost range), k_g the measured cost of a ghost against an own sphere
+  compute   t_c n (1 + k_g g),  g = ((a + 2 h)^2 - a^2) / a^2 the held ghosts per own sphere (the spheres
+            within reach of the own rods' span, which reaches a rod length past the cut: h = rod length +
+            ghost range), k_g the measured cost of a ghost against an own sphere
   exchange  m alpha + 72 B n_f beta,  n_f = n ((a + 2 w)^2 - a^2) / a^2 the followers (w = ghost range),
             m = 8 neighbours
   status    alpha log2 P (one small all-gather per step)

@@ -26,6 +26,11 @@ pub struct Body {
     pub count: usize,
     /// Flexible or rigid.
     pub kind: BodyKind,
+    /// The whole body's mass where only some of its spheres are held here (a ghost on a part of a decomposed
+    /// domain holds those within reach of the part's own), kg; `None`: the sum of its spheres' (not written
+    /// then, so that a scene's files do not change).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mass: Option<f64>,
 }
 
 impl Body {
@@ -34,13 +39,14 @@ impl Body {
         self.first..self.first + self.count
     }
 
-    /// Total mass `m_p = sum m_s`, kg.
+    /// Total mass `m_p = sum m_s`, kg (or the whole body's, where only some of its spheres are held).
     pub fn mass(&self, spheres: &Spheres) -> f64 {
-        spheres.mass[self.spheres()].iter().sum()
+        self.mass.unwrap_or_else(|| spheres.mass[self.spheres()].iter().sum())
     }
 
     /// Centre of mass `X = sum m_s x_s / m_p`, the spheres unwrapped about the first one with the
-    /// space's minimum-image displacement `displacement(a, b) = a - b`.
+    /// space's minimum-image displacement `displacement(a, b) = a - b` (of the spheres held: a ghost holding
+    /// only some of its body's has no centre here).
     pub fn centre_of_mass(&self, spheres: &Spheres, displacement: impl Fn(&Vec3, &Vec3) -> Vec3) -> Vec3 {
         let anchor = spheres.position[self.first];
         let mut weighted = Vec3::zeros();
@@ -93,7 +99,7 @@ impl Bodies {
     /// Appends a body that owns the next `count` spheres after the previous body and returns its index.
     pub fn push(&mut self, count: usize, kind: BodyKind) -> u32 {
         let first = self.list.last().map_or(0, |b| b.first + b.count);
-        self.list.push(Body { first, count, kind });
+        self.list.push(Body { first, count, kind, mass: None });
         (self.list.len() - 1) as u32
     }
 

@@ -9,8 +9,9 @@
 //! each holding `1/p` of the spheres; each slab cut across the next axis into boxes holding equal shares
 //! of *its* spheres; and so on, so that each part's share holds however the spheres gather.
 //!
-//! A body belongs to the box of its first sphere. Part `q` also holds, whole, every body with a sphere
-//! within `reach` of the box spanned by its own bodies' spheres (on each cut axis, through periodic faces):
+//! A body belongs to the box of its first sphere. Part `q` also holds, as ghosts, the spheres of other
+//! parts' bodies within `reach` of the box spanned by its own bodies' spheres (on each cut axis, through
+//! periodic faces), each ghost body with the whole body's mass:
 //! with `reach = 2 r_max + margin` and the parts refreshed before any sphere has moved `margin / 2`, every
 //! sphere that can touch an owned one is present (two spheres closer than `reach` are closer than it on
 //! every axis).
@@ -103,9 +104,9 @@ fn best_factors(parts: usize, edges: &[f64; 3], limits: &[usize; 3]) -> Option<[
             .sum()
     };
     let mut best: Option<([usize; 3], f64, usize)> = None;
-    for px in (1..=parts.min(limits[0])).rev().filter(|p| parts % p == 0) {
+    for px in (1..=parts.min(limits[0])).rev().filter(|&p| parts.is_multiple_of(p)) {
         let rest = parts / px;
-        for py in (1..=rest.min(limits[1])).rev().filter(|p| rest % p == 0) {
+        for py in (1..=rest.min(limits[1])).rev().filter(|&p| rest.is_multiple_of(p)) {
             let pz = rest / py;
             if pz > limits[2] {
                 continue;
@@ -201,8 +202,9 @@ impl Cut {
         span
     }
 
-    /// The bodies each part needs (its own and its ghosts), ascending, each body's owner, and the reach of
-    /// each part (to ask [`Reach::covers`] which ghost spheres must follow their owners).
+    /// The bodies each part needs (its own and those with ghost spheres there), ascending, each body's
+    /// owner, and the reach of each part (to ask [`Reach::covers`] which ghost spheres it holds and which must
+    /// follow their owners).
     pub fn assign<S: Space>(&self, world: &World<S>) -> (Vec<Vec<usize>>, Vec<usize>, Reach) {
         let parts = self.parts();
         let (spheres, bodies) = (&world.spheres, &world.bodies.list);

@@ -4,10 +4,10 @@
 //! 1. a census of the parts' own spheres, in small gathers: their extent on each axis (the grid of parts),
 //!    per axis of the grid the spheres per bin along it in each box cut so far ([`Census`](super::cut::Census): where to cut),
 //!    then the box spanned by each new part's own spheres ([`Reach`]: which bodies each part needs);
-//! 2. each part sends each of its own bodies, whole, with its spheres' state and its touching pairs'
-//!    history, to every part that needs it under the new cut (its new owner, and each part within whose
-//!    reach one of its spheres lies; one `MPI_Alltoallv`); the new owner also gets its bonds, clump and
-//!    wall histories ([`Ownership`]);
+//! 2. each part sends each of its own bodies with its spheres' state and its touching pairs' history to
+//!    every part that needs it under the new cut: to its new owner whole, with its bonds, clump and wall
+//!    histories ([`Ownership`]), and to each part within whose reach some of its spheres lie those spheres
+//!    only, with the body's mass (one `MPI_Alltoallv`);
 //! 3. each part builds its new part from what it received, in global order.
 //!
 //! The part built is the one [`split`](super::split) would cut from the assembled whole with the same
@@ -64,8 +64,15 @@ struct Parcel<H, B> {
     body: u32,
     first: u32,
     kind: BodyKind,
+    /// The part that owns the body under the new cut.
+    owner: u32,
+    /// The whole body's mass, kg.
+    mass: f64,
+    /// Where only some of the body's spheres travel (to a part that holds them as ghosts), their places in
+    /// it (sphere `first + k`), ascending; empty: all.
     /// Whether the bonds have dampers (their loads are kept per sphere).
     damped: bool,
+    held: Vec<u32>,
     spheres: Vec<SphereParcel>,
     /// The touching pairs whose first sphere is the body's, in global indices, with their history.
     pairs: Vec<((u32, u32), H)>,
@@ -150,15 +157,15 @@ where
     let packer = Packer::new(part, map);
     for &b in &own {
         let new_owner = owner_of(b);
-        let covered = |q: usize| bodies[b].spheres().any(|s| reach.covers(q, &world.spheres.position[s]));
-        let needed: Vec<usize> = (0..parts).filter(|&q| q == new_owner || covered(q)).collect();
-        let parcel = packer.parcel(b);
-        for &q in &needed {
-            let mut parcel = parcel.clone();
-            if q == new_owner {
-                parcel.ownership = Some(packer.ownership(b));
+        let all = |_: usize| true;
+        let mut whole = packer.parcel(b, new_owner, &all);
+        whole.ownership = Some(packer.ownership(b));
+        outgoing[new_owner].push(whole);
+        for q in (0..parts).filter(|&q| q != new_owner) {
+            let covered = |s: usize| reach.covers(q, &world.spheres.position[s]);
+            if bodies[b].spheres().any(covered) {
+                outgoing[q].push(packer.parcel(b, new_owner, &covered));
             }
-            outgoing[q].push(parcel);
         }
     }
     let mine = std::mem::take(&mut outgoing[rank]);
@@ -215,13 +222,21 @@ impl<'a, S, H: Clone, B: Clone> Packer<'a, S, H, B> {
         body.first as u32..(body.first + body.count) as u32
     }
 
-    fn parcel(&self, b: usize) -> Parcel<H, B> {
+    /// Body `b` for the part that holds its spheres for which `carried` is true (a ghost's within that
+    /// part's reach, or all for its new owner, `owner`).
+    fn parcel(&self, b: usize, owner: usize, carried: &impl Fn(usize) -> bool) -> Parcel<H, B> {
         let (part, map) = (self.part, self.map);
         let (s, body) = (&part.world.spheres, &part.world.bodies.list[b]);
         let damped = !part.bonds.damper_force.is_empty();
-        let spheres = body
-            .spheres()
-            .map(|k| SphereParcel {
+        let local: Vec<usize> = body.spheres().filter(|&k| carried(k)).collect();
+        let held = if local.len() == body.count {
+            Vec::new()
+        } else {
+            local.iter().map(|&k| (k - body.first) as u32).collect()
+        };
+        let spheres = local
+            .iter()
+            .map(|&k| SphereParcel {
                 position: s.position[k],
                 velocity: s.velocity[k],
                 angular_velocity: s.angular_velocity[k],
@@ -245,6 +260,9 @@ impl<'a, S, H: Clone, B: Clone> Packer<'a, S, H, B> {
             body: map.body[b],
             first: map.sphere[body.first],
             kind: body.kind,
+            owner: owner as u32,
+            mass: body.mass(s),
+            held,
             damped,
             spheres,
             pairs: pairs.collect(),
@@ -298,17 +316,21 @@ fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
     let count = parcels.iter().map(|p| p.spheres.len()).sum();
     let (mut spheres, mut bodies) = (Spheres::with_capacity(count), Bodies::default());
     let (mut sphere_ids, mut body_ids, mut owned) = (Vec::with_capacity(count), Vec::new(), Vec::with_capacity(count));
+    let mut body_owner = Vec::with_capacity(parcels.len());
     let damped = parcels.iter().any(|p| p.damped);
     let (mut damper_force, mut damper_torque) = (Vec::new(), Vec::new());
     for parcel in &parcels {
         let own = parcel.ownership.is_some();
         let local_body = bodies.list.len() as u32;
-        // A ghost is a body without bonds or clump here, as in a cut of the whole.
+        // A ghost is a body without bonds or clump here, holding its spheres within reach, as in a cut of
+        // the whole.
         let kind = if own { parcel.kind } else { BodyKind::Flexible };
-        bodies.list.push(Body { first: spheres.len(), count: parcel.spheres.len(), kind });
+        let mass = (!own).then_some(parcel.mass);
+        bodies.list.push(Body { first: spheres.len(), count: parcel.spheres.len(), kind, mass });
         body_ids.push(parcel.body);
+        body_owner.push(parcel.owner as usize);
         for (k, s) in parcel.spheres.iter().enumerate() {
-            sphere_ids.push(parcel.first + k as u32);
+            sphere_ids.push(parcel.first + parcel.held.get(k).copied().unwrap_or(k as u32));
             owned.push(own);
             spheres.position.push(s.position);
             spheres.velocity.push(s.velocity);
@@ -393,8 +415,6 @@ fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
         step: current.world.step,
         gravity: current.world.gravity,
     };
-    let body_owner: Vec<usize> =
-        world.bodies.list.iter().map(|b| cut.owner(&world.spheres.position[b.first])).collect();
     let sphere_owner = |s: usize| body_owner[world.spheres.body[s] as usize];
     let parts = own_per_part.len();
     let (sends, receives) = exchange_lists(&world, reach, cut.reach, &sphere_owner, rank, parts, &|s| Some(s as u32));

@@ -1,5 +1,5 @@
-//! A part cut out of the whole: the bodies it needs (its own and its ghosts, whole, in ascending global
-//! order, so that every local index order is the global one), the touching pairs among them with their
+//! A part cut out of the whole: the bodies it needs (its own, whole, and its ghosts' spheres within its
+//! reach, in ascending global order, so that every local index order is the global one), the touching pairs among them with their
 //! history, the bonds and clumps of its own bodies and their spheres' wall histories (a ghost is never
 //! integrated and touches no wall: its owner's state overwrites it every step), and the maps back to global
 //! indices and to the other parts.
@@ -63,15 +63,21 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     let g = &world.spheres;
     for (local_body, &b) in mine.iter().enumerate() {
         let body = &world.bodies.list[b];
+        let own = owner[b] == rank;
         // A ghost has no clump here (its owner integrates it): in the part it is a body without bonds, which
-        // touches others as the rigid body does (same spheres, same body mass, no contact within itself).
-        let kind = if owner[b] == rank { body.kind } else { BodyKind::Flexible };
-        bodies.list.push(Body { first: spheres.len(), count: body.count, kind });
+        // touches others as the rigid body does (the same body mass, no contact within itself), and it holds
+        // only its spheres within reach of the part's own (the rest can touch none of them before the next
+        // refresh).
+        let kind = if own { body.kind } else { BodyKind::Flexible };
+        let held: Vec<usize> =
+            body.spheres().filter(|&s| own || reach.covers(rank, &world.spheres.position[s])).collect();
+        let mass = (!own).then(|| body.mass(&world.spheres));
+        bodies.list.push(Body { first: spheres.len(), count: held.len(), kind, mass });
         map.body.push(b as u32);
-        for s in body.spheres() {
+        for s in held {
             local_sphere[s] = spheres.len() as u32;
             map.sphere.push(s as u32);
-            map.owned.push(owner[b] == rank);
+            map.owned.push(own);
             spheres.position.push(g.position[s]);
             spheres.velocity.push(g.velocity[s]);
             spheres.angular_velocity.push(g.angular_velocity[s]);
@@ -86,8 +92,8 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     }
     // Exchange lists: my own spheres that part q needs, and my ghosts that part p owns, in global order.
     // Only the ghost spheres within reach of one of the holder's own follow their owners every step; the
-    // rest of a ghost body (held whole for its body mass and kind) stays where the cut found it, out of
-    // reach of every own sphere until the next refresh, so it touches none of them.
+    // other ghost spheres held stay where the cut found them, out of reach of every own sphere until the
+    // next refresh, so they touch none of them.
     let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
     let here = |s: usize| Some(local_sphere[s]).filter(|&k| k != u32::MAX);
     (map.sends, map.receives) = exchange_lists(world, &reach, cut.reach, &sphere_owner, rank, parts, &here);
@@ -176,9 +182,9 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
 
 /// The exchange lists of part `rank` (see [`PartMap`]) among the spheres of `world` (the whole, or the part
 /// itself), each sphere's owner given by `owner` and its index in the part by `local`. Only the ghost spheres
-/// within reach of one of the holder's own follow their owners every step; the rest of a ghost body (held
-/// whole for its body mass and kind) stays where the cut found it, out of reach of every own sphere until
-/// the next refresh, so it touches none of them. Every follower of part `q` is within its reach, so a part
+/// within reach of one of the holder's own follow their owners every step; the other ghost spheres held
+/// stay where the cut found them, out of reach of every own sphere until the next refresh, so they touch
+/// none of them. Every follower of part `q` is within its reach, so a part
 /// finds all of its own followers among the spheres it holds.
 pub(super) fn exchange_lists<S: Space>(
     world: &World<S>,
