@@ -8,9 +8,9 @@ across y and z (x, whose images slide, is never cut), L from N = phi L^3 / v_sph
 thinner than the ghost range is refused (P > (L / w)^2: no efficiency). With dims = 3 (a scene without
 sliding images, e.g. a cube of rods under gravity, cut on all three axes), a cube of side a = L / P^(1/3)
 and 26 neighbours; the shells below in d dimensions, ((a + 2 h)^d - a^d) / a^d.
-  compute   t_c n (1 + k_g g),  g = ((a + 2 h)^2 - a^2) / a^2 the held ghosts per own sphere (the spheres
-            within reach of the own rods' span, which reaches a rod length past the cut: h = rod length +
-            ghost range), k_g the measured cost of a ghost against an own sphere
+  compute   t_c n (1 + k_g g),  g = ((a + 2 h)^2 - a^2) / a^2 the held ghosts per own sphere: since
+            2026-12-24 the followers alone (h = w, the ghost range; before, whole rods within reach of the
+            own rods' span: h = rod length + w, argument `ghosts` = rods), k_g the measured cost of a ghost against an own sphere
   exchange  m alpha + 72 B n_f beta,  n_f = n ((a + 2 w)^2 - a^2) / a^2 the followers (w = ghost range),
             m = 8 neighbours
   status    alpha log2 P (one small all-gather per step)
@@ -20,6 +20,7 @@ and 26 neighbours; the shells below in d dimensions, ((a + 2 h)^d - a^d) / a^d.
             (alpha log2 P + P b_s beta) / S for the gather of every part's sums (b_s bytes each) to all;
             or, as before, assembling the whole on every rank ("whole assembled"), t_a N / S, O(N)
 usage: model.py [t_c_ns] [t_m_ns] [R_steps] [t_a_ns] [S_steps] [alpha_us] [beta_ns_per_byte] [b_s_bytes] [dims]
+       [followers|rods]
 """
 import math
 import sys
@@ -34,6 +35,7 @@ alpha = float(a[5]) * 1e-6 if len(a) > 5 else 40e-6  # s per message round (meas
 beta = float(a[6]) * 1e-9 if len(a) > 6 else 1.0e-9  # s per byte (measured here)
 b_s = float(a[7]) if len(a) > 7 else 4000.0  # bytes of one part's sample sums (measured)
 dims = int(a[8]) if len(a) > 8 else 2  # axes cut: 2 for the sheared cell (y, z), 3 without sliding images
+held = a[9] if len(a) > 9 else "followers"  # the ghosts held: "followers" (today) or "rods" (whole, before)
 k_g = 0.66  # a held ghost costs 0.66 of an own sphere (measured: 200k spheres, 2 ranks)
 d, phi, rod, w = 1e-3, 0.1, 6e-3, 1.5e-3  # sphere diameter, solid fraction, rod length, ghost range (m)
 v_sphere = math.pi / 6 * d**3
@@ -48,7 +50,7 @@ def step_time(n_total, p, reading):
     if side < w:
         return math.inf  # refused: boxes thinner than the ghost range
     shell = lambda h: ((side + 2 * h) ** dims - side**dims) / side**dims
-    ghosts = min(shell(rod + w), p - 1)
+    ghosts = min(shell(w) if held == "followers" else shell(rod + w), p - 1)
     followers = n * min(shell(w), p - 1)
     compute = t_c * n * (1 + k_g * ghosts)
     exchange = (3**dims - 1) * alpha + 72 * followers * beta
@@ -76,7 +78,7 @@ def pays_off(p, reading, target):
 
 print(
     f"t_c = {t_c * 1e9:.0f} ns, t_m = {t_m * 1e9:.0f} ns every {R:.0f} steps, t_a = {t_a * 1e9:.0f} ns every {S:.0f} "
-    f"steps, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B, b_s = {b_s:.0f} B, a grid across {dims} axes"
+    f"steps, alpha = {alpha * 1e6:.1f} us, beta = {beta * 1e9:.2f} ns/B, b_s = {b_s:.0f} B, a grid across {dims} axes, ghosts: {held}"
 )
 print("| ranks | samples | E at 10^6 | E at 10^8 | spheres for E >= 0.5 | spheres for E >= 0.8 |")
 print("|---|---|---|---|---|---|")

@@ -9,9 +9,10 @@
 //! each holding `1/p` of the spheres; each slab cut across the next axis into boxes holding equal shares
 //! of *its* spheres; and so on, so that each part's share holds however the spheres gather.
 //!
-//! A body belongs to the box of its first sphere. Part `q` also holds, as ghosts, the spheres of other
-//! parts' bodies within `reach` of the box spanned by its own bodies' spheres (on each cut axis, through
-//! periodic faces), each ghost body with the whole body's mass:
+//! A body belongs to the box of its first sphere. The spheres of other parts' bodies within `reach` of the
+//! box spanned by part `q`'s own bodies' spheres (on each cut axis, through periodic faces) are the
+//! candidates for its ghosts (it holds those among them closer to one of its own than a contact's reach and
+//! the margin, `split::followers`, each ghost body with the whole body's mass):
 //! with `reach = 2 r_max + margin` and the parts refreshed before any sphere has moved `margin / 2`, every
 //! sphere that can touch an owned one is present (two spheres closer than `reach` are closer than it on
 //! every axis).

@@ -8,14 +8,16 @@
 //!    every part that needs it under the new cut: to its new owner whole, with its bonds, clump and wall
 //!    histories ([`Ownership`]), and to each part within whose reach some of its spheres lie those spheres
 //!    only, with the body's mass (one `MPI_Alltoallv`);
-//! 3. each part builds its new part from what it received, in global order.
+//! 3. each part builds its new part from what it received, in global order, keeping of the ghost spheres
+//!    only those that follow their owners (within reach of one of its own: the rest can touch none of them
+//!    before the next refresh).
 //!
 //! The part built is the one [`split`](super::split) would cut from the assembled whole with the same
 //! cut, but for the running sums (the ledger, the dampers' pending work, the walls' sums), which each part
 //! keeps: they are exact sums ([`dem_core::ExactSum`]), so the parts' still add up to the whole's bits.
 
 use super::cut::{Cut, DomainError, Extents, Grid, Reach, Span};
-use super::split::{PartMap, exchange_lists};
+use super::split::{PartMap, exchange_lists, followers};
 use super::transport::Transport;
 use crate::bonds::BondsCheckpoint;
 use crate::checkpoint::Checkpoint;
@@ -78,6 +80,24 @@ struct Parcel<H, B> {
     pairs: Vec<((u32, u32), H)>,
     /// For the body's new owner only.
     ownership: Option<Ownership<B>>,
+}
+
+impl<H, B> Parcel<H, B> {
+    /// The parcel with only the spheres whose global index `keep` takes (a ghost's); `None` if none is left.
+    fn keeping(mut self, keep: impl Fn(u32) -> bool) -> Option<Self> {
+        if self.ownership.is_some() {
+            return Some(self);
+        }
+        let place = |k: usize, held: &[u32]| held.get(k).copied().unwrap_or(k as u32);
+        let kept: Vec<usize> = (0..self.spheres.len()).filter(|&k| keep(self.first + place(k, &self.held))).collect();
+        if kept.is_empty() {
+            return None;
+        }
+        self.held = kept.iter().map(|&k| place(k, &self.held)).collect();
+        let mut spheres = std::mem::take(&mut self.spheres).into_iter().map(Some).collect::<Vec<_>>();
+        self.spheres = kept.iter().map(|&k| spheres[k].take().expect("each sphere kept once")).collect();
+        Some(self)
+    }
 }
 
 /// What a refresh did, for the part's counters.
@@ -150,7 +170,7 @@ where
             into.1 += from.1;
         }
     }
-    let own_per_part = whole_spans.iter().map(|s| s.1 as usize).collect();
+    let own_per_part: Vec<usize> = whole_spans.iter().map(|s| s.1 as usize).collect();
     let reach = Reach::of_spans(&cut, whole_spans.iter().map(|s| s.0).collect());
     // 2. The own bodies to the parts that need them.
     let mut outgoing: Vec<Vec<Parcel<H, B>>> = (0..parts).map(|_| Vec::new()).collect();
@@ -189,7 +209,17 @@ where
         }
     }
     // 3. The new part, in global order.
-    let (part, map) = build(part, received, &cut, &reach, rank, own_per_part);
+    received.sort_unstable_by_key(|p| p.body);
+    let (mut built, mut map) = build(part, &received, &cut, &reach, rank, own_per_part.clone());
+    // Only the ghost spheres that follow are kept: the part is built again without the others.
+    let mut follows: Vec<u32> = map.receives.iter().flatten().map(|&k| map.sphere[k as usize]).collect();
+    if follows.len() < map.owned.iter().filter(|own| !**own).count() {
+        follows.sort_unstable();
+        let kept: Vec<Parcel<H, B>> =
+            received.into_iter().filter_map(|p| p.keeping(|s| follows.binary_search(&s).is_ok())).collect();
+        (built, map) = build(part, &kept, &cut, &reach, rank, own_per_part);
+    }
+    let part = built;
     Ok(Migrated { part, map, bytes, messages })
 }
 
@@ -306,20 +336,19 @@ impl<'a, S, H: Clone, B: Clone> Packer<'a, S, H, B> {
 /// the clock, the space, the running sums).
 fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
     current: &Checkpoint<S, H, B>,
-    mut parcels: Vec<Parcel<H, B>>,
+    parcels: &[Parcel<H, B>],
     cut: &Cut,
     reach: &Reach,
     rank: usize,
     own_per_part: Vec<usize>,
 ) -> (Checkpoint<S, H, B>, PartMap) {
-    parcels.sort_unstable_by_key(|p| p.body);
     let count = parcels.iter().map(|p| p.spheres.len()).sum();
     let (mut spheres, mut bodies) = (Spheres::with_capacity(count), Bodies::default());
     let (mut sphere_ids, mut body_ids, mut owned) = (Vec::with_capacity(count), Vec::new(), Vec::with_capacity(count));
     let mut body_owner = Vec::with_capacity(parcels.len());
     let damped = parcels.iter().any(|p| p.damped);
     let (mut damper_force, mut damper_torque) = (Vec::new(), Vec::new());
-    for parcel in &parcels {
+    for parcel in parcels {
         let own = parcel.ownership.is_some();
         let local_body = bodies.list.len() as u32;
         // A ghost is a body without bonds or clump here, holding its spheres within reach, as in a cut of
@@ -417,7 +446,8 @@ fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
     };
     let sphere_owner = |s: usize| body_owner[world.spheres.body[s] as usize];
     let parts = own_per_part.len();
-    let (sends, receives) = exchange_lists(&world, reach, cut.reach, &sphere_owner, rank, parts, &|s| Some(s as u32));
+    let follows = followers(&world, reach, cut.reach, &sphere_owner, parts);
+    let (sends, receives) = exchange_lists(&follows, &sphere_owner, rank, parts, &|s| Some(s as u32));
     let grid = cut.grid.axes.clone();
     let map =
         PartMap { sphere: sphere_ids, body: body_ids, bond: bond_ids, owned, sends, receives, own_per_part, grid };

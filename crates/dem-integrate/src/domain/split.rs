@@ -1,5 +1,6 @@
-//! A part cut out of the whole: the bodies it needs (its own, whole, and its ghosts' spheres within its
-//! reach, in ascending global order, so that every local index order is the global one), the touching pairs among them with their
+//! A part cut out of the whole: the bodies it needs (its own, whole, and of the others the spheres that
+//! follow their owners into it, in ascending global order, so that every local index order is the global
+//! one), the touching pairs among them with their
 //! history, the bonds and clumps of its own bodies and their spheres' wall histories (a ghost is never
 //! integrated and touches no wall: its owner's state overwrites it every step), and the maps back to global
 //! indices and to the other parts.
@@ -58,19 +59,27 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     // Global sphere -> local sphere (u32::MAX: not here).
     let mut local_sphere = vec![u32::MAX; n];
     let mut map = PartMap { own_per_part, grid: cut.grid.axes.clone(), ..PartMap::default() };
+    // The ghost spheres this part holds: those that follow their owners into it, within reach of one of its
+    // own (the rest can touch none of them before the next refresh).
+    let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
+    let follows = followers(world, &reach, cut.reach, &sphere_owner, parts);
+    let mut follows_here = vec![false; n];
+    follows.iter().filter(|&&(_, q)| q as usize == rank).for_each(|&(s, _)| follows_here[s as usize] = true);
     let mut spheres = Spheres::with_capacity(mine.iter().map(|&b| world.bodies.list[b].count).sum());
     let mut bodies = Bodies::default();
     let g = &world.spheres;
-    for (local_body, &b) in mine.iter().enumerate() {
+    for &b in mine {
         let body = &world.bodies.list[b];
         let own = owner[b] == rank;
         // A ghost has no clump here (its owner integrates it): in the part it is a body without bonds, which
         // touches others as the rigid body does (the same body mass, no contact within itself), and it holds
-        // only its spheres within reach of the part's own (the rest can touch none of them before the next
-        // refresh).
+        // only its spheres that follow.
         let kind = if own { body.kind } else { BodyKind::Flexible };
-        let held: Vec<usize> =
-            body.spheres().filter(|&s| own || reach.covers(rank, &world.spheres.position[s])).collect();
+        let held: Vec<usize> = body.spheres().filter(|&s| own || follows_here[s]).collect();
+        if held.is_empty() {
+            continue;
+        }
+        let local_body = bodies.list.len();
         let mass = (!own).then(|| body.mass(&world.spheres));
         bodies.list.push(Body { first: spheres.len(), count: held.len(), kind, mass });
         map.body.push(b as u32);
@@ -91,12 +100,8 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         }
     }
     // Exchange lists: my own spheres that part q needs, and my ghosts that part p owns, in global order.
-    // Only the ghost spheres within reach of one of the holder's own follow their owners every step; the
-    // other ghost spheres held stay where the cut found them, out of reach of every own sphere until the
-    // next refresh, so they touch none of them.
-    let sphere_owner = |s: usize| owner[world.spheres.body[s] as usize];
     let here = |s: usize| Some(local_sphere[s]).filter(|&k| k != u32::MAX);
-    (map.sends, map.receives) = exchange_lists(world, &reach, cut.reach, &sphere_owner, rank, parts, &here);
+    (map.sends, map.receives) = exchange_lists(&follows, &sphere_owner, rank, parts, &here);
     let local = |s: u32| local_sphere[s as usize];
     let bonds = &whole.bonds;
     let mut part_bonds = BondsCheckpoint {
@@ -137,8 +142,8 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
         }
     }
     let mut local_body = vec![usize::MAX; world.bodies.list.len()];
-    for (k, &b) in mine.iter().enumerate() {
-        local_body[b] = k;
+    for (k, &b) in map.body.iter().enumerate() {
+        local_body[b as usize] = k;
     }
     let clumps = whole
         .clumps
@@ -180,16 +185,12 @@ pub fn split<S: Space + Clone, H: Clone + Default, B: Clone>(
     (part, map)
 }
 
-/// The exchange lists of part `rank` (see [`PartMap`]) among the spheres of `world` (the whole, or the part
-/// itself), each sphere's owner given by `owner` and its index in the part by `local`. Only the ghost spheres
-/// within reach of one of the holder's own follow their owners every step; the other ghost spheres held
-/// stay where the cut found them, out of reach of every own sphere until the next refresh, so they touch
-/// none of them. Every follower of part `q` is within its reach, so a part
-/// finds all of its own followers among the spheres it holds.
-pub(super) fn exchange_lists<S: Space>(
-    world: &World<S>,
-    reach: &Reach,
-    range: f64,
+/// The exchange lists of part `rank` (see [`PartMap`]) from the `followers` of the spheres of a world (the
+/// whole, or the part itself), each sphere's owner given by `owner` and its index in the part by `local`.
+/// Every follower of part `q` is within its reach, so a part finds all of its own followers among the
+/// spheres it holds.
+pub(super) fn exchange_lists(
+    followers: &[(u32, u32)],
     owner: &impl Fn(usize) -> usize,
     rank: usize,
     parts: usize,
@@ -197,7 +198,7 @@ pub(super) fn exchange_lists<S: Space>(
 ) -> (Vec<Vec<u32>>, Vec<Vec<u32>>) {
     let (mut sends, mut receives) = (vec![Vec::new(); parts], vec![Vec::new(); parts]);
     // Ascending by sphere, so each list is ascending.
-    for (s, q) in followers(world, reach, range, owner, parts) {
+    for &(s, q) in followers {
         let (s, q) = (s as usize, q as usize);
         let Some(k) = local(s) else { continue };
         if owner(s) == rank {
@@ -214,7 +215,7 @@ pub(super) fn exchange_lists<S: Space>(
 /// and sheared faces), `margin = reach - 2 r_max`, the most the two can close in before the next refresh.
 /// Only spheres within the reach of another part's box ([`Reach::covers`]) can; the pairs among them are
 /// found on a cell grid. If the grid cannot be built, every sphere within the reach of another part's box follows.
-fn followers<S: Space>(
+pub(super) fn followers<S: Space>(
     world: &World<S>,
     reach: &Reach,
     range: f64,
