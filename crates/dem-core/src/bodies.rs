@@ -27,7 +27,7 @@ pub struct Body {
     /// Flexible or rigid.
     pub kind: BodyKind,
     /// The whole body's mass where only some of its spheres are held here (a ghost on a part of a decomposed
-    /// domain holds those within reach of the part's own), kg; `None`: the sum of its spheres' (not written
+    /// domain holds only those that can touch the part's own), kg; `None`: the sum of its spheres' (not written
     /// then, so that a scene's files do not change).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass: Option<f64>,

@@ -203,9 +203,9 @@ impl Cut {
         span
     }
 
-    /// The bodies each part needs (its own and those with ghost spheres there), ascending, each body's
-    /// owner, and the reach of each part (to ask [`Reach::covers`] which ghost spheres it holds and which must
-    /// follow their owners).
+    /// The bodies each part may need (its own and those with a sphere within its reach: the candidates for
+    /// its ghosts), ascending, each body's owner, and the reach of each part (to find, with
+    /// [`Reach::covers`], which ghost spheres follow their owners).
     pub fn assign<S: Space>(&self, world: &World<S>) -> (Vec<Vec<usize>>, Vec<usize>, Reach) {
         let parts = self.parts();
         let (spheres, bodies) = (&world.spheres, &world.bodies.list);

@@ -70,10 +70,10 @@ struct Parcel<H, B> {
     owner: u32,
     /// The whole body's mass, kg.
     mass: f64,
-    /// Where only some of the body's spheres travel (to a part that holds them as ghosts), their places in
-    /// it (sphere `first + k`), ascending; empty: all.
     /// Whether the bonds have dampers (their loads are kept per sphere).
     damped: bool,
+    /// Where only some of the body's spheres travel (to a part that holds them as ghosts), their places in
+    /// it (sphere `first + k`), ascending; empty: all.
     held: Vec<u32>,
     spheres: Vec<SphereParcel>,
     /// The touching pairs whose first sphere is the body's, in global indices, with their history.
@@ -88,15 +88,16 @@ impl<H, B> Parcel<H, B> {
         if self.ownership.is_some() {
             return Some(self);
         }
-        let place = |k: usize, held: &[u32]| held.get(k).copied().unwrap_or(k as u32);
-        let kept: Vec<usize> = (0..self.spheres.len()).filter(|&k| keep(self.first + place(k, &self.held))).collect();
-        if kept.is_empty() {
-            return None;
-        }
-        self.held = kept.iter().map(|&k| place(k, &self.held)).collect();
-        let mut spheres = std::mem::take(&mut self.spheres).into_iter().map(Some).collect::<Vec<_>>();
-        self.spheres = kept.iter().map(|&k| spheres[k].take().expect("each sphere kept once")).collect();
-        Some(self)
+        let kept: Vec<bool> = (0..self.spheres.len()).map(|k| keep(self.sphere_id(k))).collect();
+        self.held = (0..kept.len()).filter(|&k| kept[k]).map(|k| self.sphere_id(k) - self.first).collect();
+        let mut keep_next = kept.iter();
+        self.spheres.retain(|_| *keep_next.next().expect("a flag per sphere"));
+        (!self.spheres.is_empty()).then_some(self)
+    }
+
+    /// The global index of the parcel's `k`-th sphere.
+    fn sphere_id(&self, k: usize) -> u32 {
+        self.first + self.held.get(k).copied().unwrap_or(k as u32)
     }
 }
 
@@ -359,7 +360,7 @@ fn build<S: Space + Clone, H: Clone + Default, B: Clone>(
         body_ids.push(parcel.body);
         body_owner.push(parcel.owner as usize);
         for (k, s) in parcel.spheres.iter().enumerate() {
-            sphere_ids.push(parcel.first + parcel.held.get(k).copied().unwrap_or(k as u32));
+            sphere_ids.push(parcel.sphere_id(k));
             owned.push(own);
             spheres.position.push(s.position);
             spheres.velocity.push(s.velocity);
