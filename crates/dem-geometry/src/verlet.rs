@@ -65,6 +65,11 @@ impl VerletList {
         self.builds
     }
 
+    /// The positions of the last build and how far the images had slid then, m.
+    pub fn reference(&self) -> (&[Vec3], f64) {
+        (&self.reference_positions, self.reference_sliding)
+    }
+
     /// The grid of the last build.
     pub fn grid(&self) -> &CellGrid {
         &self.grid

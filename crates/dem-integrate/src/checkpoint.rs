@@ -231,7 +231,6 @@ impl<S: Space + Clone, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, 
             partials: Vec::new(),
             damper_work: Default::default(),
             kick_pending: false,
-            refresh_watch: None,
         })
     }
 }

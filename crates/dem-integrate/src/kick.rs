@@ -118,8 +118,6 @@ pub(crate) struct ChunkOutcome {
     pub finite: bool,
     /// The two largest squared displacements since the neighbour list's build (with a probe).
     pub top: (f64, f64),
-    /// The two largest squared displacements of own spheres since a decomposed domain's last refresh.
-    pub moved: (f64, f64),
     /// A fused pass stopped after the last step's kick, which was not finite: the chunk is at the end of
     /// the last step.
     pub stopped: bool,

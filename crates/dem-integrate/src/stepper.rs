@@ -53,26 +53,12 @@ const PARALLEL_GRAIN: usize = 1024;
 
 /// What the first part of a step leaves for the rest: whether every sphere moved is finite, and, if the
 /// drift measured them, the two largest squared displacements since the neighbour list's build
-/// (`skin_top`, [`SkinProbe`]) and since the parts' last refresh (`moved`, [`RefreshWatch`]). On a part
-/// of a decomposed domain (a list that watches only some spheres) the drift measures only the own
-/// spheres, and the part adds its ghosts' as it moves them.
+/// (`skin_top`, [`SkinProbe`]). On a part of a decomposed domain (a list that watches only some spheres)
+/// the drift measures only the own spheres, and the part adds its ghosts' as it moves them.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Drifted {
     pub(crate) finite: bool,
     pub(crate) skin_top: Option<(f64, f64)>,
-    pub(crate) moved: Option<(f64, f64)>,
-}
-
-/// What a part of a decomposed domain watches besides its list: its own spheres' displacements since the
-/// parts were last refreshed, measured by the drift as it moves them.
-#[derive(Clone, Debug)]
-pub(crate) struct RefreshWatch {
-    /// Positions at the refresh (all the part's spheres; only own ones are measured), m.
-    pub(crate) reference: Vec<Vec3>,
-    /// How far the images had slid then, m.
-    pub(crate) sliding: f64,
-    /// The range of the pairs the ghosts are kept for (the ghost range), m.
-    pub(crate) range: f64,
 }
 
 /// A simulation: the caller's world, the laws, the bonds, and the stepper's own bookkeeping.
@@ -117,8 +103,6 @@ pub struct Simulation<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S> = NoHo
     /// Whether the spheres' second half kick of the last step is still to be applied (only between the steps
     /// of one [`Simulation::run`]: never when a call returns).
     pub(crate) kick_pending: bool,
-    /// On a part of a decomposed domain: what its drift measures for the parts' refresh rule.
-    pub(crate) refresh_watch: Option<RefreshWatch>,
 }
 
 /// `1/m` and `1/J` of the spheres integrated alone (`alone`), 0 for the others: the kicks multiply by them.
@@ -181,7 +165,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             partials: Vec::new(),
             damper_work: DamperWork::default(),
             kick_pending: false,
-            refresh_watch: None,
         }
     }
 
@@ -361,7 +344,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let measure_skin = self.clumps.list.is_empty() && !self.hook.moves_spheres();
         let pass = if self.kick_pending { Pass::Fused } else { Pass::KickDrift };
         self.kick_pending = false;
-        let (finite, skin_top, moved) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
+        let (finite, skin_top) = self.kick_pass(0.5 * dt, pass, measure_skin)?;
         clock.charge(Phase::Integration);
         let orientations = self.tracks_orientations();
         let finite = self.clumps.first_half(&mut self.world, 0.5 * dt, dt, orientations) && finite;
@@ -371,7 +354,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         self.contacts.walls.place(self.world.time);
         self.hook.before_forces(&mut self.world);
         clock.charge(Phase::Integration);
-        Ok(Drifted { finite, skin_top, moved })
+        Ok(Drifted { finite, skin_top })
     }
 
     /// The rest of a step after [`Simulation::drift_half`]: the loads at the new positions, the second half
@@ -422,17 +405,10 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
     /// build ([`dem_geometry::SkinProbe`]: the numbers the list's own check computes), in a loop over each
     /// chunk while it is in cache, which saves that check a pass over the spheres; only valid if nothing
     /// else moves a sphere before the forces. On a part of a decomposed domain (a list watching only some
-    /// spheres) a drift measures the own spheres only, and also their displacements since the parts' last
-    /// refresh ([`RefreshWatch`]). Returns whether every sphere it moved is finite, and the two largest
-    /// squared displacements of each measure it made; a fused pass that finds the last step's kick not
-    /// finite returns that step's error, as the step would have.
-    #[allow(clippy::type_complexity)]
-    fn kick_pass(
-        &mut self,
-        h: f64,
-        pass: Pass,
-        measure_skin: bool,
-    ) -> Result<(bool, Option<(f64, f64)>, Option<(f64, f64)>), StepError> {
+    /// spheres) a drift measures the own spheres only. Returns whether every sphere it moved is finite, and
+    /// the two largest squared displacements if it measured them; a fused pass that finds the last step's
+    /// kick not finite returns that step's error, as the step would have.
+    fn kick_pass(&mut self, h: f64, pass: Pass, measure_skin: bool) -> Result<(bool, Option<(f64, f64)>), StepError> {
         let damped = self.bonds.damped();
         let dt = self.time_step;
         let (inverse_mass, inverse_inertia) = (&self.inverse_mass, &self.inverse_inertia);
@@ -442,8 +418,6 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         let n = s.len();
         let drifts = measure_skin && pass != Pass::Kick;
         let probe = if drifts { self.contacts.list().skin_probe(drift.space, n) } else { None };
-        let refresh = (self.refresh_watch.as_ref().filter(|_| drifts))
-            .map(|w| SkinProbe::since(drift.space, &w.reference, w.sliding, w.range));
         let (owned, own_only) = (&self.owned, !self.contacts.watched.is_empty());
         let (force, torque) = (&s.force, &s.torque);
         // Written only with dampers; sized once (8 bytes per sphere, twice for a fused pass's two kicks).
@@ -458,20 +432,15 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
         };
         let chunk_of = |chunk: usize, len: usize| chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + len;
         let measure = |range: std::ops::Range<usize>, positions: &[Vec3]| {
-            let (mut top, mut moved) = ((0.0, 0.0), (0.0, 0.0));
+            let mut top = (0.0, 0.0);
             if let Some(probe) = &probe {
-                for (k, x) in range.clone().zip(positions) {
+                for (k, x) in range.zip(positions) {
                     if !own_only || owned[k] {
                         top = SkinProbe::insert(top, probe.displacement_squared(drift.space, k, x));
                     }
                 }
             }
-            if let Some(refresh) = &refresh {
-                for (k, x) in range.zip(positions).filter(|(k, _)| owned[*k]) {
-                    moved = SkinProbe::insert(moved, refresh.displacement_squared(drift.space, k, x));
-                }
-            }
-            (top, moved)
+            top
         };
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)
@@ -489,8 +458,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                 let finite = kick_chunk(&mut state, &loads, work, h, (pass != Pass::Kick).then_some(&drift));
                 // The skin in a loop of its own over the chunk's positions, still in cache: in the loop of
                 // the kick it cost more than a pass of its own over all spheres.
-                let (top, moved) = measure(range, state.positions);
-                ChunkOutcome { finite, top, moved, stopped: false }
+                let top = measure(range, state.positions);
+                ChunkOutcome { finite, top, stopped: false }
             })
             .collect_into_vec(&mut self.partials);
         if self.partials.iter().any(|outcome| outcome.stopped) {
@@ -513,8 +482,8 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
                     };
                     let work = &mut sphere_work[range.clone()];
                     let finite = kick_chunk(&mut state, &loads, work, h, Some(&drift));
-                    let (top, moved) = measure(range, state.positions);
-                    self.partials[chunk] = ChunkOutcome { finite, top, moved, stopped: false };
+                    let top = measure(range, state.positions);
+                    self.partials[chunk] = ChunkOutcome { finite, top, stopped: false };
                 }
             }
         }
@@ -531,12 +500,9 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             self.ledger.dissipated_bond.merge(&work.negated());
         }
         let finite = self.partials.iter().all(|outcome| outcome.finite);
-        let tops = |of: fn(&ChunkOutcome) -> (f64, f64)| {
-            self.partials.iter().fold((0.0, 0.0), |top, outcome| SkinProbe::merge(top, of(outcome)))
-        };
-        let skin_top = probe.map(|_| tops(|outcome| outcome.top));
-        let moved = refresh.map(|_| tops(|outcome| outcome.moved));
-        Ok((finite, skin_top, moved))
+        let skin_top =
+            probe.map(|_| self.partials.iter().fold((0.0, 0.0), |top, outcome| SkinProbe::merge(top, outcome.top)));
+        Ok((finite, skin_top))
     }
 
     /// Books the contact dampers' work on the spheres over `span` of the velocities now: after a step's

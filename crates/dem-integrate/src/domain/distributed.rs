@@ -6,10 +6,12 @@
 //! are never integrated), then the loads, the second half kick and the guard, then one gather of a small
 //! status: the first non-finite own sphere (the lowest global index wins, as on one part), the energy sums
 //! on the guard's steps, and how far the own spheres have moved since the last refresh. The drift measures
-//! the own spheres' displacements as it moves them (since the list's build, and since the refresh), the
-//! exchange the followers' as it writes them, so no pass over the spheres is spent on either (with clumps,
-//! which their own pass moves, the list and the refresh rule measure in passes of their own). When they
-//! could have used up the margin, the parts are refreshed (the Verlet list's rule with the margin as its
+//! the own spheres' displacements since the list's build as it moves them, the exchange the followers' as
+//! it writes them, so no pass over the spheres is spent on the list's skin; the displacements since the
+//! refresh are bounded from the drift's and what was measured at the list's last build ([`RefreshWatch`]),
+//! measured in a pass only when the bound comes near the margin (with clumps, which their own pass moves,
+//! the list and the refresh rule measure in passes of their own). When they could have used up the
+//! margin, the parts are refreshed (the Verlet list's rule with the margin as its
 //! skin, `dem_geometry::verlet`: the two largest displacements apart from the mean shear, whose own drift is
 //! along x, an axis never cut, and changes no pair's distance much within the ghost range): cut again from a
 //! census of their spheres (rebalanced by sphere count), each part's own bodies sent to the parts that need
@@ -26,6 +28,7 @@ use super::cut::{Cut, DomainError};
 use super::migrate::migrate;
 use super::part_state::{PartState, assemble};
 use super::part_sum::PartSum;
+use super::refresh_watch::RefreshWatch;
 use super::split::{PartMap, split};
 use super::transport::Transport;
 use crate::checkpoint::Checkpoint;
@@ -34,7 +37,7 @@ use crate::energy::EnergySums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
-use crate::stepper::{Drifted, RefreshWatch, Simulation};
+use crate::stepper::{Drifted, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::Vec3;
@@ -52,8 +55,9 @@ struct Status {
     non_finite: Option<(u32, u8)>,
     /// Any other error, as its message.
     failed: Option<String>,
-    /// The two largest squared displacements of own spheres since the last refresh, apart from the mean
-    /// shear, m² ([`SkinProbe`]).
+    /// Bounds on the two largest squared displacements of own spheres since the last refresh, apart from
+    /// the mean shear, m² ([`RefreshWatch`]: the sum of their roots bounds the part's two largest, the first
+    /// its largest).
     moved: (f64, f64),
     /// On the guard's steps: the part's ledger and kinetic sums.
     energy: Option<EnergySums>,
@@ -147,6 +151,8 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     map: PartMap,
     /// The ghost range beyond contact: how far two spheres may close in between refreshes, m.
     margin: f64,
+    /// The own spheres' displacements since the last refresh.
+    watch: RefreshWatch,
     parts: usize,
     view: Option<Simulation<S, C, B, H>>,
     stats: DomainStats,
@@ -168,6 +174,8 @@ where
     pub fn new(mut simulation: Simulation<S, C, B, H>, transport: &'t T) -> Result<Self, DomainError> {
         simulation.prepare().map_err(|e| DomainError::Message { rank: transport.rank(), reason: e.to_string() })?;
         let margin = ghost_margin(&simulation.world.spheres);
+        // Replaced by the cut's own.
+        let watch = RefreshWatch::new(&simulation.world.space, &[], 0.0);
         let mut distributed = Self {
             transport,
             contact_law: simulation.contact_law.clone(),
@@ -180,6 +188,7 @@ where
             part: simulation,
             map: PartMap::default(),
             margin,
+            watch,
             parts: transport.parts(),
             view: None,
             stats: DomainStats::default(),
@@ -219,11 +228,9 @@ where
             simulation.inverse_mass[k] = 0.0;
             simulation.inverse_inertia[k] = 0.0;
         }
-        simulation.refresh_watch = Some(RefreshWatch {
-            reference: simulation.world.spheres.position.clone(),
-            sliding: simulation.world.space.image_sliding(),
-            range: self.reach(),
-        });
+        self.watch = RefreshWatch::new(&simulation.world.space, &simulation.world.spheres.position, self.reach());
+        // The list the part was built with, if any (then at the refresh's own positions).
+        self.watch.note_build(&simulation.world.space, simulation.contacts().list(), &simulation.owned);
         let own = map.own_per_part[self.transport.rank()];
         let total: usize = map.own_per_part.iter().sum();
         let mean = total as f64 / self.parts as f64;
@@ -303,10 +310,14 @@ where
         let followers = self.exchange_ghosts();
         self.stats.exchange_time += exchange.elapsed();
         clock.restart();
+        let own_top = drifted.as_ref().ok().and_then(|drifted| drifted.skin_top);
+        let moved = self.moved_since_refresh(own_top);
         let drifted =
             drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d });
-        let moved = drifted.as_ref().ok().and_then(|drifted| drifted.moved);
         let outcome = drifted.and_then(|drifted| self.part.force_half(&mut clock, drifted, false));
+        // A build of the list in this step, in the space it was made in.
+        let (part, watch) = (&self.part, &mut self.watch);
+        watch.note_build(&part.world.space, part.contacts().list(), part.owned());
         times.steps += 1;
         self.phase_times = times;
         let mut status = Status::default();
@@ -315,7 +326,7 @@ where
             Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
             Err(other) => status.failed = Some(other.to_string()),
         }
-        status.moved = moved.unwrap_or_else(|| self.moved_since_refresh());
+        status.moved = moved;
         let step = self.part.world.step;
         let check_energy = self.guard.energy_growth_factor.is_some()
             && step.is_multiple_of(self.guard.energy_check_interval.max(1))
@@ -352,7 +363,7 @@ where
             }
         }
         let moved = all.iter().fold((0.0, 0.0), |top, s| SkinProbe::merge(top, s.moved));
-        if self.refresh_probe().skin_used(moved) >= self.margin {
+        if self.watch.used(&self.part.world.space, moved) >= self.margin {
             self.refresh().map_err(|e| StepError::Rank {
                 step,
                 rank: self.transport.rank(),
@@ -362,17 +373,17 @@ where
         Ok(())
     }
 
-    /// The probe of the own spheres' displacements since the last refresh.
-    fn refresh_probe(&self) -> SkinProbe<'_> {
-        let watch = self.part.refresh_watch.as_ref().expect("a part watches its refresh");
-        SkinProbe::since(&self.part.world.space, &watch.reference, watch.sliding, watch.range)
-    }
-
-    /// The two largest squared displacements of own spheres since the last refresh, in a pass of its own
-    /// (where the drift did not measure them: clumps).
-    fn moved_since_refresh(&self) -> (f64, f64) {
+    /// Bounds on the two largest squared displacements of own spheres since the last refresh: from
+    /// `own_top`, theirs since the list's build (the drift's measure), unless that bound alone would call for
+    /// a refresh or there is none (the list was built in this cut's first step, or the drift did not
+    /// measure: clumps); then measured exactly, in a pass of its own.
+    fn moved_since_refresh(&self, own_top: Option<(f64, f64)>) -> (f64, f64) {
         let (space, positions) = (&self.part.world.space, &self.part.world.spheres.position);
-        self.refresh_probe().top(space, positions, self.part.owned())
+        let list = self.part.contacts().list();
+        match own_top.and_then(|top| self.watch.bound(space, list, top)) {
+            Some(bound) if self.watch.used(space, bound) < self.margin => bound,
+            _ => self.watch.measure(space, positions, self.part.owned()),
+        }
     }
 
     /// The first own sphere (lowest global index) with a non-finite position, velocity or spin.

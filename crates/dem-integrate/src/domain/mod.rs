@@ -16,6 +16,7 @@ mod distributed;
 mod migrate;
 mod part_state;
 mod part_sum;
+mod refresh_watch;
 mod split;
 mod stepper;
 mod transport;
