@@ -3,7 +3,7 @@
 # tests/mpi/scenes/ (general scenes with walls and gravity) on 1 rank (no launcher), and under `mpirun -np 1`,
 # `-np 2` and `-np 3` (oversubscribed); every output file (stress.csv or energy.csv and walls.csv, the charts,
 # summary.txt but its wall-time line, the snapshots, the whole state in checkpoint.ron) must be the same byte
-# for byte. Then a checkpoint written on 3 ranks is resumed on 2 and on 1, and must give the
+# for byte. Then a checkpoint written on 3 ranks (of a shear flow, of each general scene) is resumed on 2 and on 1, and must give the
 # uninterrupted run's files; `dem bench` on 2 and 3 ranks ends in the one-rank state; a cube cut as a grid
 # of 3 x 2 ranks gives the one-rank files and resumes on 4; and a job whose rank 1
 # is killed ends, leaves no result, and resumes from its last checkpoint to the uninterrupted run's files.
@@ -55,16 +55,26 @@ for scene in tests/mpi/*.ron; do
     done
 done
 # General scenes (walls fixed, moving and meshed, gravity, open and periodic axes, rigid beside flexible
-# rods): every file of `mpirun -np 1, 2, 3` is the one-rank run's (they take no checkpoints).
+# rods): every file of `mpirun -np 1, 2, 3` is the one-rank run's, checkpoints included; the last
+# checkpoint of 3 ranks resumed on 2 and on 1 writes the same files.
 for scene in tests/mpi/scenes/*.ron; do
     name="$(basename "$scene" .ron)"
     echo "== $name"
     mkdir -p "$work/$name"
-    "$dem" run "$scene" --out "$work/$name/alone" --snapshot-every 5 > "$work/$name/alone.out" 2> "$work/$name/alone.err"
+    options=(--checkpoint-every 4 --snapshot-every 5)
+    "$dem" run "$scene" --out "$work/$name/alone" "${options[@]}" > "$work/$name/alone.out" 2> "$work/$name/alone.err"
     for n in 1 2 3; do
-        mpi "$n" "$dem" run "$scene" --out "$work/$name/np$n" --snapshot-every 5 > "$work/$name/np$n.out" 2> "$work/$name/np$n.err" \
+        mpi "$n" "$dem" run "$scene" --out "$work/$name/np$n" "${options[@]}" > "$work/$name/np$n.out" 2> "$work/$name/np$n.err" \
             || { cat "$work/$name/np$n.err"; status=1; continue; }
         if same "$work/$name/alone" "$work/$name/np$n"; then echo "   $n ranks: the same files"; else status=1; fi
+    done
+    [[ -f "$work/$name/np3/checkpoint.ron" ]] || { echo "$name: no checkpoint written"; status=1; continue; }
+    for n in 2 1; do
+        cp -r "$work/$name/np3" "$work/$name/resume$n"
+        rm -f "$work/$name/resume$n"/*.lock
+        mpi "$n" "$dem" run --resume "$work/$name/resume$n/checkpoint.ron" > "$work/$name/resume$n.out" 2> "$work/$name/resume$n.err" \
+            || { cat "$work/$name/resume$n.err"; status=1; continue; }
+        if same "$work/$name/alone" "$work/$name/resume$n"; then echo "   3-rank checkpoint resumed on $n: the same files"; else status=1; fi
     done
 done
 # `dem bench` under mpirun: the decomposed run ends in the final state of the one-rank run, and each rank's

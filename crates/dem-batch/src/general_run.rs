@@ -4,41 +4,46 @@
 //! (`scene.svg`) and VTK snapshots.
 
 use crate::error::Result;
-use dem_bond::BondLaw;
-use dem_contact::ContactLaw;
-use dem_core::ContactMaterial;
-use dem_files::{WithLaws, folder_of, memory_limit, with_laws};
+use dem_files::checkpoint::{CheckpointKind, CheckpointWriter, GeneralProgress, Resumable, RunOptions};
+use dem_files::folder_of;
+use dem_files::laws::{GeneralStart, general_watched};
 use dem_output::{Chart, Curve, SeriesLabelPosition, SnapshotFormat, Snapshots, draw, write_atomically, write_csv};
-use dem_scene::run::GeneralError;
-use dem_scene::{GeneralResult, GeneralScene, SphereWatch, SpheresUnwatched, run_general_watched};
+use dem_scene::{GeneralResult, GeneralScene, SphereWatch, SpheresUnwatched};
 use std::path::Path;
 use std::time::Instant;
 
-/// A general scene on an MPI rank other than 0: the same steps and collectives as rank 0 (which writes
-/// everything), nothing observed or written here.
-pub fn compute_only(scene: &GeneralScene, origin: &str) -> Result<()> {
-    run_watched(scene, origin, &mut SpheresUnwatched)?;
+/// A general scene (or the resume of one) on an MPI rank other than 0: the same steps and collectives as
+/// rank 0 (which writes everything), nothing observed or written here.
+pub fn compute_only(start: Start<'_>) -> Result<()> {
+    let none = CheckpointWriter { path: Default::default(), options: RunOptions::default() };
+    run_watched(start, &mut SpheresUnwatched, &none)?;
     Ok(())
 }
 
-/// Runs a general scene read from `origin` with the laws it asks for; `watch` sees every sample.
-fn run_watched(scene: &GeneralScene, origin: &str, watch: &mut dyn SphereWatch) -> Result<GeneralResult> {
-    struct Run<'a, 'o> {
-        scene: &'a GeneralScene,
-        folder: &'a Path,
-        watch: &'a mut (dyn SphereWatch + 'o),
-    }
-    impl WithLaws for Run<'_, '_> {
-        type Output = Result<GeneralResult, GeneralError>;
-        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
-            self,
-            contact: &F,
-            bond: &B,
-        ) -> Self::Output {
-            run_general_watched(self.scene, self.folder, contact, bond, memory_limit(), self.watch)
+/// Where a general run starts: its scene read from `origin` (its files are read relative to it), or a
+/// checkpoint's text read from `origin`.
+#[derive(Clone, Copy)]
+pub enum Start<'a> {
+    /// From time 0.
+    Scene { scene: &'a GeneralScene, origin: &'a str },
+    /// From a checkpoint of `dem run --checkpoint-every`.
+    Checkpoint { text: &'a str, origin: &'a str },
+}
+
+/// Runs a general scene from `start` with the laws it asks for; `watch` sees every sample, `checkpoints`
+/// gets every `checkpoints.options.checkpoint_every`-th.
+fn run_watched(start: Start<'_>, watch: &mut dyn SphereWatch, checkpoints: &CheckpointWriter) -> Result<GeneralResult> {
+    match start {
+        Start::Scene { scene, origin } => {
+            // Absolute, so that a checkpoint's resume finds the walls' files from wherever it is started.
+            let folder = folder_of(origin);
+            let folder = std::fs::canonicalize(folder).unwrap_or_else(|_| folder.to_path_buf());
+            Ok(general_watched(GeneralStart::Scene { scene, folder: &folder }, watch, checkpoints)?)
+        }
+        Start::Checkpoint { text, origin } => {
+            Ok(general_watched(GeneralStart::Checkpoint { text, origin }, watch, checkpoints)?)
         }
     }
-    Ok(with_laws(&scene.contact_law(), scene.bond_law, Run { scene, folder: folder_of(origin), watch })?)
 }
 
 /// What a general run shows as it goes: a progress line every tenth of the run (with `log`), a snapshot
@@ -85,11 +90,34 @@ pub fn run_in(
     format: SnapshotFormat,
     log: bool,
 ) -> Result<(GeneralResult, String)> {
-    let snapshots = Snapshots::new(out.join("snapshots"), "scene", snapshot_every).format(format);
-    let start = Instant::now();
-    let mut watch = GeneralWatch { snapshots, start, duration: scene.duration, log, next_tenth: 1, last: None };
-    let result = run_watched(scene, origin, &mut watch)?;
-    let wall = start.elapsed().as_secs_f64();
+    let options = RunOptions { snapshot_every, checkpoint_every: 0, snapshot_format: format };
+    run_from(Start::Scene { scene, origin }, out, options, log)
+}
+
+/// Runs a general scene from `start` and writes its results under `out` with `options` (snapshots, and
+/// `checkpoint.ron` every `options.checkpoint_every` samples after the first); progress lines on stderr with
+/// `log`. A resumed run goes on with the options it was started with (the caller takes them from its
+/// checkpoint) and writes what the uninterrupted run writes (the wall time of `summary.txt` aside: it counts
+/// this process only). Returns the result and the summary written.
+pub fn run_from(start: Start<'_>, out: &Path, options: RunOptions, log: bool) -> Result<(GeneralResult, String)> {
+    let (scene, samples_done) = match start {
+        Start::Scene { scene, .. } => (scene.clone(), 0),
+        Start::Checkpoint { text, origin } => {
+            let Resumable { checkpoint: GeneralProgress { scene, samples }, .. } =
+                dem_files::checkpoint::parse_kind(text, origin, CheckpointKind::Scene)?;
+            (scene, samples.len())
+        }
+    };
+    let scene = &scene;
+    let snapshots = Snapshots::new(out.join("snapshots"), "scene", options.snapshot_every)
+        .format(options.snapshot_format)
+        .after(samples_done);
+    let checkpoints = CheckpointWriter { path: out.join("checkpoint.ron"), options };
+    let start_time = Instant::now();
+    let mut watch =
+        GeneralWatch { snapshots, start: start_time, duration: scene.duration, log, next_tenth: 1, last: None };
+    let result = run_watched(start, &mut watch, &checkpoints)?;
+    let wall = start_time.elapsed().as_secs_f64();
     watch.snapshots.finish()?;
     write_outputs(scene, &result, out)?;
     if let Some((spheres, time)) = &watch.last {

@@ -2,7 +2,7 @@
 //! steady averages as CSV with a chart and a summary (also each case of a shear-flow sweep's own outputs).
 
 use crate::error::Result;
-use dem_files::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
+use dem_files::checkpoint::{CheckpointKind, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
 use dem_files::laws::{ShearStart, shear_watched};
 use dem_geometry::ShearedBox;
 use dem_integrate::{Sample, World};
@@ -80,8 +80,8 @@ pub fn run_shear(start: ShearStart<'_>, out: &Path, options: RunOptions) -> Resu
     let (total_strain, shear_rate, samples_done) = match start {
         ShearStart::Scene(scene) => (scene.total_strain, scene.shear_rate, 0),
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(Resumable { checkpoint: progress, .. }) =
-                dem_files::checkpoint::parse::<CheckpointProgress>(text, origin)?;
+            let Resumable { checkpoint: progress, .. } =
+                dem_files::checkpoint::parse_kind::<CheckpointProgress>(text, origin, CheckpointKind::ShearFlow)?;
             (progress.scene.total_strain, progress.scene.shear_rate, progress.samples.len())
         }
     };

@@ -1,7 +1,7 @@
 //! `dem`: runs RON scenes of the engine from the command line.
 //!
 //! - `dem run [SCENE.ron] [--out DIR] [--checkpoint-every K]`: one scene (no argument: the embedded two-rod
-//!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow;
+//!   collision); `dem run --resume OUT/checkpoint.ron --out OUT` continues an interrupted shear flow or general scene;
 //!   `--slurm --nodes N --ntasks-per-node K` writes (and `--submit`s) it as one SLURM job on MPI ranks;
 //! - `dem sweep SWEEP.ron --out DIR`: a sweep over any fields of a scene (the paper's figures, speed against
 //!   accuracy, validations), its cases in parallel, with CSV and charts; `--shard K/N` runs
@@ -75,12 +75,12 @@ enum Command {
         /// Scene file (RON).
         #[arg(conflicts_with = "resume")]
         scene: Option<PathBuf>,
-        /// Continue a shear flow from its checkpoint file (`OUT/checkpoint.ron`), with the options it
-        /// was started with.
+        /// Continue a shear flow or a general scene from its checkpoint file (`OUT/checkpoint.ron`), with the
+        /// options it was started with (on any number of MPI ranks).
         #[arg(long)]
         resume: Option<PathBuf>,
-        /// Write `OUT/checkpoint.ron` every this many samples of a shear flow (0, the default: none; a
-        /// resumed run keeps the value it was started with).
+        /// Write `OUT/checkpoint.ron` every this many samples of a shear flow or a general scene (0, the
+        /// default: none; a resumed run keeps the value it was started with).
         #[arg(long)]
         checkpoint_every: Option<usize>,
         /// Output folder (default `out/run`; a resumed run writes into the folder of its checkpoint).

@@ -1,28 +1,35 @@
-//! `dem run`: one scene (or the resume of a shear flow from its checkpoint) into its output folder, and its
-//! summary printed.
+//! `dem run`: one scene (or the resume of a shear flow or a general scene from its checkpoint) into its output
+//! folder, and its summary printed.
 
 use crate::ranks::Ranks;
 use anyhow::{Context, Result, bail};
+use dem_batch::general_run::Start;
 use dem_batch::{collision_run, general_replicas, general_run, shear_run};
-use dem_files::checkpoint::{CheckpointFile, CheckpointWriter, Resumable, RunOptions};
+use dem_files::checkpoint::{CheckpointKind, CheckpointWriter, Resumable, RunOptions};
 use dem_files::laws::ShearStart;
 use dem_files::{DEFAULT_SCENE, SceneFile, parse, read};
 use dem_output::{OutputFolder, Reuse, SnapshotFormat};
 use std::path::Path;
 
-/// Continues the shear flow of the checkpoint file `checkpoint` in its own folder (the folder of the run
-/// that wrote it), with the options that run was started with: an option given again must agree.
+/// Continues the shear flow or general scene of the checkpoint file `checkpoint` in its own folder (the
+/// folder of the run that wrote it), with the options that run was started with: an option given again must
+/// agree.
 ///
-/// On several MPI ranks the flow is decomposed over them (a checkpoint resumes on any number of ranks); rank
+/// On several MPI ranks the run is decomposed over them (a checkpoint resumes on any number of ranks); rank
 /// 0 writes, the others compute only.
 pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: bool, ranks: &Ranks) -> Result<()> {
     let text = std::fs::read_to_string(checkpoint).with_context(|| format!("cannot read {}", checkpoint.display()))?;
     let origin = checkpoint.display().to_string();
+    let kind = dem_files::checkpoint::kind_of(&text, &origin)?;
     if ranks.rank() > 0 {
-        return compute_only(ShearStart::Checkpoint { text: &text, origin: &origin });
+        return match kind {
+            CheckpointKind::ShearFlow => compute_only(ShearStart::Checkpoint { text: &text, origin: &origin }),
+            CheckpointKind::Scene => {
+                Ok(dem_batch::general_run::compute_only(Start::Checkpoint { text: &text, origin: &origin })?)
+            }
+        };
     }
-    let CheckpointFile::ShearFlow(Resumable { options, .. }) =
-        dem_files::checkpoint::parse::<serde::de::IgnoredAny>(&text, &origin)?;
+    let Resumable { options, .. } = dem_files::checkpoint::parse_kind::<serde::de::IgnoredAny>(&text, &origin, kind)?;
     for (flag, given, kept) in [
         ("--snapshot-every", given.snapshot_every, options.snapshot_every),
         ("--checkpoint-every", given.checkpoint_every, options.checkpoint_every),
@@ -50,8 +57,14 @@ pub fn resume(checkpoint: &Path, out: Option<&Path>, given: OptionFlags, force: 
         );
     }
     let output = OutputFolder::open(folder, "run", "(resumed)", "", Reuse::Resume, force)?;
-    let start = ShearStart::Checkpoint { text: &text, origin: &origin };
-    let text = shear_run::run_shear(start, folder, options)?;
+    let text = match kind {
+        CheckpointKind::ShearFlow => {
+            shear_run::run_shear(ShearStart::Checkpoint { text: &text, origin: &origin }, folder, options)?
+        }
+        CheckpointKind::Scene => {
+            general_run::run_from(Start::Checkpoint { text: &text, origin: &origin }, folder, options, true)?.1
+        }
+    };
     print!("{text}");
     println!("results in {}", folder.display());
     Ok(output.complete()?)
@@ -75,8 +88,8 @@ pub struct OptionFlags {
     pub checkpoint_every: Option<usize>,
 }
 
-/// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow writes
-/// `checkpoint.ron` every `checkpoint_every` samples (0: never).
+/// Runs `scene` (or the embedded default) and writes its results under `out`; a shear flow or a general
+/// scene writes `checkpoint.ron` every `checkpoint_every` samples (0: never).
 ///
 /// On several MPI ranks a shear flow or a general scene is decomposed over them: rank 0 checks, plans and
 /// writes, the others compute only. A two-rod collision runs on rank 0 alone.
@@ -114,7 +127,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
                 eprintln!("a two-rod collision runs on rank 0 alone (two rods: nothing to decompose)")
             }
             SceneFile::Scene(scene) if ranks.rank() > 0 => {
-                return Ok(dem_batch::general_run::compute_only(scene, &origin)?);
+                return Ok(dem_batch::general_run::compute_only(Start::Scene { scene, origin: &origin })?);
             }
             SceneFile::Scene(_) => eprintln!(
                 "the scene runs on {} MPI ranks, {} thread(s) each",
@@ -127,8 +140,20 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
     if file.is_sweep() {
         bail!("{origin} holds a sweep: run it with `dem sweep {origin}`");
     }
-    if matches!(file, SceneFile::TwoRodCollision(_) | SceneFile::Scene(_)) && options.checkpoint_every > 0 {
-        bail!("`--checkpoint-every` is for shear flows; a two-rod collision takes seconds and is run again");
+    if matches!(file, SceneFile::TwoRodCollision(_)) && options.checkpoint_every > 0 {
+        bail!(
+            "`--checkpoint-every` is for shear flows and general scenes; a two-rod collision takes seconds and is run \
+             again"
+        );
+    }
+    if let SceneFile::Scene(scene) = &file
+        && scene.replicas > 1
+        && options.checkpoint_every > 0
+    {
+        bail!(
+            "`--checkpoint-every` is for one run: a scene with `replicas` runs its replicas without checkpoints (run \
+             a replica alone, with its seed, to checkpoint it)"
+        );
     }
     let plan = dem_files::plan(&file, &text, &origin)?;
     eprintln!("{plan}");
@@ -143,7 +168,7 @@ pub fn run(scene: Option<&Path>, out: &Path, flags: OptionFlags, force: bool, ra
             general_replicas::run_general_replicas(&scene, &origin, out, options.snapshot_format, &report)?.0
         }
         SceneFile::Scene(scene) => {
-            general_run::run_in(&scene, &origin, out, options.snapshot_every, options.snapshot_format, true)?.1
+            general_run::run_from(Start::Scene { scene: &scene, origin: &origin }, out, options, true)?.1
         }
         SceneFile::Sweep(_) => unreachable!("refused above"),
     };

@@ -1,22 +1,72 @@
 //! Checkpoint files of `dem run`: `OUT/checkpoint.ron`, written atomically every `--checkpoint-every`
-//! samples of a shear flow, and read back by `--resume`. The file names its kind (`ShearFlow(…)`), holds the
+//! samples of a shear flow or a general scene, and read back by `--resume`. The file names its kind
+//! (`ShearFlow(…)`, `Scene(…)`), holds the
 //! options the run was started with (so a resume goes on as the run would have), and ends with a digest of
 //! everything before it, `// digest: fnv1a64 …`: a file edited or damaged after it was written is refused
 //! before its values are read (and the values are checked as strictly as a scene's as well).
 
 use crate::error::{FileError, Result};
 use dem_output::{SnapshotFormat, write_atomically};
-use dem_scene::{SaveError, ShearCellScene, ShearCheckpoint};
+use dem_scene::{
+    GeneralCheckpoint, GeneralSample, GeneralScene, SaveError, SaveGeneral, ShearCellScene, ShearCheckpoint,
+};
 use dem_shear::ShearSample;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
-/// The kinds of checkpoint a file can hold (one, for now).
+/// The kinds of checkpoint a file can hold.
 #[derive(Serialize, Deserialize)]
 pub enum CheckpointFile<C> {
     /// A shear flow after a sample.
     ShearFlow(Resumable<C>),
+    /// A general scene after a sample.
+    Scene(Resumable<C>),
+}
+
+/// The kind of a checkpoint file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum CheckpointKind {
+    /// `ShearFlow(…)`.
+    ShearFlow,
+    /// `Scene(…)`.
+    Scene,
+}
+
+impl<C> CheckpointFile<C> {
+    /// Its kind.
+    pub fn kind(&self) -> CheckpointKind {
+        match self {
+            CheckpointFile::ShearFlow(_) => CheckpointKind::ShearFlow,
+            CheckpointFile::Scene(_) => CheckpointKind::Scene,
+        }
+    }
+
+    /// The checkpoint with its options, whatever its kind.
+    pub fn resumable(self) -> Resumable<C> {
+        match self {
+            CheckpointFile::ShearFlow(r) | CheckpointFile::Scene(r) => r,
+        }
+    }
+}
+
+/// The kind of the checkpoint file `text` from `origin` (read whole, its values skipped; the digest checked).
+pub fn kind_of(text: &str, origin: &str) -> Result<CheckpointKind> {
+    Ok(parse::<serde::de::IgnoredAny>(text, origin)?.kind())
+}
+
+/// Parses `text` from `origin` as a checkpoint file of `kind`: one of another kind is refused.
+pub fn parse_kind<C: DeserializeOwned>(text: &str, origin: &str, kind: CheckpointKind) -> Result<Resumable<C>> {
+    // The kind first, so that a file of the other kind is named as such rather than by a field it lacks.
+    let found = kind_of(text, origin)?;
+    if found != kind {
+        let what = |k: CheckpointKind| match k {
+            CheckpointKind::ShearFlow => "a shear flow's",
+            CheckpointKind::Scene => "a general scene's",
+        };
+        return Err(FileError::WrongKind(format!("{origin} is {} checkpoint, not {}", what(found), what(kind))));
+    }
+    Ok(parse::<C>(text, origin)?.resumable())
 }
 
 /// A checkpoint and the options of the run that wrote it.
@@ -52,6 +102,16 @@ pub struct CheckpointProgress {
     pub scene: ShearCellScene,
     /// The samples so far.
     pub samples: Vec<ShearSample>,
+}
+
+/// The scene and samples of a general scene's checkpoint, the rest skipped (see [`CheckpointProgress`]).
+#[derive(Deserialize)]
+#[serde(rename = "GeneralCheckpoint")]
+pub struct GeneralProgress {
+    /// The scene being run.
+    pub scene: GeneralScene,
+    /// The samples so far.
+    pub samples: Vec<GeneralSample>,
 }
 
 /// The marker of the digest line.
@@ -120,11 +180,31 @@ pub struct CheckpointWriter {
 impl CheckpointWriter {
     /// Writes `checkpoint` atomically over the previous one.
     pub fn save<H: Serialize, B: Serialize>(&self, checkpoint: &ShearCheckpoint<H, B>) -> Result<(), SaveError> {
+        self.write(&CheckpointFile::ShearFlow(Resumable { options: self.options, checkpoint }))
+    }
+
+    /// Writes the general scene's `checkpoint` atomically over the previous one.
+    pub fn save_general<S: Serialize, H: Serialize, B: Serialize>(
+        &self,
+        checkpoint: &GeneralCheckpoint<S, H, B>,
+    ) -> Result<(), SaveError> {
+        self.write(&CheckpointFile::Scene(Resumable { options: self.options, checkpoint }))
+    }
+
+    fn write<C: Serialize>(&self, file: &CheckpointFile<C>) -> Result<(), SaveError> {
         // Top levels indented for a reader; the long arrays of sphere data one line each.
         let config = ron::ser::PrettyConfig::new().depth_limit(4);
-        let file = CheckpointFile::ShearFlow(Resumable { options: self.options, checkpoint });
-        let text = seal(&ron::ser::to_string_pretty(&file, config)?);
+        let text = seal(&ron::ser::to_string_pretty(file, config)?);
         write_atomically(&self.path, |out| out.write_all(text.as_bytes()))?;
         Ok(())
+    }
+}
+
+impl SaveGeneral for &CheckpointWriter {
+    fn save<S: Serialize, H: Serialize, B: Serialize>(
+        &mut self,
+        checkpoint: &GeneralCheckpoint<S, H, B>,
+    ) -> Result<(), SaveError> {
+        self.save_general(checkpoint)
     }
 }

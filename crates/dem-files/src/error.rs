@@ -60,6 +60,15 @@ pub enum FileError {
         #[source]
         source: ShearCellError,
     },
+    /// A general scene's checkpoint whose state cannot be resumed.
+    #[error("cannot resume {origin}")]
+    ResumeScene {
+        /// The checkpoint file.
+        origin: String,
+        /// Why.
+        #[source]
+        source: GeneralError,
+    },
     /// A sweep's case whose plan fails, with where the case is written.
     #[error("{at}: case {index:03} ({label}): {message}")]
     Case {

@@ -4,7 +4,7 @@
 //! tangential law (none, Mindlin, Thornton–Yin) are types; the damping (viscous, from a restitution, none)
 //! is a viscous ratio in the material. Adding a law is one arm here.
 
-use crate::checkpoint::{CheckpointFile, CheckpointProgress, CheckpointWriter, Resumable, RunOptions};
+use crate::checkpoint::{CheckpointKind, CheckpointProgress, CheckpointWriter, GeneralProgress, Resumable, RunOptions};
 use crate::error::{FileError, Result};
 use dem_bond::{BondLaw, PotyondyCundall, TotalRotation};
 use dem_contact::{ContactLaw, ContactModel, Hertz, Hooke, Mindlin, NoTangential, ThorntonYin, ViscousDamping};
@@ -15,6 +15,12 @@ use dem_scene::{
     Observer, ShearCellError, ShearCellResult, ShearCellScene, TangentialChoice, Watch, resume_shear_cell_watched,
     run_collision, run_shear_cell_watched,
 };
+use dem_scene::{
+    Boundaries, GeneralCheckpoint, GeneralResult, GeneralScene, GeneralSpace, SphereWatch, WithSpace,
+    check_general_checkpoint as check_general_checkpoint_of, resume_general_watched, run_general_checkpointed,
+    with_space,
+};
+use std::path::Path;
 
 /// A computation generic over the laws: [`with_laws`] runs it with the laws a scene chooses.
 pub trait WithLaws {
@@ -129,8 +135,8 @@ pub fn shear_watched(
     let scene = match start {
         ShearStart::Scene(scene) => scene.clone(),
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(Resumable { checkpoint: CheckpointProgress { scene, .. }, .. }) =
-                crate::checkpoint::parse(text, origin)?;
+            let Resumable { checkpoint: CheckpointProgress { scene, .. }, .. } =
+                crate::checkpoint::parse_kind(text, origin, CheckpointKind::ShearFlow)?;
             scene
         }
     };
@@ -170,7 +176,7 @@ fn shear_with<C: ContactLaw + Clone, B: BondLaw + Clone>(
     match start {
         ShearStart::Scene(scene) => Ok(run_shear_cell_watched(scene, make_contact, bond_law, watch, every, save)?),
         ShearStart::Checkpoint { text, origin } => {
-            let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) = crate::checkpoint::parse(text, origin)?;
+            let Resumable { checkpoint, .. } = crate::checkpoint::parse_kind(text, origin, CheckpointKind::ShearFlow)?;
             resume_shear_cell_watched(checkpoint, make_contact, bond_law, watch, every, save)
                 .map_err(|source: ShearCellError| FileError::Resume { origin: origin.to_string(), source })
         }
@@ -179,8 +185,11 @@ fn shear_with<C: ContactLaw + Clone, B: BondLaw + Clone>(
 
 /// Every check a resume of the checkpoint `text` (from `origin`) makes before its first step.
 pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
-    let CheckpointFile::ShearFlow(Resumable { checkpoint: CheckpointProgress { scene, .. }, .. }) =
-        crate::checkpoint::parse(text, origin)?;
+    if crate::checkpoint::kind_of(text, origin)? == CheckpointKind::Scene {
+        return check_general_checkpoint(text, origin);
+    }
+    let Resumable { checkpoint: CheckpointProgress { scene, .. }, .. } =
+        crate::checkpoint::parse_kind(text, origin, CheckpointKind::ShearFlow)?;
     struct Check<'a> {
         text: &'a str,
         origin: &'a str,
@@ -192,11 +201,132 @@ pub fn check_checkpoint(text: &str, origin: &str) -> Result<()> {
             contact: &F,
             bond: &B,
         ) -> Self::Output {
-            let CheckpointFile::ShearFlow(Resumable { checkpoint, .. }) =
-                crate::checkpoint::parse(self.text, self.origin)?;
+            let Resumable { checkpoint, .. } =
+                crate::checkpoint::parse_kind(self.text, self.origin, CheckpointKind::ShearFlow)?;
             dem_scene::check_shear_checkpoint(checkpoint, contact, bond)
                 .map_err(|source| FileError::Resume { origin: self.origin.to_string(), source })
         }
     }
     with_laws(&scene.contact_law(), scene.bond_law, Check { text, origin })
+}
+
+/// Where a general scene starts: its scene (with the folder its files are read from), or the text of a
+/// checkpoint file (and the file's name).
+#[derive(Clone, Copy)]
+pub enum GeneralStart<'a> {
+    /// From time 0.
+    Scene { scene: &'a GeneralScene, folder: &'a Path },
+    /// From a checkpoint of `dem run --checkpoint-every`.
+    Checkpoint { text: &'a str, origin: &'a str },
+}
+
+/// Runs a general scene with the laws its scene asks for; `watch` sees every sample, `checkpoints` gets
+/// every `checkpoints.options.checkpoint_every`-th after the first. On ranks, the whole is assembled only
+/// where some rank's watch wants it (a snapshot), a checkpoint is due, and at the last sample.
+pub fn general_watched(
+    start: GeneralStart<'_>,
+    watch: &mut dyn SphereWatch,
+    checkpoints: &CheckpointWriter,
+) -> Result<GeneralResult> {
+    let scene = match start {
+        GeneralStart::Scene { scene, .. } => scene.clone(),
+        GeneralStart::Checkpoint { text, origin } => {
+            let Resumable { checkpoint: GeneralProgress { scene, .. }, .. } =
+                crate::checkpoint::parse_kind(text, origin, CheckpointKind::Scene)?;
+            scene
+        }
+    };
+    struct General<'a, 'o> {
+        start: GeneralStart<'a>,
+        boundaries: &'a Boundaries,
+        watch: &'a mut (dyn SphereWatch + 'o),
+        checkpoints: &'a CheckpointWriter,
+    }
+    impl WithLaws for General<'_, '_> {
+        type Output = Result<GeneralResult>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            let General { start, boundaries, watch, checkpoints } = self;
+            let every = checkpoints.options.checkpoint_every;
+            match start {
+                GeneralStart::Scene { scene, folder } => {
+                    let (limit, mut save) = (crate::memory_limit(), checkpoints);
+                    Ok(run_general_checkpointed(scene, folder, contact, bond, limit, watch, every, &mut save)?)
+                }
+                GeneralStart::Checkpoint { text, origin } => {
+                    with_space(boundaries, Resume { text, origin, contact, bond, watch, checkpoints, every })
+                }
+            }
+        }
+    }
+    struct Resume<'a, 'o, F, B> {
+        text: &'a str,
+        origin: &'a str,
+        contact: &'a F,
+        bond: &'a B,
+        watch: &'a mut (dyn SphereWatch + 'o),
+        checkpoints: &'a CheckpointWriter,
+        every: usize,
+    }
+    impl<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C> WithSpace
+        for Resume<'_, '_, F, B>
+    {
+        type Output = Result<GeneralResult>;
+        fn run<S: GeneralSpace>(self) -> Self::Output {
+            let Resume { text, origin, contact, bond, watch, checkpoints, every } = self;
+            let Resumable { checkpoint, .. } = crate::checkpoint::parse_kind::<
+                GeneralCheckpoint<S, C::History, B::State>,
+            >(text, origin, CheckpointKind::Scene)?;
+            let mut save = checkpoints;
+            resume_general_watched(checkpoint, contact, bond, watch, every, &mut save)
+                .map_err(|source| FileError::ResumeScene { origin: origin.to_string(), source })
+        }
+    }
+    let boundaries = &scene.boundaries;
+    with_laws(&scene.contact_law(), scene.bond_law, General { start, boundaries, watch, checkpoints })
+}
+
+/// Every check a resume of the general scene's checkpoint `text` (from `origin`) makes before its first step.
+fn check_general_checkpoint(text: &str, origin: &str) -> Result<()> {
+    let Resumable { checkpoint: GeneralProgress { scene, .. }, .. } =
+        crate::checkpoint::parse_kind(text, origin, CheckpointKind::Scene)?;
+    struct Check<'a> {
+        text: &'a str,
+        origin: &'a str,
+        boundaries: &'a Boundaries,
+    }
+    impl WithLaws for Check<'_> {
+        type Output = Result<()>;
+        fn run<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C>(
+            self,
+            contact: &F,
+            bond: &B,
+        ) -> Self::Output {
+            struct Space<'a, F, B> {
+                text: &'a str,
+                origin: &'a str,
+                contact: &'a F,
+                bond: &'a B,
+            }
+            impl<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, F: Fn(&ContactMaterial) -> C> WithSpace for Space<'_, F, B> {
+                type Output = Result<()>;
+                fn run<S: GeneralSpace>(self) -> Self::Output {
+                    let Resumable { checkpoint, .. } = crate::checkpoint::parse_kind::<
+                        GeneralCheckpoint<S, C::History, B::State>,
+                    >(
+                        self.text, self.origin, CheckpointKind::Scene
+                    )?;
+                    check_general_checkpoint_of(checkpoint, self.contact, self.bond)
+                        .map_err(|source| FileError::ResumeScene { origin: self.origin.to_string(), source })
+                }
+            }
+            let (text, origin) = (self.text, self.origin);
+            with_space(self.boundaries, Space { text, origin, contact, bond })
+        }
+    }
+    let boundaries = &scene.boundaries;
+    with_laws(&scene.contact_law(), scene.bond_law, Check { text, origin, boundaries })
 }

@@ -233,6 +233,26 @@ pub fn check_calibration(
     Ok(())
 }
 
+/// Checks that a resumed run's time step, `stored` (with the stable limit `stored_limit` found at its start),
+/// is the one its scene gives now, `dt` (limit `limit`): an edited step, friction or material would otherwise
+/// go on silently with other physics. The limit is recomputed from the present state (a rigid rod's from its
+/// spheres' present positions), so it may differ from the stored one by round-off (2e-15 relative seen):
+/// 1e-12 is far below any edit of a scene, and the run goes on with the stored step.
+pub(crate) fn check_resumed_step(
+    stored: f64,
+    stored_limit: f64,
+    dt: f64,
+    limit: f64,
+) -> Result<(), dem_integrate::CheckpointError> {
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+    if close(dt, stored) && close(limit, stored_limit) {
+        return Ok(());
+    }
+    Err(dem_integrate::CheckpointError::Inconsistent(format!(
+        "time step {stored:e} s (stable limit {stored_limit:e} s), but the scene gives {dt:e} s (limit {limit:e} s)"
+    )))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

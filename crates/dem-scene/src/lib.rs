@@ -19,6 +19,7 @@
 pub mod budget;
 pub mod cell_placement;
 pub mod collision;
+pub mod general_checkpoint;
 mod general_sample;
 pub mod impact_range;
 pub mod law_choice;
@@ -45,6 +46,10 @@ pub use collision::{
     CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, build_collision,
     calibrate_contact_damping, collision_simulation, run_collision,
 };
+pub use general_checkpoint::{
+    GeneralCheckpoint, GeneralSpace, NoCheckpoints, SaveGeneral, WithSpace, check_general_checkpoint,
+    resume_general_watched, with_space,
+};
 pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialChoice};
 pub use measure::{angle_of_repose, packing_fraction};
 pub use placement::{Placement, place_kind};
@@ -53,7 +58,7 @@ pub use rod_model::{BondLawChoice, EverySample, Observer, RodModel, Unwatched, W
 pub use rods::{RodGeometry, push_rod};
 pub use run::{
     EverySphereSample, GeneralError, GeneralResult, GeneralSample, SphereWatch, SpheresUnwatched, general_simulation,
-    run_general, run_general_watched,
+    run_general, run_general_checkpointed, run_general_watched,
 };
 pub use scene::{AxisBoundary, Boundaries, GeneralScene, Measurement, ParticleKind};
 pub use scene_error::SceneError;

@@ -7,9 +7,11 @@
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
 use crate::budget::{BudgetError, Cost, RunPlan};
+use crate::general_checkpoint::{GeneralCheckpoint, GeneralSpace, NoCheckpoints, SaveGeneral, WithSpace, with_space};
 pub use crate::general_sample::GeneralSample;
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
+use crate::shear_scene::SaveError;
 use crate::{RodModel, SceneError, push_rod};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
@@ -17,7 +19,8 @@ use dem_core::{Bodies, BodyKind, ContactMaterial, Spheres, Vec3};
 use dem_geometry::{AxisBox, GeometryError, OpenSpace, PeriodicBox, ShearedBox, Space};
 use dem_integrate::domain::{Distributed, DomainError, Stepper};
 use dem_integrate::{
-    Bonds, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet, World,
+    Bonds, CheckpointError, Guard, NoHook, Simulation, StepError, StepHook, TimeStepAdvice, TimeStepError, WallSet,
+    World,
 };
 use dem_shear::{Estimate, LeesEdwards};
 use rand::SeedableRng;
@@ -60,6 +63,12 @@ pub enum GeneralError {
     /// The scene cannot be decomposed over the ranks it was started on.
     #[error(transparent)]
     Domain(#[from] DomainError),
+    /// A checkpoint cannot be resumed.
+    #[error(transparent)]
+    Checkpoint(CheckpointError),
+    /// The caller could not save a checkpoint.
+    #[error("cannot save a checkpoint: {0}")]
+    Save(#[source] SaveError),
 }
 
 impl GeneralError {
@@ -73,7 +82,9 @@ impl GeneralError {
             GeneralError::TimeStep(_) => Some("time_step".into()),
             GeneralError::Budget(BudgetError::Memory { .. }) => Some("particles".into()),
             GeneralError::Budget(BudgetError::Time { .. }) => Some("max_estimated_hours".into()),
-            GeneralError::Step(_) | GeneralError::Domain(_) => None,
+            GeneralError::Step(_) | GeneralError::Domain(_) | GeneralError::Checkpoint(_) | GeneralError::Save(_) => {
+                None
+            }
         }
     }
 }
@@ -202,16 +213,49 @@ fn build(scene: &GeneralScene, folder: &Path) -> Result<Built, GeneralError> {
 /// A general scene ready to step: the simulation, the advisor's answer and the plan.
 pub type Prepared<S, C, B, H> = (Simulation<S, C, B, H>, TimeStepAdvice, RunPlan);
 
+/// The walls of `scene`, their files read relative to `folder`, each with its law made from its material
+/// (the scene's contact material where it names none); `check` sees each wall with its index first.
+pub(crate) fn scene_walls<C: ContactLaw + Clone + 'static>(
+    scene: &GeneralScene,
+    folder: &Path,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    check: impl Fn(usize, &dem_geometry::Wall) -> Result<(), GeneralError>,
+) -> Result<WallSet<C>, GeneralError> {
+    let mut walls = WallSet::new();
+    for (index, spec) in scene.walls.iter().enumerate() {
+        let material = spec.material.unwrap_or(scene.contact);
+        let wall = spec.build(folder)?;
+        check(index, &wall)?;
+        walls.push(wall, make_contact(&material));
+    }
+    Ok(walls)
+}
+
 /// The simulation of a general scene at time zero, ready to step, with the advisor's answer and its plan.
 /// `make_contact` makes the particles' law and each wall's (from the wall's own material).
 pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: BondLaw + Clone, H: StepHook<S>>(
+    scene: &GeneralScene,
+    folder: &Path,
+    space: (S, H),
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+) -> Result<Prepared<S, C, B, H>, GeneralError> {
+    prepare(scene, folder, space, make_contact, bond_law, memory_limit_bytes).map(|(prepared, _)| prepared)
+}
+
+/// A [`Prepared`] scene with the impact speed its time step was designed for, m/s.
+type PreparedAt<S, C, B, H> = (Prepared<S, C, B, H>, f64);
+
+/// [`general_simulation`], with the impact speed its time step was designed for, m/s.
+fn prepare<S: Space + Clone, C: ContactLaw + Clone + 'static, B: BondLaw + Clone, H: StepHook<S>>(
     scene: &GeneralScene,
     folder: &Path,
     (space, hook): (S, H),
     make_contact: &impl Fn(&ContactMaterial) -> C,
     bond_law: &B,
     memory_limit_bytes: f64,
-) -> Result<Prepared<S, C, B, H>, GeneralError> {
+) -> Result<PreparedAt<S, C, B, H>, GeneralError> {
     scene.validate()?;
     let known: f64 = scene.particles.iter().map(|k| k.placement.count().unwrap_or(0.0) * k.rod.spheres as f64).sum();
     Cost::of(known, 0.0).check_memory(memory_limit_bytes)?;
@@ -235,25 +279,22 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
             }
         }
     }
-    let mut walls = WallSet::new();
-    for (index, spec) in scene.walls.iter().enumerate() {
-        let material = spec.material.unwrap_or(scene.contact);
-        let wall = spec.build(folder)?;
-        // A sphere placed into a wall would be shot out by the overlap's force on the first step.
+    // A sphere placed into a wall would be shot out by the overlap's force on the first step.
+    let walls = scene_walls(scene, folder, make_contact, |index, wall| {
         let s = &world.spheres;
-        if let Some((k, contact)) = (0..s.len()).find_map(|k| wall.contact(&s.position[k], s.radius[k]).map(|c| (k, c)))
-        {
-            let message = format!(
-                "overlaps the initial packing: sphere {k} (of rod {}) at {:?} m is {:e} m into it; move the wall or \
-                 the placement (a random placement keeps its rods inside its `min`–`max` box)",
-                s.body[k],
-                s.position[k].as_slice(),
-                contact.overlap
-            );
-            return Err(SceneError::Conflict { field: "shape", message }.in_item("walls", index).into());
-        }
-        walls.push(wall, make_contact(&material));
-    }
+        let Some((k, contact)) = (0..s.len()).find_map(|k| wall.contact(&s.position[k], s.radius[k]).map(|c| (k, c)))
+        else {
+            return Ok(());
+        };
+        let message = format!(
+            "overlaps the initial packing: sphere {k} (of rod {}) at {:?} m is {:e} m into it; move the wall or the \
+             placement (a random placement keeps its rods inside its `min`–`max` box)",
+            s.body[k],
+            s.position[k].as_slice(),
+            contact.overlap
+        );
+        Err(SceneError::Conflict { field: "shape", message }.in_item("walls", index).into())
+    })?;
     let advice = crate::law_choice::contact_advice(
         scene.contact_law.as_ref(),
         &bonds,
@@ -296,7 +337,7 @@ pub fn general_simulation<S: Space + Clone, C: ContactLaw + Clone + 'static, B: 
         laws: format!("contact: {}; {} walls; kinds: {rods}", scene.contact_law(), scene.walls.len()),
         ..plan
     };
-    Ok((simulation, advice, plan))
+    Ok(((simulation, advice, plan), impact_speed))
 }
 
 /// Runs a general scene with the laws given, reading files relative to `folder`; `observe` sees the spheres
@@ -323,36 +364,50 @@ pub fn run_general_watched<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
     memory_limit_bytes: f64,
     observe: &mut dyn SphereWatch,
 ) -> Result<GeneralResult, GeneralError> {
-    match scene.boundaries {
-        Boundaries::Open => {
-            let space = (OpenSpace, NoHook);
-            let (simulation, advice, _) =
-                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
-            finish(scene, simulation, &advice, observe)
-        }
-        Boundaries::Periodic(x, y, z) => {
-            let space = (PeriodicBox::new(Vec3::new(x, y, z))?, NoHook);
-            let (simulation, advice, _) =
-                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
-            finish(scene, simulation, &advice, observe)
-        }
-        Boundaries::LeesEdwards { lengths, shear_rate } => {
-            let space = sheared_space(lengths, shear_rate)?;
-            let (simulation, advice, _) =
-                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
-            finish(scene, simulation, &advice, observe)
-        }
-        Boundaries::Axes { .. } => {
-            let space = axis_space(&scene.boundaries)?;
-            let (simulation, advice, _) =
-                general_simulation(scene, folder, space, make_contact, bond_law, memory_limit_bytes)?;
-            finish(scene, simulation, &advice, observe)
+    run_general_checkpointed(scene, folder, make_contact, bond_law, memory_limit_bytes, observe, 0, &mut NoCheckpoints)
+}
+
+/// [`run_general_watched`], handing a [`GeneralCheckpoint`] to `save` every `checkpoint_every` samples after
+/// the first (0: never; the whole is assembled for it on ranks). `folder` is kept in the checkpoint: a resume
+/// reads the walls' files from it again (give it absolute to resume from anywhere).
+#[allow(clippy::too_many_arguments)]
+pub fn run_general_checkpointed<C: ContactLaw + Clone + 'static, B: BondLaw + Clone>(
+    scene: &GeneralScene,
+    folder: &Path,
+    make_contact: &impl Fn(&ContactMaterial) -> C,
+    bond_law: &B,
+    memory_limit_bytes: f64,
+    observe: &mut dyn SphereWatch,
+    checkpoint_every: usize,
+    save: &mut impl SaveGeneral,
+) -> Result<GeneralResult, GeneralError> {
+    struct Run<'a, C, B, V> {
+        scene: &'a GeneralScene,
+        folder: &'a Path,
+        make_contact: &'a dyn Fn(&ContactMaterial) -> C,
+        bond_law: &'a B,
+        memory_limit_bytes: f64,
+        observe: &'a mut dyn SphereWatch,
+        every: usize,
+        save: &'a mut V,
+    }
+    impl<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, V: SaveGeneral> WithSpace for Run<'_, C, B, V> {
+        type Output = Result<GeneralResult, GeneralError>;
+        fn run<S: GeneralSpace>(self) -> Self::Output {
+            let Run { scene, folder, make_contact, bond_law, memory_limit_bytes, observe, every, save } = self;
+            let space = S::initial(&scene.boundaries)?;
+            let ((simulation, advice, _), impact_speed) =
+                prepare(scene, folder, space, &make_contact, bond_law, memory_limit_bytes)?;
+            let checkpoints = Checkpointing { every, save, folder, impact_speed };
+            finish(scene, simulation, advice.stable.limit, None, observe, checkpoints)
         }
     }
+    let run = Run { scene, folder, make_contact, bond_law, memory_limit_bytes, observe, every: checkpoint_every, save };
+    with_space(&scene.boundaries, run)
 }
 
 /// A sheared box of `lengths` at strain 0 and its Lees–Edwards driver.
-fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
+pub(crate) fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
     let mut space = ShearedBox::new(lengths)?;
     let driver = LeesEdwards { shear_rate };
     driver.apply(&mut space, 0.0);
@@ -361,7 +416,7 @@ fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwa
 
 /// The box of per-axis boundaries at strain 0 and its Lees–Edwards driver (at shear rate 0, which moves
 /// nothing, when the y-images do not slide).
-fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), GeneralError> {
+pub(crate) fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), GeneralError> {
     let shear = boundaries.shear();
     let mut space = AxisBox::new(boundaries.periodic_lengths(), shear.is_some())?;
     let driver = LeesEdwards { shear_rate: shear.map_or(0.0, |(rate, _)| rate) };
@@ -422,105 +477,167 @@ pub(crate) fn steps_to_sample(step: u64, sample_every: u64, end: u64) -> u64 {
     (sample_every - step % sample_every).min(end.saturating_sub(step))
 }
 
-/// Steps a general scene to its end (or until its packing rests), sampling; on the ranks of an installed
-/// transport ([`dem_integrate::domain::install`]) the scene is decomposed over them, walls, gravity and
-/// open axes included (every rank returns the same result, the one-rank run's to the bit).
-fn finish<S, C, B, H>(
+/// Where a general run stands between samples: the samples so far and the rest detector's state.
+pub(crate) struct Progress {
+    pub samples: Vec<GeneralSample>,
+    pub most_kinetic: f64,
+    pub quiet: usize,
+}
+
+/// Where a general run's checkpoints go: every `every` samples after the first (0: never) to `save`, with
+/// the folder of the scene's files and the impact speed its time step was designed for.
+pub(crate) struct Checkpointing<'a, V> {
+    pub every: usize,
+    pub save: &'a mut V,
+    pub folder: &'a Path,
+    pub impact_speed: f64,
+}
+
+/// Steps a general scene to its end (or until its packing rests), sampling, from its first step or from
+/// `progress` (a resume); on the ranks of an installed transport ([`dem_integrate::domain::install`]) the
+/// scene is decomposed over them, walls, gravity and open axes included (every rank returns the same
+/// result, the one-rank run's to the bit).
+pub(crate) fn finish<S, C, B, H, V>(
     scene: &GeneralScene,
     simulation: Simulation<S, C, B, H>,
-    advice: &TimeStepAdvice,
+    stable_time_step: f64,
+    progress: Option<Progress>,
     observe: &mut dyn SphereWatch,
+    checkpoints: Checkpointing<'_, V>,
 ) -> Result<GeneralResult, GeneralError>
 where
-    S: Space + Clone,
+    S: Space + Clone + Serialize,
     C: ContactLaw + Clone,
     B: BondLaw + Clone,
     H: StepHook<S> + Clone,
+    V: SaveGeneral,
 {
-    let dt = simulation.time_step();
+    let run = GeneralLoop { scene, dt: simulation.time_step(), stable_time_step, checkpoints };
     match dem_integrate::domain::installed() {
         Some(transport) => {
             let mut parts = Distributed::new(simulation, &*transport)?;
-            general_loop(scene, &mut parts, dt, advice, observe)
+            run.finish(&mut parts, progress, observe)
         }
         None => {
             let mut simulation = simulation;
             simulation.prepare()?;
-            general_loop(scene, &mut simulation, dt, advice, observe)
+            run.finish(&mut simulation, progress, observe)
         }
     }
 }
 
 /// The sampling loop of [`finish`], over one simulation or the parts of one.
-fn general_loop<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
-    scene: &GeneralScene,
-    stepper: &mut impl Stepper<S, C, B, H>,
+struct GeneralLoop<'a, V> {
+    scene: &'a GeneralScene,
     dt: f64,
-    advice: &TimeStepAdvice,
-    watch: &mut dyn SphereWatch,
-) -> Result<GeneralResult, GeneralError> {
-    let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
-    let total_steps = (scene.duration / dt).ceil() as u64;
-    let first = crate::general_sample::general_sample(scene, stepper)?;
-    let simulation = stepper.whole()?;
-    watch.observe(first.time, Some((&simulation.world.spheres, simulation)));
-    let mut samples = vec![first];
-    let (mut most_kinetic, mut quiet, mut at_rest) = (samples[0].kinetic, 0, false);
-    while stepper.steps() < total_steps && !at_rest {
-        stepper.run(steps_to_sample(stepper.steps(), sample_every, total_steps))?;
-        if stepper.steps().is_multiple_of(sample_every) {
-            // Summed part by part: the whole is read only where a snapshot wants it, and at the last sample.
-            let sample = crate::general_sample::general_sample(scene, stepper)?;
-            most_kinetic = most_kinetic.max(sample.kinetic);
-            if let Some(fraction) = scene.stop_when_at_rest {
-                quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
-                at_rest = quiet >= 10;
+    stable_time_step: f64,
+    checkpoints: Checkpointing<'a, V>,
+}
+
+impl<V: SaveGeneral> GeneralLoop<'_, V> {
+    fn finish<S: Space + Clone + Serialize, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+        self,
+        stepper: &mut impl Stepper<S, C, B, H>,
+        progress: Option<Progress>,
+        watch: &mut dyn SphereWatch,
+    ) -> Result<GeneralResult, GeneralError> {
+        let (scene, dt) = (self.scene, self.dt);
+        let sample_every = ((scene.sample_interval / dt).round() as u64).max(1);
+        let total_steps = (scene.duration / dt).ceil() as u64;
+        let Progress { mut samples, mut most_kinetic, mut quiet } = match progress {
+            Some(progress) => progress,
+            None => {
+                let first = crate::general_sample::general_sample(scene, stepper)?;
+                let simulation = stepper.whole()?;
+                watch.observe(first.time, Some((&simulation.world.spheres, simulation)));
+                Progress { most_kinetic: first.kinetic, samples: vec![first], quiet: 0 }
             }
-            // No sample after this one: the run rests, or ends before the next sample's step.
-            let last = at_rest || stepper.steps() + sample_every > total_steps;
-            let time = sample.time;
-            samples.push(sample);
-            if stepper.any(watch.wants_whole() || last)? {
+        };
+        // A checkpoint is never taken at the last sample, so a resumed run is not at rest yet.
+        let mut at_rest = false;
+        while stepper.steps() < total_steps && !at_rest {
+            stepper.run(steps_to_sample(stepper.steps(), sample_every, total_steps))?;
+            if stepper.steps().is_multiple_of(sample_every) {
+                // Summed part by part: the whole is read only where a snapshot or a checkpoint wants it, and at
+                // the last sample.
+                let sample = crate::general_sample::general_sample(scene, stepper)?;
+                most_kinetic = most_kinetic.max(sample.kinetic);
+                if let Some(fraction) = scene.stop_when_at_rest {
+                    quiet = if sample.kinetic < fraction * most_kinetic { quiet + 1 } else { 0 };
+                    at_rest = quiet >= 10;
+                }
+                // No sample after this one: the run rests, or ends before the next sample's step.
+                let last = at_rest || stepper.steps() + sample_every > total_steps;
+                let time = sample.time;
+                samples.push(sample);
+                let every = self.checkpoints.every;
+                let checkpoint_due = every > 0 && !last && (samples.len() - 1).is_multiple_of(every);
+                if !stepper.any(watch.wants_whole() || last || checkpoint_due)? {
+                    watch.observe(time, None);
+                    continue;
+                }
                 let simulation = stepper.whole()?;
                 watch.observe(time, Some((&simulation.world.spheres, simulation)));
-            } else {
-                watch.observe(time, None);
+                if checkpoint_due {
+                    let checkpoint = GeneralCheckpoint {
+                        scene: scene.clone(),
+                        folder: self.checkpoints.folder.to_path_buf(),
+                        impact_speed: self.checkpoints.impact_speed,
+                        stable_time_step: self.stable_time_step,
+                        simulation: simulation.checkpoint(),
+                        samples: samples.clone(),
+                        most_kinetic,
+                        quiet,
+                    };
+                    self.checkpoints.save.save(&checkpoint).map_err(GeneralError::Save)?;
+                }
             }
         }
+        self.results(stepper, samples, at_rest)
     }
-    let simulation = stepper.whole()?;
-    // Five blocks, the block average's count before the blocking analysis, now its coarsest level.
-    const MEASUREMENT_MIN_BLOCKS: usize = 5;
-    let mut measured = Vec::new();
-    for (index, m) in scene.measurements.iter().enumerate() {
-        // A second measurement of a kind gets names of its own (`packing fraction 2`).
-        let same_kind = |other: &Measurement| std::mem::discriminant(other) == std::mem::discriminant(m);
-        let ordinal = scene.measurements[..index].iter().filter(|o| same_kind(o)).count();
-        for name in m.columns() {
-            let k = measured.len();
-            let estimate = match m {
-                Measurement::PackingFraction { .. } => {
-                    Estimate::exact(samples.last().map_or(f64::NAN, |s| s.measurements[k]))
-                }
-                Measurement::AngleOfRepose { from_time, .. } | Measurement::Stress { from_time } => {
-                    let values: Vec<f64> =
-                        samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
-                    Estimate::of_series(&values, MEASUREMENT_MIN_BLOCKS)
-                }
-            };
-            let name = if ordinal == 0 { name.to_string() } else { format!("{name} {}", ordinal + 1) };
-            measured.push((name, estimate));
+
+    /// The result of a run that ended with `samples` (`at_rest`: stopped as its packing came to rest).
+    fn results<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>>(
+        &self,
+        stepper: &mut impl Stepper<S, C, B, H>,
+        samples: Vec<GeneralSample>,
+        at_rest: bool,
+    ) -> Result<GeneralResult, GeneralError> {
+        let (scene, dt) = (self.scene, self.dt);
+        let simulation = stepper.whole()?;
+        // Five blocks, the block average's count before the blocking analysis, now its coarsest level.
+        const MEASUREMENT_MIN_BLOCKS: usize = 5;
+        let mut measured = Vec::new();
+        for (index, m) in scene.measurements.iter().enumerate() {
+            // A second measurement of a kind gets names of its own (`packing fraction 2`).
+            let same_kind = |other: &Measurement| std::mem::discriminant(other) == std::mem::discriminant(m);
+            let ordinal = scene.measurements[..index].iter().filter(|o| same_kind(o)).count();
+            for name in m.columns() {
+                let k = measured.len();
+                let estimate = match m {
+                    Measurement::PackingFraction { .. } => {
+                        Estimate::exact(samples.last().map_or(f64::NAN, |s| s.measurements[k]))
+                    }
+                    Measurement::AngleOfRepose { from_time, .. } | Measurement::Stress { from_time } => {
+                        let values: Vec<f64> =
+                            samples.iter().filter(|s| s.time >= *from_time).map(|s| s.measurements[k]).collect();
+                        Estimate::of_series(&values, MEASUREMENT_MIN_BLOCKS)
+                    }
+                };
+                let name = if ordinal == 0 { name.to_string() } else { format!("{name} {}", ordinal + 1) };
+                measured.push((name, estimate));
+            }
         }
+        Ok(GeneralResult {
+            spheres: simulation.world.spheres.len(),
+            bodies: simulation.world.bodies.len(),
+            time_step: dt,
+            stable_time_step: self.stable_time_step,
+            steps: simulation.world.step,
+            at_rest,
+            broken_bonds: simulation.bonds.broken_count(),
+            samples,
+            measured,
+        })
     }
-    Ok(GeneralResult {
-        spheres: simulation.world.spheres.len(),
-        bodies: simulation.world.bodies.len(),
-        time_step: dt,
-        stable_time_step: advice.stable.limit,
-        steps: simulation.world.step,
-        at_rest,
-        broken_bonds: simulation.bonds.broken_count(),
-        samples,
-        measured,
-    })
 }

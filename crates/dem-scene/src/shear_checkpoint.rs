@@ -65,8 +65,7 @@ fn restore<C: ContactLaw, B: BondLaw + Clone>(
     }
     let driver = LeesEdwards { shear_rate: scene.shear_rate };
     let simulation = Simulation::from_checkpoint(simulation, make_contact(&scene.contact), bond_law.clone(), driver)?;
-    // The time step must be the one the scene gives for this world: an edited step, friction or material
-    // would otherwise go on silently with other physics.
+    // The time step must be the one the scene gives for this world.
     let advice = crate::law_choice::contact_advice(
         scene.contact_law.as_ref(),
         &simulation.bonds,
@@ -76,16 +75,7 @@ fn restore<C: ContactLaw, B: BondLaw + Clone>(
         scene.impact_speed(),
     );
     let dt = scene.time_step.resolve(&advice, scene.allow_unstable_time_step)?;
-    // The limit is recomputed from the present state (a rigid rod's from its spheres' present positions), so
-    // it may differ from the stored one by round-off (2e-15 relative seen): 1e-12 is far below any edit of a
-    // scene, and the run goes on with the stored step.
-    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
-    if !close(dt, simulation.time_step()) || !close(advice.stable.limit, stable_time_step) {
-        return Err(inconsistent(format!(
-            "time step {:e} s (stable limit {stable_time_step:e} s), but the scene gives {dt:e} s (limit {:e} s)",
-            simulation.time_step(),
-            advice.stable.limit
-        )));
-    }
+    let stored = simulation.time_step();
+    crate::law_choice::check_resumed_step(stored, stable_time_step, dt, advice.stable.limit)?;
     Ok(ShearRun { scene, simulation, samples, stable_time_step })
 }

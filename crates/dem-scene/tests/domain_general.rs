@@ -21,13 +21,13 @@ use dem_scene::{
 use std::path::Path;
 use std::rc::Rc;
 
-const ROD: RodGeometry = RodGeometry { spheres: 3, sphere_diameter: 1e-3, density: 2500.0 };
+pub(crate) const ROD: RodGeometry = RodGeometry { spheres: 3, sphere_diameter: 1e-3, density: 2500.0 };
 
-fn plane(point: Vec3, normal: Vec3, motion: WallMotion) -> WallSpec {
+pub(crate) fn plane(point: Vec3, normal: Vec3, motion: WallMotion) -> WallSpec {
     WallSpec { shape: WallShapeSpec::Plane { point, normal }, motion, material: None }
 }
 
-fn kind(model: RodModel, count: usize, min: Vec3, max: Vec3) -> ParticleKind {
+pub(crate) fn kind(model: RodModel, count: usize, min: Vec3, max: Vec3) -> ParticleKind {
     ParticleKind {
         rod: ROD,
         model,
@@ -37,7 +37,7 @@ fn kind(model: RodModel, count: usize, min: Vec3, max: Vec3) -> ParticleKind {
     }
 }
 
-fn flexible() -> RodModel {
+pub(crate) fn flexible() -> RodModel {
     RodModel::Flexible(BondMaterial::new(5e7, 0.3, 0.5).unwrap())
 }
 

@@ -5,6 +5,7 @@ mod bond_breakage;
 mod domain;
 mod domain_general;
 mod energy_books;
+mod general_checkpoint;
 mod general_scenes;
 mod issue_11_images_of_the_new_time;
 mod shear_calibration;
