@@ -21,6 +21,7 @@ pub mod cell_placement;
 pub mod collision;
 pub mod general_checkpoint;
 mod general_sample;
+pub mod general_state;
 pub mod impact_range;
 pub mod law_choice;
 pub mod measure;
@@ -46,10 +47,8 @@ pub use collision::{
     CALIBRATION_RUNS, CollisionError, CollisionResult, CollisionScene, EnergySample, build_collision,
     calibrate_contact_damping, collision_simulation, run_collision,
 };
-pub use general_checkpoint::{
-    GeneralCheckpoint, GeneralSpace, NoCheckpoints, SaveGeneral, WithSpace, check_general_checkpoint,
-    resume_general_watched, with_space,
-};
+pub use general_checkpoint::{check_general_checkpoint, resume_general_watched};
+pub use general_state::{GeneralCheckpoint, GeneralSpace, NoCheckpoints, SaveGeneral, WithSpace, with_space};
 pub use law_choice::{ContactLawChoice, DampingChoice, NormalChoice, TangentialChoice};
 pub use measure::{angle_of_repose, packing_fraction};
 pub use placement::{Placement, place_kind};

@@ -7,8 +7,8 @@
 //! + U_gravity - W_walls` stays constant to the integrator's error, `U_gravity = -sum m g . x`.
 
 use crate::budget::{BudgetError, Cost, RunPlan};
-use crate::general_checkpoint::{GeneralCheckpoint, GeneralSpace, NoCheckpoints, SaveGeneral, WithSpace, with_space};
 pub use crate::general_sample::GeneralSample;
+use crate::general_state::{GeneralCheckpoint, NoCheckpoints, SaveGeneral};
 use crate::placement::{Placed, PlacementError, first_overlap, place_kind};
 use crate::scene::{Boundaries, GeneralScene, Measurement};
 use crate::shear_scene::SaveError;
@@ -381,33 +381,45 @@ pub fn run_general_checkpointed<C: ContactLaw + Clone + 'static, B: BondLaw + Cl
     checkpoint_every: usize,
     save: &mut impl SaveGeneral,
 ) -> Result<GeneralResult, GeneralError> {
-    struct Run<'a, C, B, V> {
-        scene: &'a GeneralScene,
-        folder: &'a Path,
-        make_contact: &'a dyn Fn(&ContactMaterial) -> C,
-        bond_law: &'a B,
-        memory_limit_bytes: f64,
-        observe: &'a mut dyn SphereWatch,
-        every: usize,
-        save: &'a mut V,
+    let memory = memory_limit_bytes;
+    fn start<
+        S: Space + Clone + Serialize,
+        H: StepHook<S> + Clone,
+        C: ContactLaw + Clone + 'static,
+        B: BondLaw + Clone,
+    >(
+        scene: &GeneralScene,
+        folder: &Path,
+        space: (S, H),
+        make_contact: &impl Fn(&ContactMaterial) -> C,
+        bond_law: &B,
+        memory: f64,
+        (observe, every, save): (&mut dyn SphereWatch, usize, &mut impl SaveGeneral),
+    ) -> Result<GeneralResult, GeneralError> {
+        let ((simulation, advice, _), impact_speed) = prepare(scene, folder, space, make_contact, bond_law, memory)?;
+        let checkpoints = Checkpointing { every, save, folder, impact_speed };
+        finish(scene, simulation, advice.stable.limit, None, observe, checkpoints)
     }
-    impl<C: ContactLaw + Clone + 'static, B: BondLaw + Clone, V: SaveGeneral> WithSpace for Run<'_, C, B, V> {
-        type Output = Result<GeneralResult, GeneralError>;
-        fn run<S: GeneralSpace>(self) -> Self::Output {
-            let Run { scene, folder, make_contact, bond_law, memory_limit_bytes, observe, every, save } = self;
-            let space = S::initial(&scene.boundaries)?;
-            let ((simulation, advice, _), impact_speed) =
-                prepare(scene, folder, space, &make_contact, bond_law, memory_limit_bytes)?;
-            let checkpoints = Checkpointing { every, save, folder, impact_speed };
-            finish(scene, simulation, advice.stable.limit, None, observe, checkpoints)
+    let watching = (observe, checkpoint_every, save);
+    match scene.boundaries {
+        Boundaries::Open => start(scene, folder, (OpenSpace, NoHook), make_contact, bond_law, memory, watching),
+        Boundaries::Periodic(x, y, z) => {
+            let space = (PeriodicBox::new(Vec3::new(x, y, z))?, NoHook);
+            start(scene, folder, space, make_contact, bond_law, memory, watching)
+        }
+        Boundaries::LeesEdwards { lengths, shear_rate } => {
+            let space = sheared_space(lengths, shear_rate)?;
+            start(scene, folder, space, make_contact, bond_law, memory, watching)
+        }
+        Boundaries::Axes { .. } => {
+            let space = axis_space(&scene.boundaries)?;
+            start(scene, folder, space, make_contact, bond_law, memory, watching)
         }
     }
-    let run = Run { scene, folder, make_contact, bond_law, memory_limit_bytes, observe, every: checkpoint_every, save };
-    with_space(&scene.boundaries, run)
 }
 
 /// A sheared box of `lengths` at strain 0 and its Lees–Edwards driver.
-pub(crate) fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
+fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBox, LeesEdwards), GeneralError> {
     let mut space = ShearedBox::new(lengths)?;
     let driver = LeesEdwards { shear_rate };
     driver.apply(&mut space, 0.0);
@@ -416,7 +428,7 @@ pub(crate) fn sheared_space(lengths: Vec3, shear_rate: f64) -> Result<(ShearedBo
 
 /// The box of per-axis boundaries at strain 0 and its Lees–Edwards driver (at shear rate 0, which moves
 /// nothing, when the y-images do not slide).
-pub(crate) fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), GeneralError> {
+fn axis_space(boundaries: &Boundaries) -> Result<(AxisBox, LeesEdwards), GeneralError> {
     let shear = boundaries.shear();
     let mut space = AxisBox::new(boundaries.periodic_lengths(), shear.is_some())?;
     let driver = LeesEdwards { shear_rate: shear.map_or(0.0, |(rate, _)| rate) };
