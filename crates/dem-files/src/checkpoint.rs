@@ -55,18 +55,23 @@ pub fn kind_of(text: &str, origin: &str) -> Result<CheckpointKind> {
     Ok(parse::<serde::de::IgnoredAny>(text, origin)?.kind())
 }
 
-/// Parses `text` from `origin` as a checkpoint file of `kind`: one of another kind is refused.
+/// Parses `text` from `origin` as a checkpoint file of `kind`: one of another kind is refused (named as such
+/// rather than by a field it lacks).
 pub fn parse_kind<C: DeserializeOwned>(text: &str, origin: &str, kind: CheckpointKind) -> Result<Resumable<C>> {
-    // The kind first, so that a file of the other kind is named as such rather than by a field it lacks.
-    let found = kind_of(text, origin)?;
-    if found != kind {
-        let what = |k: CheckpointKind| match k {
-            CheckpointKind::ShearFlow => "a shear flow's",
-            CheckpointKind::Scene => "a general scene's",
-        };
-        return Err(FileError::WrongKind(format!("{origin} is {} checkpoint, not {}", what(found), what(kind))));
+    let what = |k: CheckpointKind| match k {
+        CheckpointKind::ShearFlow => "a shear flow's",
+        CheckpointKind::Scene => "a general scene's",
+    };
+    let wrong = |found| FileError::WrongKind(format!("{origin} is {} checkpoint, not {}", what(found), what(kind)));
+    match parse::<C>(text, origin) {
+        Ok(file) if file.kind() == kind => Ok(file.resumable()),
+        Ok(file) => Err(wrong(file.kind())),
+        // Read as the other kind, the file fails at a field of this one: say which kind it is instead.
+        Err(error) => match kind_of(text, origin) {
+            Ok(found) if found != kind => Err(wrong(found)),
+            _ => Err(error),
+        },
     }
-    Ok(parse::<C>(text, origin)?.resumable())
 }
 
 /// A checkpoint and the options of the run that wrote it.
