@@ -4,6 +4,7 @@ use dem_integrate::domain::Transport;
 use mpi::Count;
 use mpi::datatype::{Partition, PartitionMut};
 use mpi::environment::Universe;
+use mpi::request::WaitGuard;
 use mpi::topology::SimpleCommunicator;
 use mpi::traits::*;
 
@@ -105,4 +106,37 @@ impl Transport for MpiTransport {
     fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>> {
         self.all_to_all(outgoing)
     }
+
+    /// Point to point with the neighbours only (`MPI_Irecv` of each expected message, `MPI_Isend` of each
+    /// non-empty one, then waits): no collective over every rank, so a step's exchange costs the messages of
+    /// its neighbours, not `MPI_Alltoall` of the counts and `MPI_Alltoallv` over all ranks.
+    fn exchange_expecting(&self, outgoing: &[Vec<f64>], expected: &[usize]) -> Vec<Vec<f64>> {
+        let rank = self.rank();
+        let mut incoming: Vec<Vec<f64>> =
+            expected.iter().enumerate().map(|(q, &n)| if q == rank { Vec::new() } else { vec![0.0; n] }).collect();
+        mpi::request::scope(|scope| {
+            let mut receives = Vec::new();
+            for (q, buffer) in incoming.iter_mut().enumerate().filter(|(_, b)| !b.is_empty()) {
+                let from = self.world.process_at_rank(q as i32);
+                receives.push((q, from.immediate_receive_into_with_tag(scope, &mut buffer[..], GHOST_TAG)));
+            }
+            let mut sends = Vec::new();
+            for (q, message) in outgoing.iter().enumerate().filter(|(q, m)| *q != rank && !m.is_empty()) {
+                let to = self.world.process_at_rank(q as i32);
+                sends.push(WaitGuard::from(to.immediate_send_with_tag(scope, &message[..], GHOST_TAG)));
+            }
+            for (q, request) in receives {
+                let received = request.wait().count(f64::equivalent_datatype());
+                // Both sides build their lists from the same cut: another size is a bug, never input.
+                assert_eq!(
+                    received as usize, expected[q],
+                    "rank {rank}: the ghosts from rank {q} are not the expected"
+                );
+            }
+        });
+        incoming
+    }
 }
+
+/// The tag of the ghost exchange's messages (no other point-to-point message is sent).
+const GHOST_TAG: mpi::Tag = 17;

@@ -456,7 +456,8 @@ where
             .collect();
         self.stats.halo_bytes += outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
         self.stats.messages += outgoing.iter().filter(|b| !b.is_empty()).count() as u64;
-        let incoming = self.transport.exchange(&outgoing);
+        let expected: Vec<usize> = self.map.receives.iter().map(|list| GHOST_VALUES * list.len()).collect();
+        let incoming = self.transport.exchange_expecting(&outgoing, &expected);
         for (list, buffer) in self.map.receives.iter().zip(&incoming) {
             for (&k, v) in list.iter().zip(buffer.chunks_exact(GHOST_VALUES)) {
                 let k = k as usize;

@@ -19,6 +19,15 @@ pub trait Transport {
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>>;
     /// [`Transport::exchange`] of bytes (the bodies that move at a refresh).
     fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>>;
+    /// [`Transport::exchange`] where both sides know the sizes: `expected[q]` values come from part `q`
+    /// (none from this part). Only the parts with something to send or receive exchange messages, and no
+    /// counts are exchanged first: the ghost exchange of every step, whose sizes are fixed between refreshes.
+    /// Collective among the parts that exchange.
+    fn exchange_expecting(&self, outgoing: &[Vec<f64>], expected: &[usize]) -> Vec<Vec<f64>> {
+        let incoming = self.exchange(outgoing);
+        debug_assert!(incoming.iter().zip(expected).all(|(m, &n)| m.len() == n), "an exchange of other sizes");
+        incoming
+    }
 }
 
 /// One part alone: nothing to exchange.
