@@ -153,6 +153,8 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     margin: f64,
     /// The own spheres' displacements since the last refresh.
     watch: RefreshWatch,
+    /// The values each part sends here in a ghost exchange (fixed between refreshes: set at install).
+    ghost_values: Vec<usize>,
     parts: usize,
     view: Option<Simulation<S, C, B, H>>,
     stats: DomainStats,
@@ -189,6 +191,7 @@ where
             map: PartMap::default(),
             margin,
             watch,
+            ghost_values: Vec::new(),
             parts: transport.parts(),
             view: None,
             stats: DomainStats::default(),
@@ -239,6 +242,7 @@ where
         self.stats.ghost_spheres = map.owned.len() - own;
         self.stats.imbalance = map.own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
         self.stats.list_builds += self.part.contacts().list().builds();
+        self.ghost_values = map.receives.iter().map(|list| GHOST_VALUES * list.len()).collect();
         self.part = simulation;
         self.map = map;
         Ok(())
@@ -456,8 +460,7 @@ where
             .collect();
         self.stats.halo_bytes += outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
         self.stats.messages += outgoing.iter().filter(|b| !b.is_empty()).count() as u64;
-        let expected: Vec<usize> = self.map.receives.iter().map(|list| GHOST_VALUES * list.len()).collect();
-        let incoming = self.transport.exchange_expecting(&outgoing, &expected);
+        let incoming = self.transport.exchange_expecting(&outgoing, &self.ghost_values);
         for (list, buffer) in self.map.receives.iter().zip(&incoming) {
             for (&k, v) in list.iter().zip(buffer.chunks_exact(GHOST_VALUES)) {
                 let k = k as usize;
