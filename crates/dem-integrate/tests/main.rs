@@ -10,6 +10,7 @@ mod checkpoint;
 mod clump;
 mod contact_stability;
 mod determinism;
+mod domain_refresh;
 mod energy;
 mod fields;
 mod flexible_vs_rigid;

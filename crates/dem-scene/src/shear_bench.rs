@@ -168,8 +168,10 @@ pub fn bench_shear_cell<C: ContactLaw + Clone, B: BondLaw + Clone>(
     let (stats_before, builds_before) = (parts.stats(), parts.list_builds());
     let mut analysis = Duration::ZERO;
     let start = Instant::now();
-    for _ in 0..steps {
-        parts.step()?;
+    let end = parts.steps() + steps;
+    while parts.steps() < end {
+        // In runs up to the next sample, as a run steps (a step's status is gathered with the next one's).
+        parts.run(crate::run::steps_to_sample(parts.steps(), sample_every, end))?;
         if parts.steps().is_multiple_of(sample_every) {
             // Summed part by part, as in a run (one gather of the parts' sums).
             let sampling = Instant::now();

@@ -13,7 +13,8 @@
 //! box spanned by part `q`'s own bodies' spheres (on each cut axis, through periodic faces) are the
 //! candidates for its ghosts (it holds those among them closer to one of its own than a contact's reach and
 //! the margin, `split::followers`, each ghost body with the whole body's mass):
-//! with `reach = 2 r_max + margin` and the parts refreshed before any sphere has moved `margin / 2`, every
+//! with `reach = 2 r_max + margin` and the parts refreshed before the loads of any step whose drift could
+//! have used up the margin (two spheres closing in by as much), every
 //! sphere that can touch an owned one is present (two spheres closer than `reach` are closer than it on
 //! every axis).
 

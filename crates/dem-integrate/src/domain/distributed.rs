@@ -1,21 +1,24 @@
 //! A simulation decomposed over parts (MPI ranks, or threads in a test): each part steps the bodies it owns
 //! and the ghosts around them, and the parts together give the one-part run's bits.
 //!
-//! One step of a part: the first half kick and drift of its own spheres and clumps ([`Simulation`]'s own),
-//! then the ghosts' positions, velocities and spins set to their owners' (one exchange: ghosts
-//! are never integrated), then the loads, the second half kick and the guard, then one gather of a small
-//! status: the first non-finite own sphere (the lowest global index wins, as on one part), the energy sums
-//! on the guard's steps, and how far the own spheres have moved since the last refresh. The drift measures
-//! the own spheres' displacements since the list's build as it moves them, the exchange the followers' as
-//! it writes them, so no pass over the spheres is spent on the list's skin; the displacements since the
-//! refresh are bounded from the drift's and what was measured at the list's last build ([`RefreshWatch`]),
-//! measured in a pass only when the bound comes near the margin (with clumps, which their own pass moves,
-//! the list and the refresh rule measure in passes of their own). When they could have used up the
-//! margin, the parts are refreshed (the Verlet list's rule with the margin as its
+//! One step of a part: the first half kick and drift of its own spheres and clumps ([`Simulation`]'s own);
+//! one gather of a small report from every part: how far its own spheres have moved since the last refresh,
+//! and the last step's status (the first non-finite own sphere, the lowest global index winning as on one
+//! part; any other failure; the energy sums on the guard's steps), so that a step has one gather and a run
+//! of `n` steps `n + 1`; then, if the drift could have used up the margin, the parts refreshed, else the
+//! ghosts' positions, velocities and spins set to their owners' (one exchange: ghosts are never
+//! integrated); then the loads and the second half kick. The refresh comes before the loads: two spheres of
+//! different parts, neither the other's ghost, may touch in the very step whose drift uses up the margin.
+//! The drift measures the own spheres' displacements since the list's build as it moves them, the exchange
+//! the followers' as it writes them, so no pass over the spheres is spent on the list's skin; the
+//! displacements since the refresh are bounded from the drift's and what was measured at the list's last
+//! build ([`RefreshWatch`]), measured in a pass only when the bound comes near the margin (with clumps,
+//! which their own pass moves, the list and the refresh rule measure in passes of their own). When they
+//! could have used up the margin, the parts are refreshed (the Verlet list's rule with the margin as its
 //! skin, `dem_geometry::verlet`: the two largest displacements apart from the mean shear, whose own drift is
 //! along x, an axis never cut, and changes no pair's distance much within the ghost range): cut again from a
-//! census of their spheres (rebalanced by sphere count), each part's own bodies sent to the parts that need
-//! them (`migrate`: work and memory of one part, not of the whole).
+//! census of their spheres (rebalanced by sphere count), each part's own bodies, at the drift's positions,
+//! sent to the parts that need them (`migrate`: work and memory of one part, not of the whole).
 //!
 //! What is sampled is summed part by part ([`Distributed::sum`], exact sums, one gather); when the whole is
 //! read ([`Distributed::whole`]: a snapshot, a checkpoint), each part hands its own state to all
@@ -48,19 +51,28 @@ use std::time::{Duration, Instant};
 /// Values per ghost sphere in an exchange: position, velocity, spin.
 const GHOST_VALUES: usize = 9;
 
-/// What each part reports after a step.
+/// What each part reports after a step's loads.
 #[derive(Clone, Debug, Default, Serialize, Deserialize)]
 struct Status {
     /// The first non-finite own sphere (global index) and which quantity: 0 position, 1 velocity, 2 spin.
     non_finite: Option<(u32, u8)>,
     /// Any other error, as its message.
     failed: Option<String>,
+    /// On the guard's steps: the part's ledger and kinetic sums.
+    energy: Option<EnergySums>,
+}
+
+/// What each part gathers to all after a step's drift.
+#[derive(Clone, Debug, Default, Serialize, Deserialize)]
+struct Report {
+    /// The last step's status (none in a run's first step).
+    last: Option<Status>,
     /// Bounds on the two largest squared displacements of own spheres since the last refresh, apart from
     /// the mean shear, m² ([`RefreshWatch`]: the sum of their roots bounds the part's two largest, the first
     /// its largest).
     moved: (f64, f64),
-    /// On the guard's steps: the part's ledger and kinetic sums.
-    energy: Option<EnergySums>,
+    /// Whether every sphere and clump the part's drift moved is finite.
+    drift_finite: bool,
 }
 
 /// How far two spheres may close in between two refreshes of the parts (the skin of the ghost range): one
@@ -155,6 +167,8 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     watch: RefreshWatch,
     /// The values each part sends here in a ghost exchange (fixed between refreshes: set at install).
     ghost_values: Vec<usize>,
+    /// The last step's status, its step and time, until the next gather.
+    pending: Option<(Status, u64, f64)>,
     parts: usize,
     view: Option<Simulation<S, C, B, H>>,
     stats: DomainStats,
@@ -192,6 +206,7 @@ where
             margin,
             watch,
             ghost_values: Vec::new(),
+            pending: None,
             parts: transport.parts(),
             view: None,
             stats: DomainStats::default(),
@@ -297,27 +312,67 @@ where
         self.stats.list_builds + self.part.contacts().list().builds()
     }
 
-    /// Advances by `steps` steps; stops at the first error.
+    /// Advances by `steps` steps; stops at the first error (collective: every part calls it with the same
+    /// `steps`). Each step's status is gathered with the next step's displacements, so a run of `n` steps
+    /// has `n + 1` gathers: one after each drift, one at the end for the last step's status.
     pub fn run(&mut self, steps: u64) -> Result<(), StepError> {
-        (0..steps).try_for_each(|_| self.step())
+        let ran = (0..steps).try_for_each(|_| self.advance()).and_then(|()| self.settle());
+        if ran.is_err() {
+            self.pending = None;
+        }
+        ran
     }
 
-    /// One step of every part (collective: every part calls it).
+    /// One step of every part (collective: every part calls it): [`Distributed::run`] of one.
     pub fn step(&mut self) -> Result<(), StepError> {
+        self.run(1)
+    }
+
+    /// One step but the gather of its status, which is left to the next step's gather (or
+    /// [`Distributed::settle`]'s): the drift; one gather of every part's displacements since the refresh
+    /// (and the last step's status); the parts refreshed if the drift could have used up the margin, else
+    /// the ghosts' exchange; then the loads and the second half kick.
+    fn advance(&mut self) -> Result<(), StepError> {
         self.view = None;
         let mut times = self.phase_times;
         let mut clock = PhaseClock::start(&mut times);
         // The drift measures the own spheres' displacements, the exchange the followers' as it moves them:
         // the list's skin is the two merged (without the drift's measure, the list measures it itself).
         let drifted = self.part.drift_half(&mut clock);
-        let exchange = Instant::now();
-        let followers = self.exchange_ghosts();
-        self.stats.exchange_time += exchange.elapsed();
+        let (step, time) = (self.part.world.step, self.part.world.time);
+        let drift_finite = drifted.as_ref().is_ok_and(|drifted| drifted.finite);
+        // A drift that is not finite is the step's error, found after the loads as on one part: it refreshes
+        // nothing (a census of non-finite positions would fail first).
+        let moved = if drift_finite {
+            self.moved_since_refresh(drifted.as_ref().ok().and_then(|drifted| drifted.skin_top))
+        } else {
+            (0.0, 0.0)
+        };
+        let (last, last_step, last_time) = match self.pending.take() {
+            Some((status, step, time)) => (Some(status), step, time),
+            None => (None, step, time),
+        };
+        let all = self.gather_reports(&Report { last, moved, drift_finite })?;
+        self.check_statuses(all.iter().filter_map(|r| r.last.as_ref()), last_step, last_time)?;
+        let moved = all.iter().fold((0.0, 0.0), |top, r| SkinProbe::merge(top, r.moved));
+        let refresh =
+            all.iter().all(|r| r.drift_finite) && self.watch.used(&self.part.world.space, moved) >= self.margin;
+        let drifted = if refresh {
+            // Before the loads: a pair of spheres of two parts, neither the other's ghost, may touch once the
+            // margin is used up. The new parts' lists are built at the drift's positions.
+            self.refresh().map_err(|e| StepError::Rank {
+                step,
+                rank: self.transport.rank(),
+                message: e.to_string(),
+            })?;
+            drifted.map(|drifted| Drifted { skin_top: None, ..drifted })
+        } else {
+            let exchange = Instant::now();
+            let followers = self.exchange_ghosts();
+            self.stats.exchange_time += exchange.elapsed();
+            drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d })
+        };
         clock.restart();
-        let own_top = drifted.as_ref().ok().and_then(|drifted| drifted.skin_top);
-        let moved = self.moved_since_refresh(own_top);
-        let drifted =
-            drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d });
         let outcome = drifted.and_then(|drifted| self.part.force_half(&mut clock, drifted, false));
         // A build of the list in this step, in the space it was made in.
         let (part, watch) = (&self.part, &mut self.watch);
@@ -330,49 +385,54 @@ where
             Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
             Err(other) => status.failed = Some(other.to_string()),
         }
-        status.moved = moved;
-        let step = self.part.world.step;
         let check_energy = self.guard.energy_growth_factor.is_some()
             && step.is_multiple_of(self.guard.energy_check_interval.max(1))
             && self.whole.initial_total.is_some_and(|e| e > 0.0);
         if check_energy {
             status.energy = Some(self.part.energy_sums());
         }
-        let gather = Instant::now();
-        let all = self.gather_status(&status)?;
-        self.stats.gather_time += gather.elapsed();
-        if let Some((rank, message)) = all.iter().enumerate().find_map(|(r, s)| s.failed.clone().map(|m| (r, m))) {
+        self.pending = Some((status, step, time));
+        Ok(())
+    }
+
+    /// Gathers the last step's status, if it has not been (collective).
+    fn settle(&mut self) -> Result<(), StepError> {
+        let Some((status, step, time)) = self.pending.take() else {
+            return Ok(());
+        };
+        let report = Report { last: Some(status), moved: (0.0, 0.0), drift_finite: true };
+        let all = self.gather_reports(&report)?;
+        self.check_statuses(all.iter().filter_map(|r| r.last.as_ref()), step, time)
+    }
+
+    /// The error of step `step` (at `time`) the parts' statuses report, if any: a part's failure (the lowest
+    /// rank's), the first non-finite sphere (the lowest global index, as on one part), or an energy grown
+    /// past the guard's bound.
+    fn check_statuses<'a>(
+        &self,
+        statuses: impl Iterator<Item = &'a Status> + Clone,
+        step: u64,
+        time: f64,
+    ) -> Result<(), StepError> {
+        if let Some((rank, message)) = statuses.clone().enumerate().find_map(|(r, s)| s.failed.clone().map(|m| (r, m)))
+        {
             return Err(StepError::Rank { step, rank, message });
         }
-        if let Some((sphere, quantity)) = all.iter().filter_map(|s| s.non_finite).min() {
+        if let Some((sphere, quantity)) = statuses.clone().filter_map(|s| s.non_finite).min() {
             let body = self.whole.world.spheres.body[sphere as usize];
             let quantity = ["position", "velocity", "angular velocity"][quantity as usize];
-            return Err(StepError::NonFinite {
-                step,
-                time: self.part.world.time,
-                sphere: sphere as usize,
-                body,
-                quantity,
-            });
+            return Err(StepError::NonFinite { step, time, sphere: sphere as usize, body, quantity });
         }
-        if check_energy {
+        if statuses.clone().any(|s| s.energy.is_some()) {
             let mut sums = EnergySums::default();
-            all.iter().filter_map(|s| s.energy.as_ref()).for_each(|e| sums.merge(e));
+            statuses.filter_map(|s| s.energy.as_ref()).for_each(|e| sums.merge(e));
             let energy = sums.rounded().total();
             let (factor, initial) =
                 (self.guard.energy_growth_factor.unwrap_or(f64::INFINITY), self.whole.initial_total.unwrap_or(0.0));
             let bound = factor * initial;
             if energy.is_nan() || energy > bound {
-                return Err(StepError::EnergyGrowth { step, time: self.part.world.time, energy, bound, initial });
+                return Err(StepError::EnergyGrowth { step, time, energy, bound, initial });
             }
-        }
-        let moved = all.iter().fold((0.0, 0.0), |top, s| SkinProbe::merge(top, s.moved));
-        if self.watch.used(&self.part.world.space, moved) >= self.margin {
-            self.refresh().map_err(|e| StepError::Rank {
-                step,
-                rank: self.transport.rank(),
-                message: e.to_string(),
-            })?;
         }
         Ok(())
     }
@@ -408,12 +468,13 @@ where
         })
     }
 
-    fn gather_status(&mut self, status: &Status) -> Result<Vec<Status>, StepError> {
-        let bytes = postcard::to_stdvec(status).expect("a status serialises");
+    fn gather_reports(&mut self, report: &Report) -> Result<Vec<Report>, StepError> {
+        let gather = Instant::now();
+        let bytes = postcard::to_stdvec(report).expect("a report serialises");
         self.count_gather(bytes.len());
-        self.transport
-            .all_gather(&bytes)
-            .iter()
+        let all = self.transport.all_gather(&bytes);
+        self.stats.gather_time += gather.elapsed();
+        all.iter()
             .enumerate()
             .map(|(rank, b)| {
                 postcard::from_bytes(b).map_err(|e| StepError::Rank {
