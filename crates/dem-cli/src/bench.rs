@@ -168,7 +168,7 @@ fn report(name: &str, threads: usize, result: &ShearBench) {
         let (p, s) = (&r.phases, &r.stats);
         println!(
             "    rank {rank}: own {} + ghosts {} spheres; compute {:.3} (neighbours {:.3}, contacts {:.3}, bonds {:.3}, \
-             clumps {:.3}, integration {:.3}), exchange {:.3}, gather {:.3} (waiting included), refresh {:.3} \
+             clumps {:.3}, integration {:.3}), exchange and report {:.3} (waiting included), gather {:.3}, refresh {:.3} \
              ({} refreshes), whole {:.3} ({} assembled); sent {:.0} B and {:.1} messages per step",
             s.own_spheres,
             s.ghost_spheres,

@@ -2,13 +2,16 @@
 //! and the ghosts around them, and the parts together give the one-part run's bits.
 //!
 //! One step of a part: the first half kick and drift of its own spheres and clumps ([`Simulation`]'s own);
-//! one gather of a small report from every part: how far its own spheres have moved since the last refresh,
-//! and the last step's status (the first non-finite own sphere, the lowest global index winning as on one
-//! part; any other failure; the energy sums on the guard's steps), so that a step has one gather and a run
-//! of `n` steps `n + 1`; then, if the drift could have used up the margin, the parts refreshed, else the
-//! ghosts' positions, velocities and spins set to their owners' (one exchange: ghosts are never
-//! integrated); then the loads and the second half kick. The refresh comes before the loads: two spheres of
-//! different parts, neither the other's ghost, may touch in the very step whose drift uses up the margin.
+//! then, in one wait, the ghosts' positions, velocities and spins sent by their owners (ghosts are never
+//! integrated) and a gather of three numbers from every part: how far its own spheres have moved since the
+//! last refresh, whether its drift was finite, and whether its last step's status has anything to tell (the
+//! first non-finite own sphere, the lowest global index winning as on one part; any other failure; the
+//! energy sums on the guard's steps), in which case every status is gathered next; then, if the drift could
+//! have used up the margin, the parts are refreshed (and the ghosts just received dropped), else the ghosts
+//! written; then the loads and the second half kick. A run of `n` steps waits `n + 1` times (the last for
+//! its last step's status) and more only on the guard's steps. The refresh comes before the loads: two
+//! spheres of different parts, neither the other's ghost, may touch in the very step whose drift uses up the
+//! margin.
 //! The drift measures the own spheres' displacements since the list's build as it moves them, the exchange
 //! the followers' as it writes them, so no pass over the spheres is spent on the list's skin; the
 //! displacements since the refresh are bounded from the drift's and what was measured at the list's last
@@ -62,18 +65,23 @@ struct Status {
     energy: Option<EnergySums>,
 }
 
-/// What each part gathers to all after a step's drift.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-struct Report {
-    /// The last step's status (none in a run's first step).
-    last: Option<Status>,
-    /// Bounds on the two largest squared displacements of own spheres since the last refresh, apart from
-    /// the mean shear, m² ([`RefreshWatch`]: the sum of their roots bounds the part's two largest, the first
-    /// its largest).
-    moved: (f64, f64),
-    /// Whether every sphere and clump the part's drift moved is finite.
-    drift_finite: bool,
+impl Status {
+    /// Nothing to tell: no error, no energies to check.
+    fn is_clean(&self) -> bool {
+        self.non_finite.is_none() && self.failed.is_none() && self.energy.is_none()
+    }
 }
+
+/// Values in the report every part gathers to all after a step's drift, with the ghosts' exchange: bounds on
+/// the two largest squared displacements of its own spheres since the last refresh, apart from the mean
+/// shear, m² ([`RefreshWatch`]: the sum of their roots bounds the part's two largest, the first its
+/// largest), then flags: [`DRIFT_FINITE`], [`TELLING`].
+const REPORT_VALUES: usize = 3;
+/// Every sphere and clump the part's drift moved is finite.
+const DRIFT_FINITE: u8 = 1;
+/// The part's status of the last step has something to tell ([`Status::is_clean`] does not hold): every part
+/// then gathers every status.
+const TELLING: u8 = 2;
 
 /// How far two spheres may close in between two refreshes of the parts (the skin of the ghost range): one
 /// largest radius.
@@ -113,10 +121,10 @@ pub struct DomainStats {
     /// Messages this part sent so far: one per other part with a non-empty ghost list in each exchange, and
     /// one per other part in each gather (status or refresh).
     pub messages: u64,
-    /// Wall time in the ghost exchanges (packing, the collective, unpacking).
+    /// Wall time in the ghost exchanges with the step's report (the one wait of a step after its drift: a
+    /// part that finished its last step first waits here for the slowest).
     pub exchange_time: Duration,
-    /// Wall time in the status gathers (the step's collective wait included: a part that finished its
-    /// step first waits here for the slowest).
+    /// Wall time in the gathers of the steps' statuses (at the end of a run, and on the guard's steps).
     pub gather_time: Duration,
     /// Wall time in the refreshes (the census, the bodies sent, the part built again).
     pub refresh_time: Duration,
@@ -348,18 +356,29 @@ where
         } else {
             (0.0, 0.0)
         };
-        let (last, last_step, last_time) = match self.pending.take() {
-            Some((status, step, time)) => (Some(status), step, time),
-            None => (None, step, time),
-        };
-        let all = self.gather_reports(&Report { last, moved, drift_finite })?;
-        self.check_statuses(all.iter().filter_map(|r| r.last.as_ref()), last_step, last_time)?;
-        let moved = all.iter().fold((0.0, 0.0), |top, r| SkinProbe::merge(top, r.moved));
-        let refresh =
-            all.iter().all(|r| r.drift_finite) && self.watch.used(&self.part.world.space, moved) >= self.margin;
+        let last = self.pending.take();
+        let telling = last.as_ref().is_some_and(|(status, _, _)| !status.is_clean());
+        let flags = if drift_finite { DRIFT_FINITE } else { 0 } | if telling { TELLING } else { 0 };
+        let outgoing = self.pack_ghosts();
+        let exchange = Instant::now();
+        let report = [moved.0, moved.1, f64::from(flags)];
+        let (incoming, reports) = self.transport.exchange_reporting(&outgoing, &self.ghost_values, &report);
+        self.stats.exchange_time += exchange.elapsed();
+        self.count_gather(8 * REPORT_VALUES);
+        let reports: Vec<(f64, f64, u8)> =
+            reports.chunks_exact(REPORT_VALUES).map(|r| (r[0], r[1], r[2] as u8)).collect();
+        if reports.iter().any(|r| r.2 & TELLING != 0) {
+            // Every part has a last step when one has (they step together).
+            let (status, last_step, last_time) = last.expect("a status of the last step");
+            self.gather_statuses(&status, last_step, last_time)?;
+        }
+        let moved = reports.iter().fold((0.0, 0.0), |top, r| SkinProbe::merge(top, (r.0, r.1)));
+        let refresh = reports.iter().all(|r| r.2 & DRIFT_FINITE != 0)
+            && self.watch.used(&self.part.world.space, moved) >= self.margin;
         let drifted = if refresh {
             // Before the loads: a pair of spheres of two parts, neither the other's ghost, may touch once the
-            // margin is used up. The new parts' lists are built at the drift's positions.
+            // margin is used up. The new parts' lists are built at the drift's positions, and the ghosts
+            // just received are the new cut's to send again.
             self.refresh().map_err(|e| StepError::Rank {
                 step,
                 rank: self.transport.rank(),
@@ -367,9 +386,7 @@ where
             })?;
             drifted.map(|drifted| Drifted { skin_top: None, ..drifted })
         } else {
-            let exchange = Instant::now();
-            let followers = self.exchange_ghosts();
-            self.stats.exchange_time += exchange.elapsed();
+            let followers = self.unpack_ghosts(&incoming);
             drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d })
         };
         clock.restart();
@@ -395,14 +412,22 @@ where
         Ok(())
     }
 
-    /// Gathers the last step's status, if it has not been (collective).
+    /// Gathers the last step's status, if it has not been (collective): a flag from every part, then every
+    /// status if one has something to tell.
     fn settle(&mut self) -> Result<(), StepError> {
         let Some((status, step, time)) = self.pending.take() else {
             return Ok(());
         };
-        let report = Report { last: Some(status), moved: (0.0, 0.0), drift_finite: true };
-        let all = self.gather_reports(&report)?;
-        self.check_statuses(all.iter().filter_map(|r| r.last.as_ref()), step, time)
+        let gather = Instant::now();
+        let flags = if status.is_clean() { 0 } else { TELLING };
+        let (none, zeros) = (vec![Vec::new(); self.parts], vec![0; self.parts]);
+        let (_, reports) = self.transport.exchange_reporting(&none, &zeros, &[f64::from(flags)]);
+        self.count_gather(8);
+        self.stats.gather_time += gather.elapsed();
+        if reports.iter().any(|&r| r as u8 & TELLING != 0) {
+            self.gather_statuses(&status, step, time)?;
+        }
+        Ok(())
     }
 
     /// The error of step `step` (at `time`) the parts' statuses report, if any: a part's failure (the lowest
@@ -468,22 +493,25 @@ where
         })
     }
 
-    fn gather_reports(&mut self, report: &Report) -> Result<Vec<Report>, StepError> {
+    /// Every part's status of step `step` (at `time`), gathered to all, and the error they report, if any.
+    fn gather_statuses(&mut self, status: &Status, step: u64, time: f64) -> Result<(), StepError> {
         let gather = Instant::now();
-        let bytes = postcard::to_stdvec(report).expect("a report serialises");
+        let bytes = postcard::to_stdvec(status).expect("a status serialises");
         self.count_gather(bytes.len());
         let all = self.transport.all_gather(&bytes);
         self.stats.gather_time += gather.elapsed();
-        all.iter()
+        let statuses = all
+            .iter()
             .enumerate()
             .map(|(rank, b)| {
                 postcard::from_bytes(b).map_err(|e| StepError::Rank {
-                    step: self.part.world.step,
+                    step,
                     rank,
                     message: format!("unreadable status: {e}"),
                 })
             })
-            .collect()
+            .collect::<Result<Vec<Status>, _>>()?;
+        self.check_statuses(statuses.iter(), step, time)
     }
 
     /// Books a gather of `bytes` of this part's to every other part.
@@ -493,17 +521,10 @@ where
         self.stats.messages += others;
     }
 
-    /// Overwrites the position, velocity and spin of every ghost within reach with its owner's. A ghost's
-    /// orientation is not sent: only bonds read orientations, and a ghost has none here. Returns the two
-    /// largest squared displacements of the ghosts moved since the list's build (zero without a list).
-    fn exchange_ghosts(&mut self) -> (f64, f64) {
-        if self.parts == 1 {
-            return (0.0, 0.0);
-        }
-        let n = self.part.world.spheres.len();
-        let (space, probe) = (&self.part.world.space, self.part.contacts.list().skin_probe(&self.part.world.space, n));
-        let mut top = (0.0, 0.0);
-        let s = &mut self.part.world.spheres;
+    /// The position, velocity and spin of each own sphere some other part holds as a ghost, for each part. A
+    /// ghost's orientation is not sent: only bonds read orientations, and a ghost has none here.
+    fn pack_ghosts(&mut self) -> Vec<Vec<f64>> {
+        let s = &self.part.world.spheres;
         let outgoing: Vec<Vec<f64>> = self
             .map
             .sends
@@ -521,8 +542,18 @@ where
             .collect();
         self.stats.halo_bytes += outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
         self.stats.messages += outgoing.iter().filter(|b| !b.is_empty()).count() as u64;
-        let incoming = self.transport.exchange_expecting(&outgoing, &self.ghost_values);
-        for (list, buffer) in self.map.receives.iter().zip(&incoming) {
+        outgoing
+    }
+
+    /// Overwrites the position, velocity and spin of every ghost within reach with its owner's, `incoming`
+    /// from each part. Returns the two largest squared displacements of the ghosts moved since the list's
+    /// build (zero without a list).
+    fn unpack_ghosts(&mut self, incoming: &[Vec<f64>]) -> (f64, f64) {
+        let n = self.part.world.spheres.len();
+        let (space, probe) = (&self.part.world.space, self.part.contacts.list().skin_probe(&self.part.world.space, n));
+        let mut top = (0.0, 0.0);
+        let s = &mut self.part.world.spheres;
+        for (list, buffer) in self.map.receives.iter().zip(incoming) {
             for (&k, v) in list.iter().zip(buffer.chunks_exact(GHOST_VALUES)) {
                 let k = k as usize;
                 s.position[k] = Vec3::new(v[0], v[1], v[2]);

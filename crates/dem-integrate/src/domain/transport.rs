@@ -1,7 +1,7 @@
-//! How the parts of a decomposed domain talk: three collective operations, and an in-process transport (one
+//! How the parts of a decomposed domain talk: a few collective operations, and an in-process transport (one
 //! thread per part) that tests the decomposition without MPI. The MPI transport is `dem-mpi`'s.
 //!
-//! Both operations are collective: every part calls them in the same order, and each returns only when all
+//! Every operation is collective: every part calls them in the same order, and each returns only when all
 //! have contributed.
 
 use std::sync::{Arc, Barrier, Mutex};
@@ -27,6 +27,25 @@ pub trait Transport {
         let incoming = self.exchange(outgoing);
         debug_assert!(incoming.iter().zip(expected).all(|(m, &n)| m.len() == n), "an exchange of other sizes");
         incoming
+    }
+    /// [`Transport::exchange_expecting`] and, at the same time, a gather of a report of the same number of
+    /// values from every part (`report.len()` on each): returns what came from each part and every part's
+    /// report, in rank order (this part's own included). What a step needs after its drift, in one wait
+    /// instead of a gather and an exchange one after the other. Collective.
+    fn exchange_reporting(
+        &self,
+        outgoing: &[Vec<f64>],
+        expected: &[usize],
+        report: &[f64],
+    ) -> (Vec<Vec<f64>>, Vec<f64>) {
+        let bytes: Vec<u8> = report.iter().flat_map(|v| v.to_le_bytes()).collect();
+        let reports = self.all_gather(&bytes);
+        assert!(reports.iter().all(|r| r.len() == bytes.len()), "reports of other sizes");
+        let reports = reports
+            .iter()
+            .flat_map(|r| r.chunks_exact(8).map(|v| f64::from_le_bytes(v.try_into().expect("8 bytes"))))
+            .collect();
+        (self.exchange_expecting(outgoing, expected), reports)
     }
 }
 
