@@ -1,14 +1,16 @@
 //! The parts of a decomposed domain are refreshed before a step's loads can miss a pair: two spheres of
 //! different parts, just out of each other's ghost range, close in fast enough that the step whose drift
 //! uses up the margin is also the step they first touch. The one-part run feels that contact in that step;
-//! so must the parts.
+//! so must the parts. And a step's status, gathered with the next step's report, stops a decomposed run with
+//! the one-part run's error: a sphere blown up in step 5, an energy grown past the guard's bound.
 
-use crate::support::{RADIUS, bond_material, chain, contact_material, push_rod, simulation};
+use crate::support::{RADIUS, bond_material, chain, contact_material, push_rod};
+use dem_bond::PotyondyCundall;
 use dem_contact::frictionless_hertz;
 use dem_core::{Bodies, BodyKind, Spheres, Vec3};
 use dem_geometry::PeriodicBox;
-use dem_integrate::World;
 use dem_integrate::domain::{Distributed, InProcess, ghost_range};
+use dem_integrate::{Guard, NoHook, Simulation, StepError, StepHook, World};
 
 const STEPS: u64 = 90;
 const DT: f64 = 1e-6;
@@ -31,32 +33,65 @@ fn world() -> World<PeriodicBox> {
 }
 
 fn velocities_after(steps: u64, parts: usize) -> Vec<Vec3> {
+    run(steps, parts, Guard::default(), NoHook).unwrap()
+}
+
+/// After step 5's drift, the spin of the sphere at z = 30 mm (sphere 4, the upper part's) is made NaN.
+#[derive(Clone)]
+struct BlowUp;
+
+impl StepHook<PeriodicBox> for BlowUp {
+    fn before_forces(&mut self, world: &mut World<PeriodicBox>) {
+        let s = &mut world.spheres;
+        if world.step == 5
+            && let Some(k) = (0..s.len()).find(|&k| s.position[k].z == 30e-3)
+        {
+            s.angular_velocity[k].x = f64::NAN;
+        }
+    }
+
+    fn moves_spheres(&self) -> bool {
+        false
+    }
+}
+
+/// The velocities after `steps` steps on `parts` parts of the scene with `guard` and `hook`, or the error
+/// that stopped it (the same on every part).
+fn run<H: StepHook<PeriodicBox> + Clone + Send + Sync>(
+    steps: u64,
+    parts: usize,
+    guard: Guard,
+    hook: H,
+) -> Result<Vec<Vec3>, StepError> {
     let make = || {
         let world = world();
         let bonds = chain(&world, &bond_material(1e8, 0.3));
-        simulation(world, frictionless_hertz(&contact_material(0.1)), bonds, DT)
+        let contact_law = frictionless_hertz(&contact_material(0.1));
+        Simulation::with_hook(world, contact_law, PotyondyCundall, bonds, DT, hook.clone()).with_guard(guard)
     };
     if parts == 1 {
         let mut one = make();
-        one.run(steps).unwrap();
-        return one.world.spheres.velocity.clone();
+        one.run(steps)?;
+        return Ok(one.world.spheres.velocity.clone());
     }
-    let mut results: Vec<Vec<Vec3>> = std::thread::scope(|scope| {
+    let mut results: Vec<Result<Vec<Vec3>, StepError>> = std::thread::scope(|scope| {
         let handles: Vec<_> = InProcess::parts(parts)
             .into_iter()
             .map(|transport| {
+                let make = &make;
                 scope.spawn(move || {
                     let mut part = Distributed::new(make(), &transport).unwrap();
-                    part.run(steps).unwrap();
+                    part.run(steps)?;
                     let stats = part.stats();
                     // The scene does what it is for: the pair is cut apart, and a refresh brings it together.
                     assert!(stats.refreshes >= 1 && stats.ghost_spheres <= 1, "{stats:?}");
-                    part.whole().unwrap().world.spheres.velocity.clone()
+                    Ok(part.whole().unwrap().world.spheres.velocity.clone())
                 })
             })
             .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
+    assert!(results.iter().all(|r| r == &results[0]), "the parts end differently: {results:?}");
     results.swap_remove(0)
 }
 
@@ -77,5 +112,27 @@ fn a_pair_that_closes_in_the_step_that_uses_up_the_margin_is_not_missed() {
     for (k, (a, b)) in one.iter().zip(&two).enumerate() {
         // Bit for bit: the parts must compute the same contacts in the same steps.
         assert!(a == b, "sphere {k}: {a:?} on one part, {b:?} on two");
+    }
+}
+
+#[test]
+fn a_sphere_blown_up_on_one_part_stops_the_parts_with_the_one_part_error() {
+    // The spin the hook writes (not a position, which would stop the neighbour search first, a part's
+    // error of its own) is found by the step's guard.
+    let one = run(STEPS, 1, Guard::default(), BlowUp).unwrap_err();
+    assert!(matches!(one, StepError::NonFinite { step: 5, sphere: 4, .. }), "{one}");
+    for parts in [2, 3] {
+        assert_eq!(run(STEPS, parts, Guard::default(), BlowUp).unwrap_err(), one, "{parts} parts");
+    }
+}
+
+#[test]
+fn an_energy_past_the_guards_bound_stops_the_parts_at_the_one_part_step() {
+    // A bound below the energy the spheres start with: the guard stops the run at its first check.
+    let guard = Guard { energy_growth_factor: Some(0.5), energy_check_interval: 10 };
+    let one = run(STEPS, 1, guard, NoHook).unwrap_err();
+    assert!(matches!(one, StepError::EnergyGrowth { step: 10, .. }), "{one}");
+    for parts in [2, 3] {
+        assert_eq!(run(STEPS, parts, guard, NoHook).unwrap_err(), one, "{parts} parts");
     }
 }
