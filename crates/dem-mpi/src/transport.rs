@@ -107,65 +107,50 @@ impl Transport for MpiTransport {
         self.all_to_all(outgoing)
     }
 
-    /// Point to point with the neighbours only (`MPI_Irecv` of each expected message, `MPI_Isend` of each
-    /// non-empty one, then waits): no collective over every rank, so a step's exchange costs the messages of
-    /// its neighbours, not `MPI_Alltoall` of the counts and `MPI_Alltoallv` over all ranks.
-    fn exchange_expecting(&self, outgoing: &[Vec<f64>], expected: &[usize]) -> Vec<Vec<f64>> {
-        let mut incoming = self.incoming(expected);
-        mpi::request::scope(|scope| self.post_and_wait(scope, outgoing, expected, &mut incoming));
-        incoming
-    }
-
-    /// The exchange with the neighbours and `MPI_Iallgather` of the reports, posted together and waited for
+    /// The ghosts point to point with the neighbours only (`MPI_Irecv` of each expected message,
+    /// `MPI_Isend` of each non-empty one: no collective over every rank, so a step's exchange costs the
+    /// messages of its neighbours) and `MPI_Iallgather` of the reports, posted together and waited for
     /// together: one wait per step for both.
     fn exchange_reporting(
         &self,
         outgoing: &[Vec<f64>],
-        expected: &[usize],
+        incoming: &mut [Vec<f64>],
         report: &[f64],
-    ) -> (Vec<Vec<f64>>, Vec<f64>) {
-        let mut incoming = self.incoming(expected);
-        let mut reports = vec![0.0; report.len() * self.parts()];
+        reports: &mut [f64],
+    ) {
         mpi::request::scope(|scope| {
-            let gather = self.world.immediate_all_gather_into(scope, report, &mut reports[..]);
-            self.post_and_wait(scope, outgoing, expected, &mut incoming);
+            let gather = self.world.immediate_all_gather_into(scope, report, reports);
+            self.post_and_wait(scope, outgoing, incoming);
             gather.wait();
         });
-        (incoming, reports)
     }
 }
 
 impl MpiTransport {
-    /// Buffers for `expected[q]` values from each part `q` (none from this rank).
-    fn incoming(&self, expected: &[usize]) -> Vec<Vec<f64>> {
-        let rank = self.rank();
-        expected.iter().enumerate().map(|(q, &n)| if q == rank { Vec::new() } else { vec![0.0; n] }).collect()
-    }
-
     /// Posts `MPI_Irecv` into each non-empty buffer of `incoming` and `MPI_Isend` of each non-empty message
     /// of `outgoing`, and waits for all of them.
     fn post_and_wait<'a, Sc: mpi::request::Scope<'a> + Copy>(
         &self,
         scope: Sc,
         outgoing: &'a [Vec<f64>],
-        expected: &[usize],
         incoming: &'a mut [Vec<f64>],
     ) {
         let rank = self.rank();
         let mut receives = Vec::new();
         for (q, buffer) in incoming.iter_mut().enumerate().filter(|(_, b)| !b.is_empty()) {
             let from = self.world.process_at_rank(q as i32);
-            receives.push((q, from.immediate_receive_into_with_tag(scope, &mut buffer[..], GHOST_TAG)));
+            let expected = buffer.len();
+            receives.push((q, expected, from.immediate_receive_into_with_tag(scope, &mut buffer[..], GHOST_TAG)));
         }
         let mut sends = Vec::new();
         for (q, message) in outgoing.iter().enumerate().filter(|(q, m)| *q != rank && !m.is_empty()) {
             let to = self.world.process_at_rank(q as i32);
             sends.push(WaitGuard::from(to.immediate_send_with_tag(scope, &message[..], GHOST_TAG)));
         }
-        for (q, request) in receives {
+        for (q, expected, request) in receives {
             let received = request.wait().count(f64::equivalent_datatype());
             // Both sides build their lists from the same cut: another size is a bug, never input.
-            assert_eq!(received as usize, expected[q], "rank {rank}: the ghosts from rank {q} are not the expected");
+            assert_eq!(received as usize, expected, "rank {rank}: the ghosts from rank {q} are not the expected");
         }
     }
 }

@@ -173,8 +173,11 @@ pub struct Distributed<'t, S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>, 
     margin: f64,
     /// The own spheres' displacements since the last refresh.
     watch: RefreshWatch,
-    /// The values each part sends here in a ghost exchange (fixed between refreshes: set at install).
-    ghost_values: Vec<usize>,
+    /// The ghost exchange's messages to each part, and from each part (sized at install: fixed between
+    /// refreshes), and every part's report (scratch kept across steps, so a step allocates nothing).
+    outgoing: Vec<Vec<f64>>,
+    incoming: Vec<Vec<f64>>,
+    reports: Vec<f64>,
     /// The last step's status, its step and time, until the next gather.
     pending: Option<(Status, u64, f64)>,
     parts: usize,
@@ -213,7 +216,9 @@ where
             map: PartMap::default(),
             margin,
             watch,
-            ghost_values: Vec::new(),
+            outgoing: vec![Vec::new(); transport.parts()],
+            incoming: Vec::new(),
+            reports: vec![0.0; REPORT_VALUES * transport.parts()],
             pending: None,
             parts: transport.parts(),
             view: None,
@@ -265,7 +270,7 @@ where
         self.stats.ghost_spheres = map.owned.len() - own;
         self.stats.imbalance = map.own_per_part.iter().copied().max().unwrap_or(0) as f64 / mean.max(1.0);
         self.stats.list_builds += self.part.contacts().list().builds();
-        self.ghost_values = map.receives.iter().map(|list| GHOST_VALUES * list.len()).collect();
+        self.incoming = map.receives.iter().map(|list| vec![0.0; GHOST_VALUES * list.len()]).collect();
         self.part = simulation;
         self.map = map;
         Ok(())
@@ -359,26 +364,27 @@ where
         let last = self.pending.take();
         let telling = last.as_ref().is_some_and(|(status, _, _)| !status.is_clean());
         let flags = if drift_finite { DRIFT_FINITE } else { 0 } | if telling { TELLING } else { 0 };
-        let outgoing = self.pack_ghosts();
+        self.pack_ghosts();
         let exchange = Instant::now();
         let report = [moved.0, moved.1, f64::from(flags)];
-        let (incoming, reports) = self.transport.exchange_reporting(&outgoing, &self.ghost_values, &report);
+        self.transport.exchange_reporting(&self.outgoing, &mut self.incoming, &report, &mut self.reports);
         self.stats.exchange_time += exchange.elapsed();
+        let flags = |r: &[f64]| r[2] as u8;
+        let reports = || self.reports.chunks_exact(REPORT_VALUES);
+        let telling = reports().any(|r| flags(r) & TELLING != 0);
+        let all_finite = reports().all(|r| flags(r) & DRIFT_FINITE != 0);
+        let moved = reports().fold((0.0, 0.0), |top, r| SkinProbe::merge(top, (r[0], r[1])));
         self.count_gather(8 * REPORT_VALUES);
-        let reports: Vec<(f64, f64, u8)> =
-            reports.chunks_exact(REPORT_VALUES).map(|r| (r[0], r[1], r[2] as u8)).collect();
-        if reports.iter().any(|r| r.2 & TELLING != 0) {
+        if telling {
             // Every part has a last step when one has (they step together).
             let (status, last_step, last_time) = last.expect("a status of the last step");
             self.gather_statuses(&status, last_step, last_time)?;
         }
-        let moved = reports.iter().fold((0.0, 0.0), |top, r| SkinProbe::merge(top, (r.0, r.1)));
-        let refresh = reports.iter().all(|r| r.2 & DRIFT_FINITE != 0)
-            && self.watch.used(&self.part.world.space, moved) >= self.margin;
+        let refresh = all_finite && self.watch.used(&self.part.world.space, moved) >= self.margin;
         let drifted = if refresh {
             // Before the loads: a pair of spheres of two parts, neither the other's ghost, may touch once the
-            // margin is used up. The new parts' lists are built at the drift's positions, and the ghosts
-            // just received are the new cut's to send again.
+            // margin is used up. The new parts' lists are built at the drift's positions; the ghosts just
+            // received are dropped (the refresh sends each part its new ghosts from their owners).
             self.refresh().map_err(|e| StepError::Rank {
                 step,
                 rank: self.transport.rank(),
@@ -386,7 +392,7 @@ where
             })?;
             drifted.map(|drifted| Drifted { skin_top: None, ..drifted })
         } else {
-            let followers = self.unpack_ghosts(&incoming);
+            let followers = self.unpack_ghosts();
             drifted.map(|d| Drifted { skin_top: d.skin_top.map(|own| SkinProbe::merge(own, followers)), ..d })
         };
         clock.restart();
@@ -420,11 +426,12 @@ where
         };
         let gather = Instant::now();
         let flags = if status.is_clean() { 0 } else { TELLING };
-        let (none, zeros) = (vec![Vec::new(); self.parts], vec![0; self.parts]);
-        let (_, reports) = self.transport.exchange_reporting(&none, &zeros, &[f64::from(flags)]);
+        let reports = &mut self.reports[..self.parts];
+        self.transport.exchange_reporting(&[], &mut [], &[f64::from(flags)], reports);
+        let telling = reports.iter().any(|&r| r as u8 & TELLING != 0);
         self.count_gather(8);
         self.stats.gather_time += gather.elapsed();
-        if reports.iter().any(|&r| r as u8 & TELLING != 0) {
+        if telling {
             self.gather_statuses(&status, step, time)?;
         }
         Ok(())
@@ -523,37 +530,30 @@ where
 
     /// The position, velocity and spin of each own sphere some other part holds as a ghost, for each part. A
     /// ghost's orientation is not sent: only bonds read orientations, and a ghost has none here.
-    fn pack_ghosts(&mut self) -> Vec<Vec<f64>> {
+    fn pack_ghosts(&mut self) {
         let s = &self.part.world.spheres;
-        let outgoing: Vec<Vec<f64>> = self
-            .map
-            .sends
-            .iter()
-            .map(|list| {
-                let mut buffer = Vec::with_capacity(GHOST_VALUES * list.len());
-                for &k in list {
-                    let k = k as usize;
-                    buffer.extend_from_slice(s.position[k].as_slice());
-                    buffer.extend_from_slice(s.velocity[k].as_slice());
-                    buffer.extend_from_slice(s.angular_velocity[k].as_slice());
-                }
-                buffer
-            })
-            .collect();
-        self.stats.halo_bytes += outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
-        self.stats.messages += outgoing.iter().filter(|b| !b.is_empty()).count() as u64;
-        outgoing
+        for (list, buffer) in self.map.sends.iter().zip(&mut self.outgoing) {
+            buffer.clear();
+            for &k in list {
+                let k = k as usize;
+                buffer.extend_from_slice(s.position[k].as_slice());
+                buffer.extend_from_slice(s.velocity[k].as_slice());
+                buffer.extend_from_slice(s.angular_velocity[k].as_slice());
+            }
+        }
+        self.stats.halo_bytes += self.outgoing.iter().map(|b| 8 * b.len() as u64).sum::<u64>();
+        self.stats.messages += self.outgoing.iter().filter(|b| !b.is_empty()).count() as u64;
     }
 
-    /// Overwrites the position, velocity and spin of every ghost within reach with its owner's, `incoming`
-    /// from each part. Returns the two largest squared displacements of the ghosts moved since the list's
-    /// build (zero without a list).
-    fn unpack_ghosts(&mut self, incoming: &[Vec<f64>]) -> (f64, f64) {
+    /// Overwrites the position, velocity and spin of every ghost within reach with its owner's, received from
+    /// each part. Returns the two largest squared displacements of the ghosts moved since the list's build
+    /// (zero without a list).
+    fn unpack_ghosts(&mut self) -> (f64, f64) {
         let n = self.part.world.spheres.len();
         let (space, probe) = (&self.part.world.space, self.part.contacts.list().skin_probe(&self.part.world.space, n));
         let mut top = (0.0, 0.0);
         let s = &mut self.part.world.spheres;
-        for (list, buffer) in self.map.receives.iter().zip(incoming) {
+        for (list, buffer) in self.map.receives.iter().zip(&self.incoming) {
             for (&k, v) in list.iter().zip(buffer.chunks_exact(GHOST_VALUES)) {
                 let k = k as usize;
                 s.position[k] = Vec3::new(v[0], v[1], v[2]);

@@ -19,33 +19,36 @@ pub trait Transport {
     fn exchange(&self, outgoing: &[Vec<f64>]) -> Vec<Vec<f64>>;
     /// [`Transport::exchange`] of bytes (the bodies that move at a refresh).
     fn exchange_bytes(&self, outgoing: &[Vec<u8>]) -> Vec<Vec<u8>>;
-    /// [`Transport::exchange`] where both sides know the sizes: `expected[q]` values come from part `q`
-    /// (none from this part). Only the parts with something to send or receive exchange messages, and no
-    /// counts are exchanged first: the ghost exchange of every step, whose sizes are fixed between refreshes.
-    /// Collective among the parts that exchange.
-    fn exchange_expecting(&self, outgoing: &[Vec<f64>], expected: &[usize]) -> Vec<Vec<f64>> {
-        let incoming = self.exchange(outgoing);
-        debug_assert!(incoming.iter().zip(expected).all(|(m, &n)| m.len() == n), "an exchange of other sizes");
-        incoming
-    }
-    /// [`Transport::exchange_expecting`] and, at the same time, a gather of a report of the same number of
-    /// values from every part (`report.len()` on each): returns what came from each part and every part's
-    /// report, in rank order (this part's own included). What a step needs after its drift, in one wait
-    /// instead of a gather and an exchange one after the other. Collective.
+    /// What a step needs after its drift, in one wait: sends `outgoing[q]` to each part `q` (this part's own
+    /// entry and the empty ones are not sent) and fills `incoming[q]`, sized by the caller (both sides know
+    /// the sizes from the cut: the ghost exchange of every step, fixed between refreshes), from each part;
+    /// at the same time gathers `report` (the same number of values on every part) into `reports`, every
+    /// part's in rank order (this part's own included). Only the parts with something to send or receive
+    /// exchange messages, and no counts are exchanged first; nothing is allocated (but by this default,
+    /// which a test transport may keep). Collective.
     fn exchange_reporting(
         &self,
         outgoing: &[Vec<f64>],
-        expected: &[usize],
+        incoming: &mut [Vec<f64>],
         report: &[f64],
-    ) -> (Vec<Vec<f64>>, Vec<f64>) {
+        reports: &mut [f64],
+    ) {
         let bytes: Vec<u8> = report.iter().flat_map(|v| v.to_le_bytes()).collect();
-        let reports = self.all_gather(&bytes);
-        assert!(reports.iter().all(|r| r.len() == bytes.len()), "reports of other sizes");
-        let reports = reports
-            .iter()
-            .flat_map(|r| r.chunks_exact(8).map(|v| f64::from_le_bytes(v.try_into().expect("8 bytes"))))
-            .collect();
-        (self.exchange_expecting(outgoing, expected), reports)
+        let gathered = self.all_gather(&bytes);
+        assert!(gathered.iter().all(|r| r.len() == bytes.len()), "reports of other sizes");
+        let values =
+            gathered.iter().flat_map(|r| r.chunks_exact(8).map(|v| f64::from_le_bytes(v.try_into().expect("8 bytes"))));
+        reports.iter_mut().zip(values).for_each(|(slot, value)| *slot = value);
+        let received = self.exchange(outgoing);
+        for (q, (buffer, message)) in incoming.iter_mut().zip(&received).enumerate() {
+            assert_eq!(
+                buffer.len(),
+                message.len(),
+                "part {}: the ghosts from part {q} are not the expected",
+                self.rank()
+            );
+            buffer.copy_from_slice(message);
+        }
     }
 }
 
