@@ -36,9 +36,10 @@ fn velocities_after(steps: u64, parts: usize) -> Vec<Vec3> {
     run(steps, parts, Guard::default(), NoHook).unwrap()
 }
 
-/// After step 5's drift, the spin of the sphere at z = 30 mm (sphere 4, the upper part's) is made NaN.
+/// After step 5's drift, the spin (or, with `true`, the position) of the sphere at z = 30 mm (sphere 4, the
+/// upper part's) is made NaN.
 #[derive(Clone)]
-struct BlowUp;
+struct BlowUp(bool);
 
 impl StepHook<PeriodicBox> for BlowUp {
     fn before_forces(&mut self, world: &mut World<PeriodicBox>) {
@@ -46,12 +47,16 @@ impl StepHook<PeriodicBox> for BlowUp {
         if world.step == 5
             && let Some(k) = (0..s.len()).find(|&k| s.position[k].z == 30e-3)
         {
-            s.angular_velocity[k].x = f64::NAN;
+            if self.0 {
+                s.position[k].x = f64::NAN;
+            } else {
+                s.angular_velocity[k].x = f64::NAN;
+            }
         }
     }
 
     fn moves_spheres(&self) -> bool {
-        false
+        self.0
     }
 }
 
@@ -117,12 +122,16 @@ fn a_pair_that_closes_in_the_step_that_uses_up_the_margin_is_not_missed() {
 
 #[test]
 fn a_sphere_blown_up_on_one_part_stops_the_parts_with_the_one_part_error() {
-    // The spin the hook writes (not a position, which would stop the neighbour search first, a part's
-    // error of its own) is found by the step's guard.
-    let one = run(STEPS, 1, Guard::default(), BlowUp).unwrap_err();
+    // A spin is found by the step's guard, a position by the neighbour search first, with the sphere's
+    // global index on every part (a part's own index, 1 on the upper part of two, named another sphere).
+    let one = run(STEPS, 1, Guard::default(), BlowUp(false)).unwrap_err();
     assert!(matches!(one, StepError::NonFinite { step: 5, sphere: 4, .. }), "{one}");
+    let position = run(STEPS, 1, Guard::default(), BlowUp(true)).unwrap_err();
+    let search = dem_geometry::GeometryError::NonFinitePosition { sphere: 4 };
+    assert_eq!(position, StepError::Geometry { step: 5, source: search });
     for parts in [2, 3] {
-        assert_eq!(run(STEPS, parts, Guard::default(), BlowUp).unwrap_err(), one, "{parts} parts");
+        assert_eq!(run(STEPS, parts, Guard::default(), BlowUp(false)).unwrap_err(), one, "{parts} parts");
+        assert_eq!(run(STEPS, parts, Guard::default(), BlowUp(true)).unwrap_err(), position, "{parts} parts");
     }
 }
 

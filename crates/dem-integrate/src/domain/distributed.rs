@@ -47,7 +47,7 @@ use crate::stepper::{Drifted, Simulation};
 use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::Vec3;
-use dem_geometry::{SkinProbe, Space};
+use dem_geometry::{GeometryError, SkinProbe, Space};
 use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
@@ -59,6 +59,8 @@ const GHOST_VALUES: usize = 9;
 struct Status {
     /// The first non-finite own sphere (global index) and which quantity: 0 position, 1 velocity, 2 spin.
     non_finite: Option<(u32, u8)>,
+    /// The first sphere (global index) of a non-finite position the neighbour search found.
+    non_finite_position: Option<u32>,
     /// Any other error, as its message.
     failed: Option<String>,
     /// On the guard's steps: the part's ledger and kinetic sums.
@@ -68,7 +70,10 @@ struct Status {
 impl Status {
     /// Nothing to tell: no error, no energies to check.
     fn is_clean(&self) -> bool {
-        self.non_finite.is_none() && self.failed.is_none() && self.energy.is_none()
+        self.non_finite.is_none()
+            && self.non_finite_position.is_none()
+            && self.failed.is_none()
+            && self.energy.is_none()
     }
 }
 
@@ -361,6 +366,9 @@ where
         } else {
             (0.0, 0.0)
         };
+        // A hook may have moved a sphere after the drift's test: a position that is not finite shows in its
+        // displacement, and must not start a refresh (the census would fail on one part, not on all).
+        let drift_finite = drift_finite && moved.0.is_finite() && moved.1.is_finite();
         let last = self.pending.take();
         let telling = last.as_ref().is_some_and(|(status, _, _)| !status.is_clean());
         let flags = if drift_finite { DRIFT_FINITE } else { 0 } | if telling { TELLING } else { 0 };
@@ -406,6 +414,11 @@ where
         match outcome {
             Ok(()) => {}
             Err(StepError::NonFinite { .. }) => status.non_finite = self.first_non_finite_own(),
+            // The part's first in its own order, which is the global one: the lowest over the parts is the
+            // one-part run's.
+            Err(StepError::Geometry { source: GeometryError::NonFinitePosition { sphere }, .. }) => {
+                status.non_finite_position = Some(self.map.sphere[sphere])
+            }
             Err(other) => status.failed = Some(other.to_string()),
         }
         let check_energy = self.guard.energy_growth_factor.is_some()
@@ -438,7 +451,8 @@ where
     }
 
     /// The error of step `step` (at `time`) the parts' statuses report, if any: a part's failure (the lowest
-    /// rank's), the first non-finite sphere (the lowest global index, as on one part), or an energy grown
+    /// rank's), a non-finite position found by the neighbour search, the first non-finite sphere (each the
+    /// lowest global index, as on one part, where the search comes before the guard), or an energy grown
     /// past the guard's bound.
     fn check_statuses<'a>(
         &self,
@@ -449,6 +463,10 @@ where
         if let Some((rank, message)) = statuses.clone().enumerate().find_map(|(r, s)| s.failed.clone().map(|m| (r, m)))
         {
             return Err(StepError::Rank { step, rank, message });
+        }
+        if let Some(sphere) = statuses.clone().filter_map(|s| s.non_finite_position).min() {
+            let source = GeometryError::NonFinitePosition { sphere: sphere as usize };
+            return Err(StepError::Geometry { step, source });
         }
         if let Some((sphere, quantity)) = statuses.clone().filter_map(|s| s.non_finite).min() {
             let body = self.whole.world.spheres.body[sphere as usize];
