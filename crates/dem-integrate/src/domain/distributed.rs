@@ -36,10 +36,10 @@ use super::part_state::{PartState, assemble};
 use super::part_sum::PartSum;
 use super::refresh_watch::RefreshWatch;
 use super::split::{PartMap, split};
+use super::status::{DRIFT_FINITE, REPORT_VALUES, Status, TELLING, step_error};
 use super::transport::Transport;
 use crate::checkpoint::Checkpoint;
 use crate::contacts::ContactRecord;
-use crate::energy::EnergySums;
 use crate::error::StepError;
 use crate::hooks::StepHook;
 use crate::phases::{PhaseClock, PhaseTimes};
@@ -48,45 +48,10 @@ use dem_bond::BondLaw;
 use dem_contact::ContactLaw;
 use dem_core::Vec3;
 use dem_geometry::{GeometryError, SkinProbe, Space};
-use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
 /// Values per ghost sphere in an exchange: position, velocity, spin.
 const GHOST_VALUES: usize = 9;
-
-/// What each part reports after a step's loads.
-#[derive(Clone, Debug, Default, Serialize, Deserialize)]
-struct Status {
-    /// The first non-finite own sphere (global index) and which quantity: 0 position, 1 velocity, 2 spin.
-    non_finite: Option<(u32, u8)>,
-    /// The first sphere (global index) of a non-finite position the neighbour search found.
-    non_finite_position: Option<u32>,
-    /// Any other error, as its message.
-    failed: Option<String>,
-    /// On the guard's steps: the part's ledger and kinetic sums.
-    energy: Option<EnergySums>,
-}
-
-impl Status {
-    /// Nothing to tell: no error, no energies to check.
-    fn is_clean(&self) -> bool {
-        self.non_finite.is_none()
-            && self.non_finite_position.is_none()
-            && self.failed.is_none()
-            && self.energy.is_none()
-    }
-}
-
-/// Values in the report every part gathers to all after a step's drift, with the ghosts' exchange: bounds on
-/// the two largest squared displacements of its own spheres since the last refresh, apart from the mean
-/// shear, m² ([`RefreshWatch`]: the sum of their roots bounds the part's two largest, the first its
-/// largest), then flags: [`DRIFT_FINITE`], [`TELLING`].
-const REPORT_VALUES: usize = 3;
-/// Every sphere and clump the part's drift moved is finite.
-const DRIFT_FINITE: u8 = 1;
-/// The part's status of the last step has something to tell ([`Status::is_clean`] does not hold): every part
-/// then gathers every status.
-const TELLING: u8 = 2;
 
 /// How far two spheres may close in between two refreshes of the parts (the skin of the ghost range): one
 /// largest radius.
@@ -450,43 +415,6 @@ where
         Ok(())
     }
 
-    /// The error of step `step` (at `time`) the parts' statuses report, if any: a part's failure (the lowest
-    /// rank's), a non-finite position found by the neighbour search, the first non-finite sphere (each the
-    /// lowest global index, as on one part, where the search comes before the guard), or an energy grown
-    /// past the guard's bound.
-    fn check_statuses<'a>(
-        &self,
-        statuses: impl Iterator<Item = &'a Status> + Clone,
-        step: u64,
-        time: f64,
-    ) -> Result<(), StepError> {
-        if let Some((rank, message)) = statuses.clone().enumerate().find_map(|(r, s)| s.failed.clone().map(|m| (r, m)))
-        {
-            return Err(StepError::Rank { step, rank, message });
-        }
-        if let Some(sphere) = statuses.clone().filter_map(|s| s.non_finite_position).min() {
-            let source = GeometryError::NonFinitePosition { sphere: sphere as usize };
-            return Err(StepError::Geometry { step, source });
-        }
-        if let Some((sphere, quantity)) = statuses.clone().filter_map(|s| s.non_finite).min() {
-            let body = self.whole.world.spheres.body[sphere as usize];
-            let quantity = ["position", "velocity", "angular velocity"][quantity as usize];
-            return Err(StepError::NonFinite { step, time, sphere: sphere as usize, body, quantity });
-        }
-        if statuses.clone().any(|s| s.energy.is_some()) {
-            let mut sums = EnergySums::default();
-            statuses.filter_map(|s| s.energy.as_ref()).for_each(|e| sums.merge(e));
-            let energy = sums.rounded().total();
-            let (factor, initial) =
-                (self.guard.energy_growth_factor.unwrap_or(f64::INFINITY), self.whole.initial_total.unwrap_or(0.0));
-            let bound = factor * initial;
-            if energy.is_nan() || energy > bound {
-                return Err(StepError::EnergyGrowth { step, time, energy, bound, initial });
-            }
-        }
-        Ok(())
-    }
-
     /// Bounds on the two largest squared displacements of own spheres since the last refresh: from
     /// `own_top`, theirs since the list's build (the drift's measure), unless that bound alone would call for
     /// a refresh or there is none (the list was built in this cut's first step, or the drift did not
@@ -536,7 +464,8 @@ where
                 })
             })
             .collect::<Result<Vec<Status>, _>>()?;
-        self.check_statuses(statuses.iter(), step, time)
+        let bodies = &self.whole.world.spheres.body;
+        step_error(&statuses, step, time, bodies, &self.guard, self.whole.initial_total)
     }
 
     /// Books a gather of `bytes` of this part's to every other part.

@@ -18,6 +18,7 @@ mod part_state;
 mod part_sum;
 mod refresh_watch;
 mod split;
+mod status;
 mod stepper;
 mod transport;
 
