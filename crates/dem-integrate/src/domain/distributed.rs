@@ -323,17 +323,12 @@ where
         // the list's skin is the two merged (without the drift's measure, the list measures it itself).
         let drifted = self.part.drift_half(&mut clock);
         let (step, time) = (self.part.world.step, self.part.world.time);
-        let drift_finite = drifted.as_ref().is_ok_and(|drifted| drifted.finite);
-        // A drift that is not finite is the step's error, found after the loads as on one part: it refreshes
-        // nothing (a census of non-finite positions would fail first).
-        let moved = if drift_finite {
-            self.moved_since_refresh(drifted.as_ref().ok().and_then(|drifted| drifted.skin_top))
-        } else {
-            (0.0, 0.0)
-        };
-        // A hook may have moved a sphere after the drift's test: a position that is not finite shows in its
-        // displacement, and must not start a refresh (the census would fail on one part, not on all).
-        let drift_finite = drift_finite && moved.0.is_finite() && moved.1.is_finite();
+        let moved = self.moved_since_refresh(drifted.as_ref().ok().and_then(|drifted| drifted.skin_top));
+        // A drift that is not finite, or a hook after it that left a position so, is the step's error, found
+        // after the loads as on one part: it must not start a refresh (the census would fail on one part, not
+        // on all).
+        let drift_finite =
+            drifted.as_ref().is_ok_and(|drifted| drifted.finite) && moved.0.is_finite() && moved.1.is_finite();
         let last = self.pending.take();
         let telling = last.as_ref().is_some_and(|(status, _, _)| !status.is_clean());
         let flags = if drift_finite { DRIFT_FINITE } else { 0 } | if telling { TELLING } else { 0 };

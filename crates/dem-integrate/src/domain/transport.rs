@@ -24,8 +24,9 @@ pub trait Transport {
     /// the sizes from the cut: the ghost exchange of every step, fixed between refreshes), from each part;
     /// at the same time gathers `report` (the same number of values on every part) into `reports`, every
     /// part's in rank order (this part's own included). Only the parts with something to send or receive
-    /// exchange messages, and no counts are exchanged first; nothing is allocated (but by this default,
-    /// which a test transport may keep). Collective.
+    /// exchange messages, and no counts are exchanged first; the values land in the caller's buffers (this
+    /// default, which a test transport may keep, allocates; the MPI transport only keeps a small vector of
+    /// requests per neighbour). Collective.
     fn exchange_reporting(
         &self,
         outgoing: &[Vec<f64>],
