@@ -12,7 +12,7 @@
 
 use crate::SlidingImages;
 use crate::sheared::{cross_sliding_face, sliding_minimum_image};
-use crate::space::{GeometryError, PairImage, Space, check_length, wrap_coordinate};
+use crate::space::{GeometryError, PairImage, Space, check_length, wrap_coordinate, wrap_outside_cell};
 use dem_core::Vec3;
 
 /// A box open or periodic per axis, optionally with sliding images across y.
@@ -100,6 +100,12 @@ impl Space for AxisBox {
                 position[axis] = wrap_coordinate(position[axis], self.lengths[axis]);
             }
         }
+    }
+
+    #[inline]
+    fn wrap_all(&self, positions: &mut [Vec3], velocities: &mut [Vec3]) {
+        // Every coordinate of a periodic axis in [0, L) is left as it is by `wrap`; an open axis is not wrapped.
+        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities);
     }
 
     fn periodic_lengths(&self) -> [Option<f64>; 3] {

@@ -21,6 +21,9 @@ impl Space for OpenSpace {
     #[inline(always)]
     fn wrap(&self, _position: &mut Vec3, _velocity: &mut Vec3) {}
 
+    #[inline(always)]
+    fn wrap_all(&self, _positions: &mut [Vec3], _velocities: &mut [Vec3]) {}
+
     fn periodic_lengths(&self) -> [Option<f64>; 3] {
         [None; 3]
     }

@@ -1,6 +1,8 @@
 //! Fully periodic box `[0, L_x) × [0, L_y) × [0, L_z)`: `d_a -= L_a round(d_a / L_a)` per axis.
 
-use crate::space::{GeometryError, PairImage, Space, check_length, nearest, round_to_integer, wrap_coordinate};
+use crate::space::{
+    GeometryError, PairImage, Space, check_length, nearest, round_to_integer, wrap_coordinate, wrap_outside_cell,
+};
 use dem_core::Vec3;
 
 /// A box periodic in all three directions.
@@ -49,6 +51,12 @@ impl Space for PeriodicBox {
         for axis in 0..3 {
             position[axis] = wrap_coordinate(position[axis], self.lengths[axis]);
         }
+    }
+
+    #[inline]
+    fn wrap_all(&self, positions: &mut [Vec3], velocities: &mut [Vec3]) {
+        // Every coordinate of a periodic axis in [0, L) is left as it is by `wrap`; an open axis is not wrapped.
+        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities);
     }
 
     fn periodic_lengths(&self) -> [Option<f64>; 3] {

@@ -6,7 +6,9 @@
 //! the x and z wraps; the relative velocity loses `k U e_x`. A sphere leaving through the top re-enters at
 //! the bottom with `x -= s`, `v_x -= U`, and the reverse through the bottom.
 
-use crate::space::{GeometryError, PairImage, SlidingImages, Space, check_length, round_to_integer, wrap_coordinate};
+use crate::space::{
+    GeometryError, PairImage, SlidingImages, Space, check_length, round_to_integer, wrap_coordinate, wrap_outside_cell,
+};
 use dem_core::Vec3;
 
 /// Periodic box whose y-images slide in x. Serde keeps the shift and the velocity jump, so a checkpoint
@@ -148,6 +150,12 @@ impl Space for ShearedBox {
         (*position, *velocity) = cross_sliding_face(*position, *velocity, height, self.shift, self.jump_velocity);
         position.x = wrap_coordinate(position.x, self.lengths.x);
         position.z = wrap_coordinate(position.z, self.lengths.z);
+    }
+
+    #[inline]
+    fn wrap_all(&self, positions: &mut [Vec3], velocities: &mut [Vec3]) {
+        // Every coordinate of a periodic axis in [0, L) is left as it is by `wrap`; an open axis is not wrapped.
+        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities);
     }
 
     fn periodic_lengths(&self) -> [Option<f64>; 3] {

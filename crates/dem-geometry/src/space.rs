@@ -69,6 +69,15 @@ pub trait Space: Send + Sync {
     /// it came from. Idempotent.
     fn wrap(&self, position: &mut Vec3, velocity: &mut Vec3);
 
+    /// [`Space::wrap`] of every sphere of a slice (a chunk of a drift): the same as wrapping each. A space
+    /// may skip the spheres it knows to be inside its primary cell, where `wrap` changes nothing.
+    #[inline]
+    fn wrap_all(&self, positions: &mut [Vec3], velocities: &mut [Vec3]) {
+        for (position, velocity) in positions.iter_mut().zip(velocities.iter_mut()) {
+            self.wrap(position, velocity);
+        }
+    }
+
     /// Edge lengths of the periodic directions (`None` where the space is open).
     fn periodic_lengths(&self) -> [Option<f64>; 3];
 
@@ -111,6 +120,36 @@ pub trait SlidingImages {
     fn set_shift(&mut self, shift: f64);
     /// Sets the x-velocity `U` of the image above relative to the primary cell, m/s.
     fn set_jump_velocity(&mut self, jump_velocity: f64);
+}
+
+/// [`Space::wrap_all`] of a space whose `wrap` leaves a position unchanged when every coordinate `c` with a
+/// length `L_c` in `lengths` lies in `[0, L_c)` (the others are not wrapped): four spheres at a time, tested
+/// without a branch, and only a group with a sphere outside (or not finite) is wrapped sphere by sphere.
+#[inline(always)]
+pub(crate) fn wrap_outside_cell<S: Space>(
+    space: &S,
+    lengths: [Option<f64>; 3],
+    positions: &mut [Vec3],
+    velocities: &mut [Vec3],
+) {
+    let upper = Vec3::from_fn(|c, _| lengths[c].unwrap_or(f64::INFINITY));
+    let lower = Vec3::from_fn(|c, _| if lengths[c].is_some() { 0.0 } else { f64::NEG_INFINITY });
+    for (positions, velocities) in positions.chunks_mut(4).zip(velocities.chunks_mut(4)) {
+        let inside = positions.iter().fold(true, |inside, x| {
+            inside
+                & (x.x >= lower.x)
+                & (x.x < upper.x)
+                & (x.y >= lower.y)
+                & (x.y < upper.y)
+                & (x.z >= lower.z)
+                & (x.z < upper.z)
+        });
+        if !inside {
+            for (position, velocity) in positions.iter_mut().zip(velocities.iter_mut()) {
+                space.wrap(position, velocity);
+            }
+        }
+    }
 }
 
 /// Wraps `x` into `[0, length)`, robust to round-off at the upper edge.

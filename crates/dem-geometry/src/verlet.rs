@@ -186,6 +186,18 @@ impl<'a> SkinProbe<'a> {
         u.norm_squared()
     }
 
+    /// [`SkinProbe::displacement_squared`] of spheres `first..first + positions.len()`, now at `positions`,
+    /// into `squared`: a loop without a branch, which the compiler can pack.
+    #[inline(always)]
+    pub fn displacements_squared<S: Space>(&self, space: &S, first: usize, positions: &[Vec3], squared: &mut [f64]) {
+        let reference = &self.reference[first..first + positions.len()];
+        for ((x, x0), squared) in positions.iter().zip(reference).zip(squared) {
+            let mut u = space.displacement(x, x0);
+            u.x -= self.strain * (x0.y - self.mid_height);
+            *squared = u.norm_squared();
+        }
+    }
+
     /// The two largest squared displacements of the spheres at `positions` marked in `watched` (all when it
     /// is empty), in a pass of its own (per chunk, then merged; NaN is kept as the largest).
     pub fn top<S: Space>(&self, space: &S, positions: &[Vec3], watched: &[bool]) -> (f64, f64) {

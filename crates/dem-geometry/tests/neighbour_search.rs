@@ -1,7 +1,7 @@
 //! The grid and the Verlet list against brute force, in all three spaces.
 
 use dem_core::Vec3;
-use dem_geometry::{OpenSpace, PeriodicBox, ShearedBox, Space, VerletList, brute_force_pairs};
+use dem_geometry::{AxisBox, OpenSpace, PeriodicBox, ShearedBox, SlidingImages, Space, VerletList, brute_force_pairs};
 use proptest::prelude::*;
 
 /// Box edges (m) for spheres of radius ≤ 1: at least 2 × (2 + skin) so the minimum image is unique.
@@ -142,6 +142,50 @@ proptest! {
             let relative_before = Vec3::new(0.5, 0.0, 0.0) - space.velocity_jump(before.image);
             let relative_after = v - space.velocity_jump(after.image);
             prop_assert!((relative_before - relative_after).norm() < 1e-12);
+        }
+    }
+}
+
+proptest! {
+    /// A chunk wrapped at once (`wrap_all`, which skips groups of spheres inside the cell) gives the bits of
+    /// wrapping each sphere, in every space: spheres inside, just outside, far outside, on an edge, or not
+    /// finite, in groups of four and the rest.
+    #[test]
+    fn wrapping_a_chunk_is_wrapping_each_sphere(
+        l in lengths(), shift in 0.0..1.0,
+        spheres in prop::collection::vec(
+            (prop_oneof![
+                4 => (0.0..1.0, 0.0..1.0, 0.0..1.0),
+                2 => (-0.2..1.2, -0.2..1.2, -0.2..1.2),
+                1 => (-5.0..5.0, -5.0..5.0, -5.0..5.0),
+                1 => Just((1.0, 0.0, 0.999_999_999_999_999_9)),
+                1 => Just((f64::NAN, 0.5, 0.5)),
+                1 => Just((0.5, f64::INFINITY, 0.5)),
+            ], -1.0..1.0),
+            0..23,
+        ),
+    ) {
+        let sliding = sheared(l, shift);
+        let periodic = PeriodicBox::new(l).unwrap();
+        let mut mixed = AxisBox::new([Some(l.x), Some(l.y), None], true).unwrap();
+        mixed.set_shift(shift * l.x);
+        mixed.set_jump_velocity(1.5);
+        let open_y = AxisBox::new([Some(l.x), None, Some(l.z)], false).unwrap();
+        let positions: Vec<Vec3> =
+            spheres.iter().map(|((x, y, z), _)| Vec3::new(x * l.x, y * l.y, z * l.z)).collect();
+        let velocities: Vec<Vec3> = spheres.iter().map(|(_, v)| Vec3::new(*v, 0.1, -0.2)).collect();
+        let bits = |values: &[Vec3]| -> Vec<[u64; 3]> {
+            values.iter().map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]).collect()
+        };
+        for space in [&sliding as &dyn Space, &periodic, &mixed, &open_y, &OpenSpace] {
+            let (mut x_each, mut v_each) = (positions.clone(), velocities.clone());
+            for (x, v) in x_each.iter_mut().zip(v_each.iter_mut()) {
+                space.wrap(x, v);
+            }
+            let (mut x_all, mut v_all) = (positions.clone(), velocities.clone());
+            space.wrap_all(&mut x_all, &mut v_all);
+            prop_assert_eq!(bits(&x_all), bits(&x_each));
+            prop_assert_eq!(bits(&v_all), bits(&v_each));
         }
     }
 }

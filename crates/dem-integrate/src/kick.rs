@@ -9,7 +9,11 @@
 //! drift ([`Pass::Fused`]): the chunk is kicked once, checked, then kicked and drifted while it is still in
 //! cache, which reads the spheres' state from memory once per step instead of twice. Every operation is the
 //! one a pass of its own does, in the same order, so the bits are the same.
+//!
+//! A chunk whose every sphere is integrated alone (no clump's sphere, no ghost) is kicked in packed loops
+//! ([`crate::kick_packed`]); any other sphere by sphere ([`kick_each`]), with the same bits.
 
+use crate::kick_packed::{Sse2, kick_packed};
 use crate::rotation::turn;
 use dem_core::{Quat, Vec3};
 use dem_geometry::Space;
@@ -53,11 +57,35 @@ pub(crate) struct Drift<'a, S> {
 
 /// A half kick of `h` of every sphere of the chunk with a nonzero inverse mass, then, with `drift`, its drift.
 /// With dampers, each sphere's damper work over the kick is written to `work` (0 for the others): the mean
-/// velocity over the kick is `v_old + F h/(2 m)`. Returns whether every value it wrote is finite, in one test
-/// per sphere without branches: a sum of finite values is finite unless it overflows, and a false alarm only
-/// makes the guard look at every sphere itself. A kick moves no sphere, so only a drift checks positions.
+/// velocity over the kick is `v_old + F h/(2 m)`. Returns whether every value it wrote is finite (a kick
+/// moves no sphere, so only a drift checks positions).
 #[inline]
 pub(crate) fn kick_chunk<S: Space>(
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, S>>,
+) -> bool {
+    // Without a branch per sphere (a fold the compiler packs): this runs on every chunk of every pass.
+    let inverse_masses = &loads.inverse_mass[..state.velocities.len()];
+    if !inverse_masses.iter().fold(true, |alone, &inverse_mass| alone & (inverse_mass != 0.0)) {
+        return kick_each(state, loads, work, h, drift);
+    }
+    #[cfg(target_arch = "x86_64")]
+    {
+        if let Some(avx) = crate::kick_packed::Avx::detect() {
+            return kick_packed(&avx, state, loads, work, h, drift);
+        }
+    }
+    kick_packed(&Sse2, state, loads, work, h, drift)
+}
+
+/// [`kick_chunk`] sphere by sphere, for any chunk (spheres with a zero inverse mass are left alone). Its test
+/// of finiteness is one per sphere without branches: a sum of finite values is finite unless it overflows,
+/// and such a false alarm only makes the guard look at every sphere itself.
+#[inline(always)]
+pub(crate) fn kick_each<S: Space>(
     state: &mut ChunkState<'_>,
     loads: &ChunkLoads<'_>,
     work: &mut [f64],

@@ -22,6 +22,7 @@ pub mod fields;
 pub mod guard;
 pub mod hooks;
 mod kick;
+mod kick_packed;
 pub mod law_limits;
 pub mod phases;
 pub mod rotation;

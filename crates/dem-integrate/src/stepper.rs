@@ -39,6 +39,7 @@ use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
 use crate::kick::{ChunkLoads, ChunkOutcome, ChunkState, Drift, Pass, kick_chunk};
+use crate::kick_packed::skin_top;
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
 use crate::walls::{WallLoad, WallLoadSums, WallSet};
 use crate::world::World;
@@ -282,7 +283,7 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
 
     /// Advances the world by `steps` steps; stops at the first error. The same state, ledger and error as
     /// `steps` calls of [`Simulation::step`], to the bit, in fewer passes over the spheres: within the run each
-    /// step's second half kick is left to the next step's first pass ([`Pass::Fused`]), but where the guard
+    /// step's second half kick is left to the next step's first pass, but where the guard
     /// looks at the energy, a step's values are not finite, or the run ends. After an error the world is not
     /// meant to be stepped on: where the next step's pass found the last step's kick not finite, the chunks it
     /// had already kicked and drifted are a step ahead of the rest.
@@ -431,16 +432,9 @@ impl<S: Space, C: ContactLaw, B: BondLaw, H: StepHook<S>> Simulation<S, C, B, H>
             damper_torque: if damped { &dampers.torque[range] } else { &[] },
         };
         let chunk_of = |chunk: usize, len: usize| chunk * PARALLEL_GRAIN..chunk * PARALLEL_GRAIN + len;
-        let measure = |range: std::ops::Range<usize>, positions: &[Vec3]| {
-            let mut top = (0.0, 0.0);
-            if let Some(probe) = &probe {
-                for (k, x) in range.zip(positions) {
-                    if !own_only || owned[k] {
-                        top = SkinProbe::insert(top, probe.displacement_squared(drift.space, k, x));
-                    }
-                }
-            }
-            top
+        let measure = |range: std::ops::Range<usize>, positions: &[Vec3]| match &probe {
+            Some(probe) => skin_top(probe, drift.space, range.start, positions, own_only.then_some(&owned[..])),
+            None => (0.0, 0.0),
         };
         s.velocity
             .par_chunks_mut(PARALLEL_GRAIN)

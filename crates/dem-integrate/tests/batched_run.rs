@@ -166,13 +166,15 @@ fn a_velocity_that_is_not_finite_stops_a_run_at_the_step_that_made_it() {
 
 #[test]
 fn a_false_alarm_of_the_finiteness_test_changes_nothing_in_a_run() {
-    // Two finite components whose sum overflows, written after the drift of step 51 (not one the energy is checked at): the one-test check of
-    // that step's second kick flags the chunk, the guard finds every value finite, and the step goes on; a
-    // run must finish the stopped chunk in the next pass as the steps would. (The sphere then jumps 1e300 m
-    // a step, and its bonds may blow up a few steps later: the runs must agree on that too.)
-    // The sphere is a lone one that touches nothing yet, so no load of step 51 sees its velocity.
+    // Two finite components whose sum overflows, written after the drift of step 51 (not one the energy is
+    // checked at): the one-test check of that step's second kick flags the chunk, the guard finds every value
+    // finite, and the step goes on; a run must finish the stopped chunk in the next pass as the steps would.
+    // (The sphere then jumps 1e300 m a step, and its bonds may blow up a few steps later: the runs must agree
+    // on that too.) The sphere is a lone one that touches nothing yet, so no load of step 51 sees its
+    // velocity. Only the sphere-by-sphere kick, that of a chunk with a clump's spheres, tests a sum: every
+    // fourth rod is rigid, so every chunk has some.
     let huge = 0.75 * f64::MAX;
-    let world = rods(0, true);
+    let world = rods(4, true);
     let alarm = Meddler { poison_at: 51, sphere: world.spheres.len() - 1, poison: Vec3::new(huge, huge, 0.0) };
     let reference = stepped(simulation(world.clone(), alarm), 54);
     if let Some(error) = &reference.error {
@@ -180,4 +182,27 @@ fn a_false_alarm_of_the_finiteness_test_changes_nothing_in_a_run() {
     }
     let run = batched(simulation(world, alarm), 54, 54);
     assert!(run == reference, "a false alarm changed a run");
+}
+
+#[test]
+fn huge_finite_values_are_finite_to_the_packed_kick() {
+    // The same huge velocity in a chunk of flexible rods only, kicked in packed loops, whose test of
+    // finiteness looks at each value's exponent: no alarm, no error at step 51 or 52, and the run reports
+    // the steps' error (its bonds blow up in step 53). After an error a run's spheres may be a step apart
+    // from the steps' (the failing chunk stops, the others have drifted on), so only the errors are compared.
+    let huge = 0.75 * f64::MAX;
+    let world = rods(0, true);
+    let alarm = Meddler { poison_at: 51, sphere: world.spheres.len() - 1, poison: Vec3::new(huge, huge, 0.0) };
+    let reference = stepped(simulation(world.clone(), alarm), 54);
+    if let Some(error) = &reference.error {
+        assert!(
+            !error.contains("step: 51,") && !error.contains("step: 52,"),
+            "huge values taken for an error: {error}"
+        );
+    }
+    let run = batched(simulation(world, alarm), 54, 54);
+    assert_eq!(run.error, reference.error);
+    if reference.error.is_none() {
+        assert!(run == reference, "a run differs from single steps");
+    }
 }

@@ -1,0 +1,435 @@
+//! The kick of a chunk whose every sphere is integrated alone, in packed loops over the components of its
+//! 3-vectors:
+//!
+//! ```text
+//! v_c += F_c (h / m),  w_c += T_c (h / J)      four spheres' twelve components at a time
+//! x_c += v_c dt                                 (with a drift; then the wrap and the turn per sphere)
+//! ```
+//!
+//! in the widest registers the CPU has (AVX, else SSE2), found at run time. Every component gets the
+//! operations the sphere-by-sphere kick ([`crate::kick::kick_each`]) gives it, in the same order, and AVX and
+//! SSE2 compute the same IEEE-754 products and sums (no fused multiply–add), so the bits are the same on every
+//! x86-64 CPU. Only the test of finiteness differs: it looks at each value's exponent, exact, where the
+//! sphere-by-sphere kick tests a sum that can raise a false alarm.
+
+use crate::kick::{ChunkLoads, ChunkState, Drift};
+use crate::rotation::turn;
+use bytemuck::{cast_slice, cast_slice_mut};
+use dem_core::Vec3;
+use dem_geometry::{SkinProbe, Space};
+
+/// [`crate::kick::kick_chunk`] of a chunk whose every inverse mass is nonzero, in passes over the components:
+/// `v += F (h/m)` and `w += T (h/J)` four spheres at a time, then with a drift `x += v dt`, the wrap
+/// ([`Space::wrap_all`]: only groups with a sphere outside the cell are wrapped one by one) and the turn
+/// sphere by sphere, then the test of every value written (exact: no false alarm). The dampers' work is booked first, from the velocities
+/// before the kick, as [`crate::kick::kick_each`] books it.
+#[inline(always)]
+pub(crate) fn kick_packed<R: Registers, S: Space>(
+    registers: &R,
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, S>>,
+) -> bool {
+    let n = state.velocities.len();
+    let (velocities, angular_velocities) = (&mut state.velocities[..n], &mut state.angular_velocities[..n]);
+    let (force, torque) = (&loads.force[..n], &loads.torque[..n]);
+    let (inverse_mass, inverse_inertia) = (&loads.inverse_mass[..n], &loads.inverse_inertia[..n]);
+    if !loads.damper_force.is_empty() {
+        let (damper_force, damper_torque) = (&loads.damper_force[..n], &loads.damper_torque[..n]);
+        for (k, work) in work[..n].iter_mut().enumerate() {
+            let dv = force[k] * (h * inverse_mass[k]);
+            let dw = torque[k] * (h * inverse_inertia[k]);
+            let (v, w) = (velocities[k], angular_velocities[k]);
+            let power = damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
+            *work = power * h;
+        }
+    }
+    registers.kick(cast_slice_mut(velocities), cast_slice(force), inverse_mass, h);
+    registers.kick(cast_slice_mut(angular_velocities), cast_slice(torque), inverse_inertia, h);
+    let Some(drift) = drift else {
+        return registers.all_finite(cast_slice(velocities)) && registers.all_finite(cast_slice(angular_velocities));
+    };
+    let positions = &mut state.positions[..n];
+    registers.drift(cast_slice_mut(positions), cast_slice(velocities), drift.dt);
+    drift.space.wrap_all(positions, velocities);
+    if drift.turn_orientations {
+        for (q, w) in state.orientations[..n].iter_mut().zip(angular_velocities.iter()) {
+            *q = turn(q, w, drift.dt);
+        }
+    }
+    registers.all_finite(cast_slice(positions))
+        && registers.all_finite(cast_slice(velocities))
+        && registers.all_finite(cast_slice(angular_velocities))
+}
+
+/// The packed loops of [`kick_packed`] in the registers of one instruction set: each a function of its own
+/// over slices, which the compiler knows do not overlap, so that it packs them.
+pub(crate) trait Registers {
+    /// `u_k += l_k (h a_k)` ([`kick_components`]).
+    fn kick(&self, values: &mut [f64], loads: &[f64], inverse: &[f64], h: f64);
+    /// `x += v dt`, component by component.
+    fn drift(&self, positions: &mut [f64], velocities: &[f64], dt: f64);
+    /// Whether every value is finite ([`all_finite`]).
+    fn all_finite(&self, values: &[f64]) -> bool;
+    /// [`SkinProbe::displacements_squared`].
+    fn skin<S: Space>(&self, probe: &SkinProbe<'_>, space: &S, first: usize, positions: &[Vec3], squared: &mut [f64]);
+}
+
+/// Two doubles per register, what every x86-64 CPU has.
+pub(crate) struct Sse2;
+
+impl Registers for Sse2 {
+    #[inline(never)]
+    fn kick(&self, values: &mut [f64], loads: &[f64], inverse: &[f64], h: f64) {
+        kick_components(values, loads, inverse, h);
+    }
+
+    #[inline(never)]
+    fn drift(&self, positions: &mut [f64], velocities: &[f64], dt: f64) {
+        drift_components(positions, velocities, dt);
+    }
+
+    #[inline(never)]
+    fn all_finite(&self, values: &[f64]) -> bool {
+        all_finite(values)
+    }
+
+    #[inline(never)]
+    fn skin<S: Space>(&self, probe: &SkinProbe<'_>, space: &S, first: usize, positions: &[Vec3], squared: &mut [f64]) {
+        probe.displacements_squared(space, first, positions, squared);
+    }
+}
+
+/// Four doubles per register, on a CPU found to have AVX (the only way to make one).
+#[cfg(target_arch = "x86_64")]
+pub(crate) struct Avx(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx {
+    /// `Some` on a CPU with AVX.
+    #[inline]
+    pub(crate) fn detect() -> Option<Self> {
+        std::arch::is_x86_feature_detected!("avx").then_some(Avx(()))
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+impl Registers for Avx {
+    fn kick(&self, values: &mut [f64], loads: &[f64], inverse: &[f64], h: f64) {
+        // SAFETY: an `Avx` exists only on a CPU with AVX, the only requirement of the function.
+        unsafe { avx::kick(values, loads, inverse, h) }
+    }
+
+    fn drift(&self, positions: &mut [f64], velocities: &[f64], dt: f64) {
+        // SAFETY: as for `kick`.
+        unsafe { avx::drift(positions, velocities, dt) }
+    }
+
+    fn all_finite(&self, values: &[f64]) -> bool {
+        // SAFETY: as for `kick`.
+        unsafe { avx::all_finite(values) }
+    }
+
+    fn skin<S: Space>(&self, probe: &SkinProbe<'_>, space: &S, first: usize, positions: &[Vec3], squared: &mut [f64]) {
+        // SAFETY: as for `kick`.
+        unsafe { avx::skin(probe, space, first, positions, squared) }
+    }
+}
+
+/// The packed loops compiled for AVX: the same operations on four doubles per register.
+#[cfg(target_arch = "x86_64")]
+mod avx {
+    #[target_feature(enable = "avx")]
+    #[inline(never)]
+    pub(super) fn kick(values: &mut [f64], loads: &[f64], inverse: &[f64], h: f64) {
+        super::kick_components(values, loads, inverse, h);
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline(never)]
+    pub(super) fn drift(positions: &mut [f64], velocities: &[f64], dt: f64) {
+        super::drift_components(positions, velocities, dt);
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline(never)]
+    pub(super) fn all_finite(values: &[f64]) -> bool {
+        super::all_finite(values)
+    }
+
+    #[target_feature(enable = "avx")]
+    #[inline(never)]
+    pub(super) fn skin<S: dem_geometry::Space>(
+        probe: &dem_geometry::SkinProbe<'_>,
+        space: &S,
+        first: usize,
+        positions: &[dem_core::Vec3],
+        squared: &mut [f64],
+    ) {
+        probe.displacements_squared(space, first, positions, squared);
+    }
+}
+
+/// The two largest squared displacements since the neighbour list's build among spheres
+/// `first..first + positions.len()`, now at `positions`, and only those marked in `owned` if it is given:
+/// the displacements in packed loops ([`SkinProbe::displacements_squared`], in the widest registers the CPU
+/// has), then the two largest picked ([`SkinProbe::insert`]).
+pub(crate) fn skin_top<S: Space>(
+    probe: &SkinProbe<'_>,
+    space: &S,
+    first: usize,
+    positions: &[Vec3],
+    owned: Option<&[bool]>,
+) -> (f64, f64) {
+    const BLOCK: usize = 1024;
+    let mut squared = [0.0; BLOCK];
+    let mut top = (0.0, 0.0);
+    for (block, positions) in positions.chunks(BLOCK).enumerate() {
+        let (start, squared) = (first + block * BLOCK, &mut squared[..positions.len()]);
+        #[cfg(target_arch = "x86_64")]
+        let packed = Avx::detect().map(|avx| avx.skin(probe, space, start, positions, squared)).is_some();
+        #[cfg(not(target_arch = "x86_64"))]
+        let packed = false;
+        if !packed {
+            Sse2.skin(probe, space, start, positions, squared);
+        }
+        for (k, squared) in (start..).zip(squared.iter()) {
+            if owned.is_none_or(|owned| owned[k]) {
+                top = SkinProbe::insert(top, *squared);
+            }
+        }
+    }
+    top
+}
+
+/// `x += v dt` for 3-vectors laid out as components: `x + v dt` is what a 3-vector computes, component by
+/// component.
+#[inline(always)]
+fn drift_components(positions: &mut [f64], velocities: &[f64], dt: f64) {
+    for (x, v) in positions.iter_mut().zip(velocities) {
+        *x += v * dt;
+    }
+}
+
+/// `u_k += l_k (h a_k)` for the 3-vectors `u` and `l` laid out as components, `a` one factor per vector (an
+/// inverse mass or inertia): `l_k (h a_k)` is the product a 3-vector times a scalar computes, component by
+/// component, and so is the sum. Four vectors (twelve components) per turn of the loop.
+#[inline(always)]
+fn kick_components(values: &mut [f64], loads: &[f64], inverse: &[f64], h: f64) {
+    let groups = inverse.len() / 4;
+    let (packed, rest) = values.split_at_mut(12 * groups);
+    let (packed_loads, rest_loads) = loads.split_at(12 * groups);
+    for ((values, loads), inverse) in
+        packed.chunks_exact_mut(12).zip(packed_loads.chunks_exact(12)).zip(inverse.chunks_exact(4))
+    {
+        let scale: [f64; 4] = std::array::from_fn(|j| h * inverse[j]);
+        for c in 0..12 {
+            values[c] += loads[c] * scale[c / 3];
+        }
+    }
+    for ((values, loads), inverse) in
+        rest.chunks_exact_mut(3).zip(rest_loads.chunks_exact(3)).zip(&inverse[4 * groups..])
+    {
+        let scale = h * inverse;
+        for c in 0..3 {
+            values[c] += loads[c] * scale;
+        }
+    }
+}
+
+/// Whether every value is finite: its exponent bits are not all ones (a fold without a branch, which the
+/// compiler packs).
+#[inline(always)]
+fn all_finite(values: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    values.iter().fold(true, |finite, value| finite & (value.to_bits() & EXPONENT != EXPONENT))
+}
+
+#[cfg(test)]
+mod tests {
+    //! The packed kick against the sphere-by-sphere one, bit for bit: every component of every state it
+    //! writes, and the finiteness it reports (which can only differ on a false alarm of the sum, which these
+    //! values, far from overflow, never raise).
+
+    use super::*;
+    use crate::kick::{kick_chunk, kick_each};
+    use dem_core::Quat;
+    use dem_geometry::ShearedBox;
+
+    /// A reproducible stream of doubles in [-1, 1) (xorshift64*).
+    struct Stream(u64);
+
+    impl Stream {
+        fn next(&mut self) -> f64 {
+            self.0 ^= self.0 >> 12;
+            self.0 ^= self.0 << 25;
+            self.0 ^= self.0 >> 27;
+            let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
+            bits as f64 / (1u64 << 52) as f64 - 1.0
+        }
+
+        fn vec(&mut self, scale: f64) -> Vec3 {
+            Vec3::new(self.next(), self.next(), self.next()) * scale
+        }
+
+        fn vecs(&mut self, n: usize, scale: f64) -> Vec<Vec3> {
+            (0..n).map(|_| self.vec(scale)).collect()
+        }
+    }
+
+    struct Chunk {
+        velocities: Vec<Vec3>,
+        angular_velocities: Vec<Vec3>,
+        positions: Vec<Vec3>,
+        orientations: Vec<Quat>,
+        work: Vec<f64>,
+    }
+
+    fn bits(values: &[Vec3]) -> Vec<[u64; 3]> {
+        values.iter().map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]).collect()
+    }
+
+    fn same(a: &Chunk, b: &Chunk) -> bool {
+        let quaternion_bits = |c: &Chunk| -> Vec<[u64; 4]> {
+            c.orientations
+                .iter()
+                .map(|q| q.coords.as_slice().iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                .map(|v| [v[0], v[1], v[2], v[3]])
+                .collect()
+        };
+        bits(&a.velocities) == bits(&b.velocities)
+            && bits(&a.angular_velocities) == bits(&b.angular_velocities)
+            && bits(&a.positions) == bits(&b.positions)
+            && quaternion_bits(a) == quaternion_bits(b)
+            && a.work.iter().map(|w| w.to_bits()).eq(b.work.iter().map(|w| w.to_bits()))
+    }
+
+    type Kick = fn(&mut ChunkState<'_>, &ChunkLoads<'_>, &mut [f64], f64, Option<&Drift<'_, ShearedBox>>) -> bool;
+
+    fn kick_sse2(
+        state: &mut ChunkState<'_>,
+        loads: &ChunkLoads<'_>,
+        work: &mut [f64],
+        h: f64,
+        drift: Option<&Drift<'_, ShearedBox>>,
+    ) -> bool {
+        kick_packed(&Sse2, state, loads, work, h, drift)
+    }
+
+    /// Every kick of `kicks` on a copy of one chunk of `n` spheres; returns the chunks and what each reported.
+    fn run_all(
+        seed: u64,
+        n: usize,
+        damped: bool,
+        drift: bool,
+        turn: bool,
+        poison: Option<usize>,
+    ) -> Vec<(Chunk, bool)> {
+        let mut stream = Stream(seed | 1);
+        let lengths = Vec3::new(0.02, 0.03, 0.01);
+        let mut space = ShearedBox::new(lengths).unwrap();
+        space.set_shift(0.007);
+        space.set_jump_velocity(0.3);
+        let mut force = stream.vecs(n, 1e-3);
+        let torque = stream.vecs(n, 1e-7);
+        if let Some(k) = poison {
+            force[k % n].y = f64::NAN;
+        }
+        let inverse_mass: Vec<f64> = (0..n).map(|_| 1e5 * (1.5 + stream.next())).collect();
+        let inverse_inertia: Vec<f64> = (0..n).map(|_| 1e11 * (1.5 + stream.next())).collect();
+        let (damper_force, damper_torque) =
+            if damped { (stream.vecs(n, 1e-4), stream.vecs(n, 1e-8)) } else { (Vec::new(), Vec::new()) };
+        // Positions spread over the cell and a little beyond it, so that some drifts cross a face.
+        let positions: Vec<Vec3> = (0..n)
+            .map(|_| {
+                let u = stream.vec(0.6) + Vec3::repeat(0.5);
+                lengths.component_mul(&u)
+            })
+            .collect();
+        let chunk = Chunk {
+            velocities: stream.vecs(n, 2.0),
+            angular_velocities: stream.vecs(n, 300.0),
+            positions,
+            orientations: (0..n).map(|_| Quat::from_scaled_axis(stream.vec(3.0))).collect(),
+            work: vec![0.0; n],
+        };
+        let loads = ChunkLoads {
+            force: &force,
+            torque: &torque,
+            inverse_mass: &inverse_mass,
+            inverse_inertia: &inverse_inertia,
+            damper_force: &damper_force,
+            damper_torque: &damper_torque,
+        };
+        let drift_of = Drift { dt: 1e-3, space: &space, turn_orientations: turn };
+        let kicks: [Kick; 3] = [kick_each, kick_sse2, kick_chunk];
+        kicks
+            .iter()
+            .map(|kick| {
+                let mut copy = Chunk {
+                    velocities: chunk.velocities.clone(),
+                    angular_velocities: chunk.angular_velocities.clone(),
+                    positions: chunk.positions.clone(),
+                    orientations: chunk.orientations.clone(),
+                    work: chunk.work.clone(),
+                };
+                let mut state = ChunkState {
+                    velocities: &mut copy.velocities,
+                    angular_velocities: &mut copy.angular_velocities,
+                    positions: &mut copy.positions,
+                    orientations: &mut copy.orientations,
+                };
+                let finite = kick(&mut state, &loads, &mut copy.work, 1e-3, drift.then_some(&drift_of));
+                (copy, finite)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_packed_kick_gives_the_bits_of_the_sphere_by_sphere_kick() {
+        let mut crossings = 0;
+        for seed in 1..40u64 {
+            // Lengths that leave every remainder of the groups of four, and more than one group.
+            let n = 1 + (seed as usize * 7) % 37;
+            for (damped, drift, turn) in
+                [(false, false, false), (true, false, false), (false, true, false), (true, true, true)]
+            {
+                let outcomes = run_all(seed, n, damped, drift, turn, None);
+                let (reference, finite) = &outcomes[0];
+                assert!(finite, "seed {seed}: finite values reported as not finite");
+                for (k, (chunk, finite)) in outcomes.iter().enumerate().skip(1) {
+                    assert!(same(reference, chunk), "seed {seed}, n {n}, kick {k}: different bits");
+                    assert!(finite, "seed {seed}, kick {k}: finite values reported as not finite");
+                }
+                if drift {
+                    let lengths = Vec3::new(0.02, 0.03, 0.01);
+                    crossings += run_all(seed, n, damped, false, false, None)[0]
+                        .0
+                        .positions
+                        .iter()
+                        .filter(|x| (0..3).any(|c| x[c] < 0.0 || x[c] >= lengths[c]))
+                        .count();
+                }
+            }
+        }
+        // The drifts wrapped spheres (spheres placed outside the cell are brought back by the wrap).
+        assert!(crossings > 100, "only {crossings} spheres outside the cell: the wrap was barely exercised");
+    }
+
+    #[test]
+    fn a_value_that_is_not_finite_is_reported_by_every_kick() {
+        for seed in 1..20u64 {
+            let n = 1 + (seed as usize * 5) % 29;
+            for drift in [false, true] {
+                let outcomes = run_all(seed, n, true, drift, drift, Some(seed as usize));
+                for (k, (_, finite)) in outcomes.iter().enumerate() {
+                    assert!(!finite, "seed {seed}, n {n}, kick {k}: a NaN force reported as finite");
+                }
+                let velocity_y = |chunk: &Chunk| chunk.velocities.iter().map(|v| v.y.is_nan()).collect::<Vec<_>>();
+                assert!(outcomes.iter().all(|(chunk, _)| velocity_y(chunk) == velocity_y(&outcomes[0].0)));
+            }
+        }
+    }
+}
