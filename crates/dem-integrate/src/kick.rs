@@ -6,54 +6,17 @@
 //! ```
 //!
 //! A step's second half kick and the next step's first apply the same loads, so one pass can do both and the
-//! drift ([`Pass::Fused`]): the chunk is kicked once, checked, then kicked and drifted while it is still in
+//! drift ([`crate::chunk::Pass::Fused`]): the chunk is kicked once, checked, then kicked and drifted while it is still in
 //! cache, which reads the spheres' state from memory once per step instead of twice. Every operation is the
 //! one a pass of its own does, in the same order, so the bits are the same.
 //!
 //! A chunk whose every sphere is integrated alone (no clump's sphere, no ghost) is kicked in packed loops
 //! ([`crate::kick_packed`]); any other sphere by sphere ([`kick_each`]), with the same bits.
 
+use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
 use crate::kick_packed::{Sse2, kick_packed};
 use crate::rotation::turn;
-use dem_core::{Quat, Vec3};
 use dem_geometry::Space;
-
-/// What a pass over the spheres does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Pass {
-    /// A half kick (a step's second).
-    Kick,
-    /// A half kick and the drift (a step's first).
-    KickDrift,
-    /// The last step's second half kick, then this step's first and the drift.
-    Fused,
-}
-
-/// The loads and inverse masses of one chunk, read only.
-pub(crate) struct ChunkLoads<'a> {
-    pub force: &'a [Vec3],
-    pub torque: &'a [Vec3],
-    pub inverse_mass: &'a [f64],
-    pub inverse_inertia: &'a [f64],
-    /// The bond dampers' share of the loads (empty without dampers).
-    pub damper_force: &'a [Vec3],
-    pub damper_torque: &'a [Vec3],
-}
-
-/// The state of one chunk, written.
-pub(crate) struct ChunkState<'a> {
-    pub velocities: &'a mut [Vec3],
-    pub angular_velocities: &'a mut [Vec3],
-    pub positions: &'a mut [Vec3],
-    pub orientations: &'a mut [Quat],
-}
-
-/// The drift of a kick–drift: the step, the space to wrap in, and whether orientations are turned.
-pub(crate) struct Drift<'a, S> {
-    pub dt: f64,
-    pub space: &'a S,
-    pub turn_orientations: bool,
-}
 
 /// A half kick of `h` of every sphere of the chunk with a nonzero inverse mass, then, with `drift`, its drift.
 /// With dampers, each sphere's damper work over the kick is written to `work` (0 for the others): the mean
@@ -116,8 +79,7 @@ pub(crate) fn kick_each<S: Space>(
         let dv = force[k] * (h * inverse_mass[k]);
         let dw = torque[k] * (h * inverse_inertia[k]);
         if damped {
-            let power = damper_force[k].dot(&(v + dv * 0.5)) + damper_torque[k].dot(&(w + dw * 0.5));
-            work[k] = power * h;
+            work[k] = damper_work(&damper_force[k], &damper_torque[k], &v, &w, &dv, &dw, h);
         }
         v += dv;
         w += dw;
@@ -137,16 +99,4 @@ pub(crate) fn kick_each<S: Space>(
         all_finite &= sum.is_finite();
     }
     all_finite
-}
-
-/// What a pass did to one chunk.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct ChunkOutcome {
-    /// Whether every value written by the pass's (last) kick and drift is finite.
-    pub finite: bool,
-    /// The two largest squared displacements since the neighbour list's build (with a probe).
-    pub top: (f64, f64),
-    /// A fused pass stopped after the last step's kick, which was not finite: the chunk is at the end of
-    /// the last step.
-    pub stopped: bool,
 }

@@ -12,6 +12,7 @@
 
 pub mod bonds;
 pub mod checkpoint;
+mod chunk;
 pub mod clump;
 pub mod contacts;
 mod damper_work;
@@ -23,6 +24,8 @@ pub mod guard;
 pub mod hooks;
 mod kick;
 mod kick_packed;
+#[cfg(test)]
+mod kick_tests;
 pub mod law_limits;
 pub mod phases;
 pub mod rotation;

@@ -31,6 +31,7 @@
 //! ledger's total then grows by exactly that much.
 
 use crate::bonds::Bonds;
+use crate::chunk::{ChunkLoads, ChunkOutcome, ChunkState, Drift, Pass};
 use crate::clump::{Clumps, is_clump};
 use crate::contacts::{ContactRecord, Contacts, SelfContact};
 use crate::damper_work::{DamperWork, PendingKick, book_contact_dampers};
@@ -38,7 +39,7 @@ use crate::energy::{EnergyLedger, EnergySums, LedgerSums, rod_energy};
 use crate::error::StepError;
 use crate::guard::Guard;
 use crate::hooks::{NoHook, StepHook};
-use crate::kick::{ChunkLoads, ChunkOutcome, ChunkState, Drift, Pass, kick_chunk};
+use crate::kick::kick_chunk;
 use crate::kick_packed::skin_top;
 use crate::phases::{Phase, PhaseClock, PhaseTimes};
 use crate::walls::{WallLoad, WallLoadSums, WallSet};
