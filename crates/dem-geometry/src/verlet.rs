@@ -180,7 +180,12 @@ impl<'a> SkinProbe<'a> {
     /// The squared displacement of sphere `k`, now at `x`, since the build, apart from the mean shear.
     #[inline]
     pub fn displacement_squared<S: Space>(&self, space: &S, k: usize, x: &Vec3) -> f64 {
-        let x0 = &self.reference[k];
+        self.squared_from(space, x, &self.reference[k])
+    }
+
+    /// The squared displacement from `x0` (a sphere's reference position) to `x`, apart from the mean shear.
+    #[inline(always)]
+    fn squared_from<S: Space>(&self, space: &S, x: &Vec3, x0: &Vec3) -> f64 {
         let mut u = space.displacement(x, x0);
         u.x -= self.strain * (x0.y - self.mid_height);
         u.norm_squared()
@@ -192,9 +197,7 @@ impl<'a> SkinProbe<'a> {
     pub fn displacements_squared<S: Space>(&self, space: &S, first: usize, positions: &[Vec3], squared: &mut [f64]) {
         let reference = &self.reference[first..first + positions.len()];
         for ((x, x0), squared) in positions.iter().zip(reference).zip(squared) {
-            let mut u = space.displacement(x, x0);
-            u.x -= self.strain * (x0.y - self.mid_height);
-            *squared = u.norm_squared();
+            *squared = self.squared_from(space, x, x0);
         }
     }
 
