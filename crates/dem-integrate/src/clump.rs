@@ -5,8 +5,12 @@
 //! and angular momentum `L`. A step is kick `V += F/M h/2`, `L += T h/2`; drift `X += V h` with the free
 //! rotor of [`crate::rotation::free_rotor_step`]; kick again. The spheres are then placed rigidly:
 //! `x_s = X + q o_s`, `v_s = V + w x (q o_s)`, `w_s = w`, `w = q (I^-1 q^-1 L)`.
+//!
+//! Speed without other bits: clumps go in groups of four whose scalar chains (kick, turn, angular
+//! velocity) are interleaved ([`crate::rotation::free_rotor_lanes`]), and the branch vectors `q o_s` turned
+//! for the drift's placement are kept for the gather and the placement after the kick.
 
-use crate::rotation::free_rotor_step;
+use crate::rotation::free_rotor_lanes;
 use crate::tasks::{Task, Tasks};
 use crate::world::{World, velocity_in_body_image};
 use dem_core::{BodyKind, Mat3, Quat, Vec3};
@@ -16,8 +20,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// One rigid body made of spheres. Serde (all of it, the loads of the last evaluation included), so that a
-/// checkpoint resumes it exactly.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// checkpoint resumes it exactly (equal when all of that is: the memo of turned offsets is not state).
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Clump {
     /// Index of the body in `world.bodies`.
@@ -38,6 +42,28 @@ pub struct Clump {
     sphere_orientations: Vec<Quat>,
     force: Vec3,
     torque: Vec3,
+    #[serde(skip)]
+    turned: Turned,
+}
+
+/// The branch vectors `q o_s` of a clump's last placement of positions, and the bits of the orientation `q`
+/// they were turned by. The gather and the placement after the second half kick find the drift's
+/// orientation unchanged and take them from here instead of turning every offset again: the same bits.
+/// Anything else (a clump just read from a file, an orientation set from outside) turns them afresh.
+#[derive(Clone, Debug, Default)]
+struct Turned {
+    orientation: Option<[u64; 4]>,
+    branch_vectors: Vec<Vec3>,
+}
+
+impl PartialEq for Clump {
+    fn eq(&self, other: &Self) -> bool {
+        let state =
+            |c: &Self| (c.body, c.mass, c.principal_inertia, c.orientation, c.centre, c.velocity, c.angular_momentum);
+        state(self) == state(other)
+            && (&self.offsets, &self.sphere_orientations, self.force, self.torque)
+                == (&other.offsets, &other.sphere_orientations, other.force, other.torque)
+    }
 }
 
 impl Clump {
@@ -80,6 +106,19 @@ impl Clump {
             sphere_orientations,
             force: Vec3::zeros(),
             torque: Vec3::zeros(),
+            turned: Turned::default(),
+        }
+    }
+
+    /// Makes the memo hold the branch vectors `q o_s` of the present orientation, turning the offsets only
+    /// if it holds another's.
+    fn turn_offsets(&mut self) {
+        let bits = Some(self.orientation.coords.map(f64::to_bits).into());
+        if self.turned.orientation != bits {
+            let rotation = self.orientation.to_rotation_matrix();
+            self.turned.branch_vectors.clear();
+            self.turned.branch_vectors.extend(self.offsets.iter().map(|offset| rotation * offset));
+            self.turned.orientation = bits;
         }
     }
 
@@ -102,14 +141,13 @@ impl Clump {
     /// Sums the loads on the clump's spheres (`force`, `torque`: every sphere's; the clump's start at
     /// `first`) into a force and a torque about the centre of mass.
     fn gather(&mut self, first: usize, force: &[Vec3], torque: &[Vec3]) {
-        self.force = Vec3::zeros();
-        self.torque = Vec3::zeros();
-        let rotation = self.orientation.to_rotation_matrix();
-        for (k, offset) in self.offsets.iter().enumerate() {
-            let branch_vector = rotation * offset;
-            self.force += force[first + k];
-            self.torque += branch_vector.cross(&force[first + k]) + torque[first + k];
+        let (mut total_force, mut total_torque) = (Vec3::zeros(), Vec3::zeros());
+        self.turn_offsets();
+        for (k, branch_vector) in self.turned.branch_vectors.iter().enumerate() {
+            total_force += force[first + k];
+            total_torque += branch_vector.cross(&force[first + k]) + torque[first + k];
         }
+        (self.force, self.torque) = (total_force, total_torque);
     }
 
     fn kick(&mut self, h: f64) {
@@ -117,30 +155,36 @@ impl Clump {
         self.angular_momentum += self.torque * h;
     }
 
-    fn drift<S: Space>(&mut self, space: &S, dt: f64) {
+    /// The centre's part of the drift, `X += V dt`, wrapped into the cell (the turn is [`turn_clumps`]).
+    fn drift_centre<S: Space>(&mut self, space: &S, dt: f64) {
         self.centre += self.velocity * dt;
         space.wrap(&mut self.centre, &mut self.velocity);
-        let mut body_momentum = self.orientation.inverse_transform_vector(&self.angular_momentum);
-        free_rotor_step(&mut self.orientation, &mut body_momentum, &self.principal_inertia, dt);
-        self.angular_momentum = self.orientation.transform_vector(&body_momentum);
     }
 
     /// Places the spheres rigidly on the clump: velocities and angular velocities always, positions when
     /// `placed.positions` and orientations when `placed.orientations` (a kick changes only velocities, so
     /// after one the position is still computed, to know the image each sphere's velocity is seen in, but not
     /// written; orientations are written only when something reads them). `spheres` is a view of the sphere
-    /// arrays whose index 0 is sphere `first`. Returns whether everything placed is finite.
-    fn place<S: Space>(&self, space: &S, first: usize, spheres: SphereStateMut<'_>, placed: Placed) -> bool {
+    /// arrays whose index 0 is sphere `first`; `w` is the clump's angular velocity. Returns whether
+    /// everything placed is finite.
+    fn place<S: Space>(
+        &mut self,
+        space: &S,
+        first: usize,
+        spheres: SphereStateMut<'_>,
+        placed: Placed,
+        w: Vec3,
+    ) -> bool {
         let ((position, velocity), (angular_velocity, orientation)) = spheres;
-        let w = self.angular_velocity();
-        let rotation = self.orientation.to_rotation_matrix();
+        let (centre, linear_velocity, clump_orientation) = (self.centre, self.velocity, self.orientation);
         // Finite in one test without branches: a sum of finite values is finite unless it overflows (a false
         // alarm only makes the stepper look at every sphere itself).
         let mut sum = w.x + w.y + w.z;
-        for (k, offset) in self.offsets.iter().enumerate() {
-            let branch_vector = rotation * offset;
-            let mut x = self.centre + branch_vector;
-            let mut v = self.velocity + w.cross(&branch_vector);
+        self.turn_offsets();
+        let sphere_orientations = &self.sphere_orientations;
+        for (k, branch_vector) in self.turned.branch_vectors.iter().enumerate() {
+            let mut x = centre + branch_vector;
+            let mut v = linear_velocity + w.cross(branch_vector);
             space.wrap(&mut x, &mut v);
             sum += (x.x + x.y + x.z) + (v.x + v.y + v.z);
             velocity[first + k] = v;
@@ -149,12 +193,37 @@ impl Clump {
                 position[first + k] = x;
             }
             if placed.orientations {
-                orientation[first + k] = self.orientation * self.sphere_orientations[k];
+                orientation[first + k] = clump_orientation * sphere_orientations[k];
             }
         }
         sum.is_finite()
     }
 }
+
+/// The rotation about the principal axes in a step, for a group of clumps: the free rotor of each
+/// ([`free_rotor_lanes`]), [`LANES`] clumps interleaved (a shorter group one by one). The bits are those of
+/// one clump at a time.
+fn turn_clumps(group: &mut [Clump], dt: f64) {
+    match <&mut [Clump; LANES]>::try_from(&mut *group) {
+        Ok(lanes) => turn_lanes(lanes, dt),
+        Err(_) => group.iter_mut().for_each(|clump| turn_lanes(std::array::from_mut(clump), dt)),
+    }
+}
+
+fn turn_lanes<const N: usize>(clumps: &mut [Clump; N], dt: f64) {
+    let mut orientations = clumps.each_ref().map(|c| c.orientation);
+    let mut momenta = clumps.each_ref().map(|c| c.orientation.inverse_transform_vector(&c.angular_momentum));
+    let inertia = clumps.each_ref().map(|c| c.principal_inertia);
+    free_rotor_lanes(&mut orientations, &mut momenta, &inertia, dt);
+    for ((clump, orientation), momentum) in clumps.iter_mut().zip(orientations).zip(momenta) {
+        clump.orientation = orientation;
+        clump.angular_momentum = orientation.transform_vector(&momentum);
+    }
+}
+
+/// Clumps whose scalar work (kick, turn, angular velocity) is interleaved: each clump's is a chain of dependent
+/// operations, and independent clumps side by side fill its waits.
+const LANES: usize = 4;
 
 /// What [`Clump::place`] writes besides the spheres' velocities.
 #[derive(Clone, Copy)]
@@ -263,22 +332,34 @@ impl Clumps {
         let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], finite: &mut bool| {
             let mut view = view;
             *finite = true;
-            for clump in clumps.iter_mut() {
-                let first = bodies.list[clump.body].first;
+            for group in clumps.chunks_mut(LANES) {
+                let first = |clump: &Clump| bodies.list[clump.body].first;
                 let placed = match half {
                     HalfStep::First { h, dt, orientations } => {
-                        clump.kick(h);
-                        clump.drift(space, dt);
+                        for clump in group.iter_mut() {
+                            clump.kick(h);
+                            clump.drift_centre(space, dt);
+                        }
+                        turn_clumps(group, dt);
                         Placed { positions: true, orientations }
                     }
                     HalfStep::Second { h } => {
-                        clump.gather(first, force, torque);
-                        clump.kick(h);
+                        for clump in group.iter_mut() {
+                            clump.gather(first(clump), force, torque);
+                            clump.kick(h);
+                        }
                         Placed { positions: false, orientations: false }
                     }
                     HalfStep::Place => Placed { positions: true, orientations: true },
                 };
-                *finite &= clump.place(space, first - task.first_sphere, reborrow(&mut view), placed);
+                let mut angular_velocities = [Vec3::zeros(); LANES];
+                for (w, clump) in angular_velocities.iter_mut().zip(group.iter()) {
+                    *w = clump.angular_velocity();
+                }
+                for (clump, w) in group.iter_mut().zip(angular_velocities) {
+                    let first = first(clump) - task.first_sphere;
+                    *finite &= clump.place(space, first, reborrow(&mut view), placed, w);
+                }
             }
         };
         self.tasks.run(view, &mut self.list[..], &mut self.task_slots, &work);
