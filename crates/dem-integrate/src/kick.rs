@@ -10,11 +10,12 @@
 //! cache, which reads the spheres' state from memory once per step instead of twice. Every operation is the
 //! one a pass of its own does, in the same order, so the bits are the same.
 //!
-//! A chunk whose every sphere is integrated alone (no clump's sphere, no ghost) is kicked in packed loops
-//! ([`crate::kick_packed`]); any other sphere by sphere ([`kick_each`]), with the same bits.
+//! A chunk is kicked in packed loops ([`crate::kick_packed`]) when its every sphere is integrated alone, or
+//! when few are not (a clump's sphere, a ghost: held aside and put back); any other sphere by sphere
+//! ([`kick_each`]), with the same bits.
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
-use crate::kick_packed::{Sse2, kick_packed};
+use crate::kick_packed::{HELD_MOST, Sse2, kick_holding, kick_packed};
 use crate::rotation::turn;
 use dem_geometry::Space;
 
@@ -32,16 +33,25 @@ pub(crate) fn kick_chunk<S: Space>(
 ) -> bool {
     // Without a branch per sphere (a fold the compiler packs): this runs on every chunk of every pass.
     let inverse_masses = &loads.inverse_mass[..state.velocities.len()];
-    if !inverse_masses.iter().fold(true, |alone, &inverse_mass| alone & (inverse_mass != 0.0)) {
+    let held = inverse_masses.iter().fold(0, |held, &inverse_mass| held + usize::from(inverse_mass == 0.0));
+    if held > HELD_MOST {
         return kick_each(state, loads, work, h, drift);
     }
     #[cfg(target_arch = "x86_64")]
     {
         if let Some(avx) = crate::kick_packed::Avx::detect() {
-            return kick_packed(&avx, state, loads, work, h, drift);
+            return if held == 0 {
+                kick_packed(&avx, state, loads, work, h, drift)
+            } else {
+                kick_holding(&avx, state, loads, work, h, drift)
+            };
         }
     }
-    kick_packed(&Sse2, state, loads, work, h, drift)
+    if held == 0 {
+        kick_packed(&Sse2, state, loads, work, h, drift)
+    } else {
+        kick_holding(&Sse2, state, loads, work, h, drift)
+    }
 }
 
 /// [`kick_chunk`] sphere by sphere, for any chunk (spheres with a zero inverse mass are left alone). Its test

@@ -15,7 +15,7 @@
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
 use crate::rotation::turn;
 use bytemuck::{cast_slice, cast_slice_mut};
-use dem_core::Vec3;
+use dem_core::{Quat, Vec3};
 use dem_geometry::{SkinProbe, Space};
 
 /// [`crate::kick::kick_chunk`] of a chunk whose every inverse mass is nonzero, in passes over the components:
@@ -32,6 +32,63 @@ pub(crate) fn kick_packed<R: Registers, S: Space>(
     h: f64,
     drift: Option<&Drift<'_, S>>,
 ) -> bool {
+    advance(registers, state, loads, work, h, drift);
+    all_written_finite(registers, state, drift.is_some())
+}
+
+/// The most spheres with a zero inverse mass (a clump's, a ghost) that [`kick_holding`] holds aside in a
+/// chunk; a chunk with more is kicked sphere by sphere.
+pub(crate) const HELD_MOST: usize = 128;
+
+/// [`kick_packed`] of a chunk in which up to [`HELD_MOST`] spheres have a zero inverse mass: their state
+/// (position, velocity, angular velocity, orientation) is held aside, the packed loops run over the whole
+/// chunk, and the held state is put back (their dampers' work set to 0), so that they are left exactly as
+/// [`crate::kick::kick_each`] leaves them, whatever the loops computed for them. The test of finiteness then
+/// covers them too: their values are a clump's placement or a ghost's owner's, which were tested there.
+#[inline(always)]
+pub(crate) fn kick_holding<R: Registers, S: Space>(
+    registers: &R,
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, S>>,
+) -> bool {
+    let n = state.velocities.len();
+    let mut index = [0usize; HELD_MOST];
+    let mut count = 0;
+    for (k, inverse_mass) in loads.inverse_mass[..n].iter().enumerate() {
+        if *inverse_mass == 0.0 {
+            index[count] = k;
+            count += 1;
+        }
+    }
+    let index = &index[..count];
+    let mut held = [(Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Quat::identity()); HELD_MOST];
+    for (held, &k) in held.iter_mut().zip(index) {
+        *held = (state.positions[k], state.velocities[k], state.angular_velocities[k], state.orientations[k]);
+    }
+    advance(registers, state, loads, work, h, drift);
+    let damped = !loads.damper_force.is_empty();
+    for (held, &k) in held.iter().zip(index) {
+        (state.positions[k], state.velocities[k], state.angular_velocities[k], state.orientations[k]) = *held;
+        if damped {
+            work[k] = 0.0;
+        }
+    }
+    all_written_finite(registers, state, drift.is_some())
+}
+
+/// The packed loops of [`kick_packed`] over a whole chunk, without the test of finiteness.
+#[inline(always)]
+fn advance<R: Registers, S: Space>(
+    registers: &R,
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, S>>,
+) {
     let n = state.velocities.len();
     let (velocities, angular_velocities) = (&mut state.velocities[..n], &mut state.angular_velocities[..n]);
     let (force, torque) = (&loads.force[..n], &loads.torque[..n]);
@@ -48,7 +105,7 @@ pub(crate) fn kick_packed<R: Registers, S: Space>(
     registers.kick(cast_slice_mut(velocities), cast_slice(force), inverse_mass, h);
     registers.kick(cast_slice_mut(angular_velocities), cast_slice(torque), inverse_inertia, h);
     let Some(drift) = drift else {
-        return registers.all_finite(cast_slice(velocities)) && registers.all_finite(cast_slice(angular_velocities));
+        return;
     };
     let positions = &mut state.positions[..n];
     registers.drift(cast_slice_mut(positions), cast_slice(velocities), drift.dt);
@@ -58,9 +115,14 @@ pub(crate) fn kick_packed<R: Registers, S: Space>(
             *q = turn(q, w, drift.dt);
         }
     }
-    registers.all_finite(cast_slice(positions))
-        && registers.all_finite(cast_slice(velocities))
-        && registers.all_finite(cast_slice(angular_velocities))
+}
+
+/// Whether the chunk's velocities and angular velocities, and with a drift its positions, are all finite.
+#[inline(always)]
+fn all_written_finite<R: Registers>(registers: &R, state: &ChunkState<'_>, drifted: bool) -> bool {
+    (!drifted || registers.all_finite(cast_slice(state.positions)))
+        && registers.all_finite(cast_slice(state.velocities))
+        && registers.all_finite(cast_slice(state.angular_velocities))
 }
 
 /// The packed loops of [`kick_packed`] in the registers of one instruction set: each a function of its own

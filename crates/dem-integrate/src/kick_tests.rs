@@ -4,7 +4,7 @@
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift};
 use crate::kick::{kick_chunk, kick_each};
-use crate::kick_packed::{Sse2, kick_packed};
+use crate::kick_packed::{Sse2, kick_holding, kick_packed};
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;
 
@@ -68,8 +68,26 @@ fn kick_sse2(
     kick_packed(&Sse2, state, loads, work, h, drift)
 }
 
-/// Every kick of `kicks` on a copy of one chunk of `n` spheres; returns the chunks and what each reported.
-fn run_all(seed: u64, n: usize, damped: bool, drift: bool, turn: bool, poison: Option<usize>) -> Vec<(Chunk, bool)> {
+fn kick_sse2_holding(
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, ShearedBox>>,
+) -> bool {
+    kick_holding(&Sse2, state, loads, work, h, drift)
+}
+
+/// Every kick on a copy of one chunk of `n` spheres; returns the chunks and what each reported. With `held`,
+/// about a third of the spheres have a zero inverse mass (a clump's sphere, a ghost), an infinite force and
+/// some a velocity of -0, which every kick must leave exactly as they are; the packed kick then holds them.
+fn run_all(
+    seed: u64,
+    n: usize,
+    (damped, drift, turn): (bool, bool, bool),
+    poison: Option<usize>,
+    held: bool,
+) -> Vec<(Chunk, bool)> {
     let mut stream = Stream(seed | 1);
     let lengths = Vec3::new(0.02, 0.03, 0.01);
     let mut space = ShearedBox::new(lengths).unwrap();
@@ -80,8 +98,13 @@ fn run_all(seed: u64, n: usize, damped: bool, drift: bool, turn: bool, poison: O
     if let Some(k) = poison {
         force[k % n].y = f64::NAN;
     }
-    let inverse_mass: Vec<f64> = (0..n).map(|_| 1e5 * (1.5 + stream.next())).collect();
-    let inverse_inertia: Vec<f64> = (0..n).map(|_| 1e11 * (1.5 + stream.next())).collect();
+    let mut inverse_mass: Vec<f64> = (0..n).map(|_| 1e5 * (1.5 + stream.next())).collect();
+    let mut inverse_inertia: Vec<f64> = (0..n).map(|_| 1e11 * (1.5 + stream.next())).collect();
+    let is_held = |k: usize| held && (k as u64 * 7 + seed).is_multiple_of(3);
+    for k in (0..n).filter(|&k| is_held(k)) {
+        (inverse_mass[k], inverse_inertia[k]) = (0.0, 0.0);
+        force[k] = Vec3::repeat(f64::INFINITY);
+    }
     let (damper_force, damper_torque) =
         if damped { (stream.vecs(n, 1e-4), stream.vecs(n, 1e-8)) } else { (Vec::new(), Vec::new()) };
     // Positions spread over the cell and a little beyond it, so that some drifts cross a face.
@@ -91,8 +114,12 @@ fn run_all(seed: u64, n: usize, damped: bool, drift: bool, turn: bool, poison: O
             lengths.component_mul(&u)
         })
         .collect();
+    let mut velocities = stream.vecs(n, 2.0);
+    for k in (0..n).filter(|&k| is_held(k) && k.is_multiple_of(2)) {
+        velocities[k] = Vec3::repeat(-0.0);
+    }
     let chunk = Chunk {
-        velocities: stream.vecs(n, 2.0),
+        velocities,
         angular_velocities: stream.vecs(n, 300.0),
         positions,
         orientations: (0..n).map(|_| Quat::from_scaled_axis(stream.vec(3.0))).collect(),
@@ -107,7 +134,7 @@ fn run_all(seed: u64, n: usize, damped: bool, drift: bool, turn: bool, poison: O
         damper_torque: &damper_torque,
     };
     let drift_of = Drift { dt: 1e-3, space: &space, turn_orientations: turn };
-    let kicks: [Kick; 3] = [kick_each, kick_sse2, kick_chunk];
+    let kicks: [Kick; 3] = [kick_each, if held { kick_sse2_holding } else { kick_sse2 }, kick_chunk];
     kicks
         .iter()
         .map(|kick| {
@@ -136,19 +163,18 @@ fn the_packed_kick_gives_the_bits_of_the_sphere_by_sphere_kick() {
     for seed in 1..40u64 {
         // Lengths that leave every remainder of the groups of four, and more than one group.
         let n = 1 + (seed as usize * 7) % 37;
-        for (damped, drift, turn) in
-            [(false, false, false), (true, false, false), (false, true, false), (true, true, true)]
-        {
-            let outcomes = run_all(seed, n, damped, drift, turn, None);
+        let passes = [(false, false, false), (true, false, false), (false, true, false), (true, true, true)];
+        for ((damped, drift, turn), held) in passes.into_iter().flat_map(|pass| [(pass, false), (pass, true)]) {
+            let outcomes = run_all(seed, n, (damped, drift, turn), None, held);
             let (reference, finite) = &outcomes[0];
             assert!(finite, "seed {seed}: finite values reported as not finite");
             for (k, (chunk, finite)) in outcomes.iter().enumerate().skip(1) {
-                assert!(same(reference, chunk), "seed {seed}, n {n}, kick {k}: different bits");
+                assert!(same(reference, chunk), "seed {seed}, n {n}, held {held}, kick {k}: different bits");
                 assert!(finite, "seed {seed}, kick {k}: finite values reported as not finite");
             }
             if drift {
                 let lengths = Vec3::new(0.02, 0.03, 0.01);
-                crossings += run_all(seed, n, damped, false, false, None)[0]
+                crossings += run_all(seed, n, (damped, false, false), None, false)[0]
                     .0
                     .positions
                     .iter()
@@ -166,7 +192,7 @@ fn a_value_that_is_not_finite_is_reported_by_every_kick() {
     for seed in 1..20u64 {
         let n = 1 + (seed as usize * 5) % 29;
         for drift in [false, true] {
-            let outcomes = run_all(seed, n, true, drift, drift, Some(seed as usize));
+            let outcomes = run_all(seed, n, (true, drift, drift), Some(seed as usize), false);
             for (k, (_, finite)) in outcomes.iter().enumerate() {
                 assert!(!finite, "seed {seed}, n {n}, kick {k}: a NaN force reported as finite");
             }
