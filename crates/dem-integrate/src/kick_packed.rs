@@ -45,6 +45,7 @@ pub(crate) const HELD_MOST: usize = 128;
 /// chunk, and the held state is put back (their dampers' work set to 0), so that they are left exactly as
 /// [`crate::kick::kick_each`] leaves them, whatever the loops computed for them. The test of finiteness then
 /// covers them too: their values are a clump's placement or a ghost's owner's, which were tested there.
+/// Panics on a chunk with more than [`HELD_MOST`] of them ([`crate::kick::kick_chunk`] never passes one).
 #[inline(always)]
 pub(crate) fn kick_holding<R: Registers, S: Space>(
     registers: &R,
@@ -55,12 +56,18 @@ pub(crate) fn kick_holding<R: Registers, S: Space>(
     drift: Option<&Drift<'_, S>>,
 ) -> bool {
     let n = state.velocities.len();
-    let mut index = [0usize; HELD_MOST];
+    // The held are few and lie anywhere among the others: groups of eight without one are passed over after
+    // one packed test; within a group, every index is written and kept by counting it only if its inverse
+    // mass is zero (no branch per sphere). One slot more, for the writes after the last held.
+    const GROUP: usize = 8;
+    let mut index = [0usize; HELD_MOST + 1];
     let mut count = 0;
-    for (k, inverse_mass) in loads.inverse_mass[..n].iter().enumerate() {
-        if *inverse_mass == 0.0 {
-            index[count] = k;
-            count += 1;
+    for (g, group) in loads.inverse_mass[..n].chunks(GROUP).enumerate() {
+        if group.iter().fold(false, |any, &inverse_mass| any | (inverse_mass == 0.0)) {
+            for (j, inverse_mass) in group.iter().enumerate() {
+                index[count] = g * GROUP + j;
+                count += usize::from(*inverse_mass == 0.0);
+            }
         }
     }
     let index = &index[..count];

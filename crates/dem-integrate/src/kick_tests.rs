@@ -79,14 +79,15 @@ fn kick_sse2_holding(
 }
 
 /// Every kick on a copy of one chunk of `n` spheres; returns the chunks and what each reported. With `held`,
-/// about a third of the spheres have a zero inverse mass (a clump's sphere, a ghost), an infinite force and
-/// some a velocity of -0, which every kick must leave exactly as they are; the packed kick then holds them.
+/// one sphere in `held` (a third, or fewer so that some groups of eight hold none) has a zero inverse mass (a
+/// clump's sphere, a ghost), an infinite force and maybe a velocity of -0, which every kick must leave exactly
+/// as they are; the packed kick then holds them.
 fn run_all(
     seed: u64,
     n: usize,
     (damped, drift, turn): (bool, bool, bool),
     poison: Option<usize>,
-    held: bool,
+    held: Option<u64>,
 ) -> Vec<(Chunk, bool)> {
     let mut stream = Stream(seed | 1);
     let lengths = Vec3::new(0.02, 0.03, 0.01);
@@ -100,7 +101,7 @@ fn run_all(
     }
     let mut inverse_mass: Vec<f64> = (0..n).map(|_| 1e5 * (1.5 + stream.next())).collect();
     let mut inverse_inertia: Vec<f64> = (0..n).map(|_| 1e11 * (1.5 + stream.next())).collect();
-    let is_held = |k: usize| held && (k as u64 * 7 + seed).is_multiple_of(3);
+    let is_held = |k: usize| held.is_some_and(|period| (k as u64 * 7 + seed).is_multiple_of(period));
     for k in (0..n).filter(|&k| is_held(k)) {
         (inverse_mass[k], inverse_inertia[k]) = (0.0, 0.0);
         force[k] = Vec3::repeat(f64::INFINITY);
@@ -134,7 +135,7 @@ fn run_all(
         damper_torque: &damper_torque,
     };
     let drift_of = Drift { dt: 1e-3, space: &space, turn_orientations: turn };
-    let kicks: [Kick; 3] = [kick_each, if held { kick_sse2_holding } else { kick_sse2 }, kick_chunk];
+    let kicks: [Kick; 3] = [kick_each, if held.is_some() { kick_sse2_holding } else { kick_sse2 }, kick_chunk];
     kicks
         .iter()
         .map(|kick| {
@@ -164,17 +165,19 @@ fn the_packed_kick_gives_the_bits_of_the_sphere_by_sphere_kick() {
         // Lengths that leave every remainder of the groups of four, and more than one group.
         let n = 1 + (seed as usize * 7) % 37;
         let passes = [(false, false, false), (true, false, false), (false, true, false), (true, true, true)];
-        for ((damped, drift, turn), held) in passes.into_iter().flat_map(|pass| [(pass, false), (pass, true)]) {
+        for ((damped, drift, turn), held) in
+            passes.into_iter().flat_map(|pass| [(pass, None), (pass, Some(3)), (pass, Some(11))])
+        {
             let outcomes = run_all(seed, n, (damped, drift, turn), None, held);
             let (reference, finite) = &outcomes[0];
             assert!(finite, "seed {seed}: finite values reported as not finite");
             for (k, (chunk, finite)) in outcomes.iter().enumerate().skip(1) {
-                assert!(same(reference, chunk), "seed {seed}, n {n}, held {held}, kick {k}: different bits");
+                assert!(same(reference, chunk), "seed {seed}, n {n}, held {held:?}, kick {k}: different bits");
                 assert!(finite, "seed {seed}, kick {k}: finite values reported as not finite");
             }
             if drift {
                 let lengths = Vec3::new(0.02, 0.03, 0.01);
-                crossings += run_all(seed, n, (damped, false, false), None, false)[0]
+                crossings += run_all(seed, n, (damped, false, false), None, None)[0]
                     .0
                     .positions
                     .iter()
@@ -192,7 +195,7 @@ fn a_value_that_is_not_finite_is_reported_by_every_kick() {
     for seed in 1..20u64 {
         let n = 1 + (seed as usize * 5) % 29;
         for drift in [false, true] {
-            let outcomes = run_all(seed, n, (true, drift, drift), Some(seed as usize), false);
+            let outcomes = run_all(seed, n, (true, drift, drift), Some(seed as usize), None);
             for (k, (_, finite)) in outcomes.iter().enumerate() {
                 assert!(!finite, "seed {seed}, n {n}, kick {k}: a NaN force reported as finite");
             }
