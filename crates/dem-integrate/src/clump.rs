@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 
 /// One rigid body made of spheres. Serde (all of it, the loads of the last evaluation included), so that a
 /// checkpoint resumes it exactly (equal when all of that is: the memo of turned offsets is not state).
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Clump {
     /// Index of the body in `world.bodies`.
@@ -56,13 +56,10 @@ struct Turned {
     branch_vectors: Vec<Vec3>,
 }
 
-impl PartialEq for Clump {
-    fn eq(&self, other: &Self) -> bool {
-        let state =
-            |c: &Self| (c.body, c.mass, c.principal_inertia, c.orientation, c.centre, c.velocity, c.angular_momentum);
-        state(self) == state(other)
-            && (&self.offsets, &self.sphere_orientations, self.force, self.torque)
-                == (&other.offsets, &other.sphere_orientations, other.force, other.torque)
+/// A memo is not state: any two are equal, so that clumps compare by their state alone (derived).
+impl PartialEq for Turned {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }
 

@@ -15,7 +15,7 @@
 //! ([`kick_each`]), with the same bits.
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
-use crate::kick_packed::{HELD_MOST, Sse2, kick_holding, kick_packed};
+use crate::kick_packed::{HELD_MOST, Registers, Sse2, kick_holding, kick_packed};
 use crate::rotation::turn;
 use dem_geometry::Space;
 
@@ -40,17 +40,28 @@ pub(crate) fn kick_chunk<S: Space>(
     #[cfg(target_arch = "x86_64")]
     {
         if let Some(avx) = crate::kick_packed::Avx::detect() {
-            return if held == 0 {
-                kick_packed(&avx, state, loads, work, h, drift)
-            } else {
-                kick_holding(&avx, state, loads, work, h, drift)
-            };
+            return kick_in(&avx, held, state, loads, work, h, drift);
         }
     }
+    kick_in(&Sse2, held, state, loads, work, h, drift)
+}
+
+/// The packed kick in `registers` of a chunk with `held` spheres not integrated alone (none: [`kick_packed`],
+/// else [`kick_holding`]).
+#[inline(always)]
+fn kick_in<R: Registers, S: Space>(
+    registers: &R,
+    held: usize,
+    state: &mut ChunkState<'_>,
+    loads: &ChunkLoads<'_>,
+    work: &mut [f64],
+    h: f64,
+    drift: Option<&Drift<'_, S>>,
+) -> bool {
     if held == 0 {
-        kick_packed(&Sse2, state, loads, work, h, drift)
+        kick_packed(registers, state, loads, work, h, drift)
     } else {
-        kick_holding(&Sse2, state, loads, work, h, drift)
+        kick_holding(registers, state, loads, work, h, drift)
     }
 }
 
