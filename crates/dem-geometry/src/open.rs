@@ -24,6 +24,9 @@ impl Space for OpenSpace {
     #[inline(always)]
     fn wrap_all(&self, _positions: &mut [Vec3], _velocities: &mut [Vec3]) {}
 
+    #[inline]
+    fn wrap_all_where<F: Fn(usize) -> bool>(&self, _positions: &mut [Vec3], _velocities: &mut [Vec3], _wraps: F) {}
+
     fn periodic_lengths(&self) -> [Option<f64>; 3] {
         [None; 3]
     }

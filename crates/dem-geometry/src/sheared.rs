@@ -155,7 +155,12 @@ impl Space for ShearedBox {
     #[inline]
     fn wrap_all(&self, positions: &mut [Vec3], velocities: &mut [Vec3]) {
         // Every coordinate of a periodic axis in [0, L) is left as it is by `wrap`; an open axis is not wrapped.
-        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities);
+        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities, |_| true);
+    }
+
+    #[inline]
+    fn wrap_all_where<F: Fn(usize) -> bool>(&self, positions: &mut [Vec3], velocities: &mut [Vec3], wraps: F) {
+        wrap_outside_cell(self, self.periodic_lengths(), positions, velocities, wraps);
     }
 
     fn periodic_lengths(&self) -> [Option<f64>; 3] {

@@ -78,6 +78,20 @@ pub trait Space: Send + Sync {
         }
     }
 
+    /// [`Space::wrap_all`] of the spheres `k` of the slice with `wraps(k)` only; the others are left exactly as
+    /// they are, inside the cell or not (a chunk in which some spheres are not integrated alone).
+    #[inline]
+    fn wrap_all_where<F: Fn(usize) -> bool>(&self, positions: &mut [Vec3], velocities: &mut [Vec3], wraps: F)
+    where
+        Self: Sized,
+    {
+        for (k, (position, velocity)) in positions.iter_mut().zip(velocities.iter_mut()).enumerate() {
+            if wraps(k) {
+                self.wrap(position, velocity);
+            }
+        }
+    }
+
     /// Edge lengths of the periodic directions (`None` where the space is open).
     fn periodic_lengths(&self) -> [Option<f64>; 3];
 
@@ -124,17 +138,19 @@ pub trait SlidingImages {
 
 /// [`Space::wrap_all`] of a space whose `wrap` leaves a position unchanged when every coordinate `c` with a
 /// length `L_c` in `lengths` lies in `[0, L_c)` (the others are not wrapped): four spheres at a time, tested
-/// without a branch, and only a group with a sphere outside (or not finite) is wrapped sphere by sphere.
+/// without a branch, and only a group with a sphere outside (or not finite) is wrapped sphere by sphere, of
+/// its spheres `k` with `wraps(k)` ([`Space::wrap_all_where`]; `|_| true` for [`Space::wrap_all`]).
 #[inline(always)]
 pub(crate) fn wrap_outside_cell<S: Space>(
     space: &S,
     lengths: [Option<f64>; 3],
     positions: &mut [Vec3],
     velocities: &mut [Vec3],
+    wraps: impl Fn(usize) -> bool,
 ) {
     let upper = Vec3::from_fn(|c, _| lengths[c].unwrap_or(f64::INFINITY));
     let lower = Vec3::from_fn(|c, _| if lengths[c].is_some() { 0.0 } else { f64::NEG_INFINITY });
-    for (positions, velocities) in positions.chunks_mut(4).zip(velocities.chunks_mut(4)) {
+    for (group, (positions, velocities)) in positions.chunks_mut(4).zip(velocities.chunks_mut(4)).enumerate() {
         let inside = positions.iter().fold(true, |inside, x| {
             inside
                 & (x.x >= lower.x)
@@ -145,8 +161,10 @@ pub(crate) fn wrap_outside_cell<S: Space>(
                 & (x.z < upper.z)
         });
         if !inside {
-            for (position, velocity) in positions.iter_mut().zip(velocities.iter_mut()) {
-                space.wrap(position, velocity);
+            for (j, (position, velocity)) in positions.iter_mut().zip(velocities.iter_mut()).enumerate() {
+                if wraps(4 * group + j) {
+                    space.wrap(position, velocity);
+                }
             }
         }
     }

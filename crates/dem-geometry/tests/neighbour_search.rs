@@ -161,7 +161,7 @@ proptest! {
                 1 => Just((1.0, 0.0, 0.999_999_999_999_999_9)),
                 1 => Just((f64::NAN, 0.5, 0.5)),
                 1 => Just((0.5, f64::INFINITY, 0.5)),
-            ], -1.0..1.0),
+            ], -1.0..1.0, any::<bool>()),
             0..23,
         ),
     ) {
@@ -172,8 +172,9 @@ proptest! {
         mixed.set_jump_velocity(1.5);
         let open_y = AxisBox::new([Some(l.x), None, Some(l.z)], false).unwrap();
         let positions: Vec<Vec3> =
-            spheres.iter().map(|((x, y, z), _)| Vec3::new(x * l.x, y * l.y, z * l.z)).collect();
-        let velocities: Vec<Vec3> = spheres.iter().map(|(_, v)| Vec3::new(*v, 0.1, -0.2)).collect();
+            spheres.iter().map(|((x, y, z), _, _)| Vec3::new(x * l.x, y * l.y, z * l.z)).collect();
+        let velocities: Vec<Vec3> = spheres.iter().map(|(_, v, _)| Vec3::new(*v, 0.1, -0.2)).collect();
+        let wraps: Vec<bool> = spheres.iter().map(|(_, _, wraps)| *wraps).collect();
         let bits = |values: &[Vec3]| -> Vec<[u64; 3]> {
             values.iter().map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]).collect()
         };
@@ -187,7 +188,34 @@ proptest! {
             prop_assert_eq!(bits(&x_all), bits(&x_each));
             prop_assert_eq!(bits(&v_all), bits(&v_each));
         }
+        wrapping_where_is_wrapping_those(&sliding, &positions, &velocities, &wraps)?;
+        wrapping_where_is_wrapping_those(&periodic, &positions, &velocities, &wraps)?;
+        wrapping_where_is_wrapping_those(&mixed, &positions, &velocities, &wraps)?;
+        wrapping_where_is_wrapping_those(&open_y, &positions, &velocities, &wraps)?;
+        wrapping_where_is_wrapping_those(&OpenSpace, &positions, &velocities, &wraps)?;
     }
+}
+
+/// `wrap_all_where` gives the bits of wrapping each sphere marked in `wraps`, and leaves every other exactly
+/// as it was, even outside the cell in a group that is wrapped.
+fn wrapping_where_is_wrapping_those<S: Space>(
+    space: &S,
+    positions: &[Vec3],
+    velocities: &[Vec3],
+    wraps: &[bool],
+) -> Result<(), TestCaseError> {
+    let bits = |values: &[Vec3]| -> Vec<[u64; 3]> {
+        values.iter().map(|v| [v.x.to_bits(), v.y.to_bits(), v.z.to_bits()]).collect()
+    };
+    let (mut x_each, mut v_each) = (positions.to_vec(), velocities.to_vec());
+    for ((x, v), _) in x_each.iter_mut().zip(v_each.iter_mut()).zip(wraps).filter(|(_, wraps)| **wraps) {
+        space.wrap(x, v);
+    }
+    let (mut x_where, mut v_where) = (positions.to_vec(), velocities.to_vec());
+    space.wrap_all_where(&mut x_where, &mut v_where, |k| wraps[k]);
+    prop_assert_eq!(bits(&x_where), bits(&x_each));
+    prop_assert_eq!(bits(&v_where), bits(&v_each));
+    Ok(())
 }
 
 /// Moves spheres along random straight paths in a sheared box whose shift advances, and checks at every
