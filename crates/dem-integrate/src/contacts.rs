@@ -5,12 +5,13 @@
 use crate::bonds::Bonds;
 use crate::damper_work::{ContactDampers, DissipativeLoad};
 use crate::error::StepError;
+use crate::kick_packed::skin_top;
 use crate::walls::WallSets;
 use crate::world::World;
 use dem_bond::BondLaw;
 use dem_contact::{ContactGeometry, ContactLaw};
 use dem_core::{BodyKind, ExactAccumulator, ExactSum, Vec3};
-use dem_geometry::{Space, VerletList};
+use dem_geometry::{SkinProbe, Space, VerletList};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -126,6 +127,9 @@ pub struct Contacts<C: ContactLaw> {
 /// the same for any number of threads).
 const SPHERE_CHUNK: usize = 1024;
 
+/// The spheres per task of the skin check's own pass.
+const SKIN_GRAIN: usize = 4096;
+
 impl<C: ContactLaw> Contacts<C> {
     /// Contacts with a Verlet skin, m.
     pub fn new(skin: f64, self_contact: SelfContact) -> Self {
@@ -198,7 +202,7 @@ impl<C: ContactLaw> Contacts<C> {
         }
         let needs_rebuild = match skin_used {
             Some(used) => used >= self.list.skin(),
-            None => self.list.needs_rebuild_of(&world.space, &world.spheres.position, &self.watched),
+            None => self.skin_used(world) >= self.list.skin(),
         };
         if !needs_rebuild {
             return Ok(());
@@ -210,6 +214,23 @@ impl<C: ContactLaw> Contacts<C> {
             std::mem::swap(&mut self.old_history, &mut self.history);
         }
         self.rebuild(world, bonds, owned)
+    }
+
+    /// The skin the spheres have used since the list's build (infinite without a valid build), measured in a
+    /// pass of its own ([`VerletList::skin_used_of`]'s numbers, the displacements in packed loops:
+    /// [`skin_top`]), over the watched spheres only where some are.
+    fn skin_used<S: Space>(&self, world: &World<S>) -> f64 {
+        let positions = &world.spheres.position;
+        let Some(probe) = self.list.skin_probe(&world.space, positions.len()) else {
+            return f64::INFINITY;
+        };
+        let watched = (!self.watched.is_empty()).then_some(&self.watched[..]);
+        let top = positions
+            .par_chunks(SKIN_GRAIN)
+            .enumerate()
+            .map(|(chunk, positions)| skin_top(&probe, &world.space, chunk * SKIN_GRAIN, positions, watched))
+            .reduce(|| (0.0, 0.0), SkinProbe::merge);
+        probe.skin_used(top)
     }
 
     /// The pair search range of the neighbour list for spheres of `radii`, m.

@@ -10,12 +10,12 @@
 //! cache, which reads the spheres' state from memory once per step instead of twice. Every operation is the
 //! one a pass of its own does, in the same order, so the bits are the same.
 //!
-//! A chunk is kicked in packed loops ([`crate::kick_packed`]) when its every sphere is integrated alone, or
-//! when few are not (a clump's sphere, a ghost: held aside and put back); any other sphere by sphere
-//! ([`kick_each`]), with the same bits.
+//! A chunk is kicked in packed loops ([`crate::kick_packed`]) when at least half its spheres are integrated
+//! alone (the others, a clump's spheres or a part's ghosts, keep their values by a select); any other sphere
+//! by sphere ([`kick_each`]), with the same bits.
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
-use crate::kick_packed::{HELD_MOST, Registers, Sse2, kick_holding, kick_packed};
+use crate::kick_packed::{Registers, Sse2, kick_masked, kick_packed};
 use crate::rotation::turn;
 use dem_geometry::Space;
 
@@ -34,7 +34,8 @@ pub(crate) fn kick_chunk<S: Space>(
     // Without a branch per sphere (a fold the compiler packs): this runs on every chunk of every pass.
     let inverse_masses = &loads.inverse_mass[..state.velocities.len()];
     let held = inverse_masses.iter().fold(0, |held, &inverse_mass| held + usize::from(inverse_mass == 0.0));
-    if held > HELD_MOST {
+    if 2 * held > inverse_masses.len() {
+        // Mostly a rigid scene's clumps: few spheres to kick, and the packed loops would compute them all.
         return kick_each(state, loads, work, h, drift);
     }
     #[cfg(target_arch = "x86_64")]
@@ -47,7 +48,7 @@ pub(crate) fn kick_chunk<S: Space>(
 }
 
 /// The packed kick in `registers` of a chunk with `held` spheres not integrated alone (none: [`kick_packed`],
-/// else [`kick_holding`]).
+/// else [`kick_masked`]).
 #[inline(always)]
 fn kick_in<R: Registers, S: Space>(
     registers: &R,
@@ -61,7 +62,7 @@ fn kick_in<R: Registers, S: Space>(
     if held == 0 {
         kick_packed(registers, state, loads, work, h, drift)
     } else {
-        kick_holding(registers, state, loads, work, h, drift)
+        kick_masked(registers, state, loads, work, h, drift)
     }
 }
 

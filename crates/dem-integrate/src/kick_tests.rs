@@ -4,9 +4,10 @@
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift};
 use crate::kick::{kick_chunk, kick_each};
-use crate::kick_packed::{Sse2, kick_holding, kick_packed};
+use crate::kick_packed::{Sse2, kick_masked, kick_packed, two_largest};
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;
+use dem_geometry::SkinProbe;
 
 /// A reproducible stream of doubles in [-1, 1) (xorshift64*).
 struct Stream(u64);
@@ -68,20 +69,20 @@ fn kick_sse2(
     kick_packed(&Sse2, state, loads, work, h, drift)
 }
 
-fn kick_sse2_holding(
+fn kick_sse2_masked(
     state: &mut ChunkState<'_>,
     loads: &ChunkLoads<'_>,
     work: &mut [f64],
     h: f64,
     drift: Option<&Drift<'_, ShearedBox>>,
 ) -> bool {
-    kick_holding(&Sse2, state, loads, work, h, drift)
+    kick_masked(&Sse2, state, loads, work, h, drift)
 }
 
 /// Every kick on a copy of one chunk of `n` spheres; returns the chunks and what each reported. With `held`,
-/// one sphere in `held` (a third, or fewer so that some groups of eight hold none) has a zero inverse mass (a
-/// clump's sphere, a ghost), an infinite force and maybe a velocity of -0, which every kick must leave exactly
-/// as they are; the packed kick then holds them.
+/// one sphere in `held` (all, half, a third, or fewer so that some groups of four hold none) has a zero
+/// inverse mass (a clump's sphere, a ghost), an infinite force and maybe a velocity of -0, and some lie
+/// outside the cell, which every kick must leave exactly as they are; the packed kick then masks them.
 fn run_all(
     seed: u64,
     n: usize,
@@ -135,7 +136,7 @@ fn run_all(
         damper_torque: &damper_torque,
     };
     let drift_of = Drift { dt: 1e-3, space: &space, turn_orientations: turn };
-    let kicks: [Kick; 3] = [kick_each, if held.is_some() { kick_sse2_holding } else { kick_sse2 }, kick_chunk];
+    let kicks: [Kick; 3] = [kick_each, if held.is_some() { kick_sse2_masked } else { kick_sse2 }, kick_chunk];
     kicks
         .iter()
         .map(|kick| {
@@ -166,7 +167,7 @@ fn the_packed_kick_gives_the_bits_of_the_sphere_by_sphere_kick() {
         let n = 1 + (seed as usize * 7) % 37;
         let passes = [(false, false, false), (true, false, false), (false, true, false), (true, true, true)];
         for ((damped, drift, turn), held) in
-            passes.into_iter().flat_map(|pass| [(pass, None), (pass, Some(3)), (pass, Some(11))])
+            passes.into_iter().flat_map(|pass| [None, Some(1), Some(2), Some(3), Some(11)].map(|held| (pass, held)))
         {
             let outcomes = run_all(seed, n, (damped, drift, turn), None, held);
             let (reference, finite) = &outcomes[0];
@@ -201,6 +202,41 @@ fn a_value_that_is_not_finite_is_reported_by_every_kick() {
             }
             let velocity_y = |chunk: &Chunk| chunk.velocities.iter().map(|v| v.y.is_nan()).collect::<Vec<_>>();
             assert!(outcomes.iter().all(|(chunk, _)| velocity_y(chunk) == velocity_y(&outcomes[0].0)));
+        }
+    }
+}
+
+/// The two largest displacements picked with groups passed over give what inserting each one gives: with and
+/// without a mask of own spheres, with NaNs, ties and values that grow along the chunk (so that many groups
+/// are not passed over).
+#[test]
+fn the_two_largest_passed_over_in_groups_are_the_two_largest() {
+    for seed in 1..200u64 {
+        let mut stream = Stream(seed | 1);
+        let n = (seed as usize * 13) % 97;
+        let start = (seed as usize * 3) % 17;
+        let squared: Vec<f64> = (0..n)
+            .map(|k| match (k as u64 + seed) % 23 {
+                0 if seed % 5 == 0 => f64::NAN,
+                1 => 0.25,
+                _ if seed % 3 == 0 => k as f64 * 1e-3 * (1.5 + stream.next()),
+                _ => (1.0 + stream.next()) * 1e-2,
+            })
+            .collect();
+        let owned: Vec<bool> = (0..start + n).map(|k| !(k as u64 * 5 + seed).is_multiple_of(7)).collect();
+        for mask in [None, Some(&owned[..])] {
+            let initial = if seed % 2 == 0 { (0.0, 0.0) } else { (0.3, 0.2) };
+            let expected = (start..start + n)
+                .zip(&squared)
+                .filter(|(k, _)| mask.is_none_or(|owned| owned[*k]))
+                .fold(initial, |top, (_, squared)| SkinProbe::insert(top, *squared));
+            let found = two_largest(initial, start, &squared, mask);
+            assert_eq!(
+                (found.0.to_bits(), found.1.to_bits()),
+                (expected.0.to_bits(), expected.1.to_bits()),
+                "seed {seed}, n {n}, mask {}",
+                mask.is_some()
+            );
         }
     }
 }
