@@ -188,7 +188,7 @@ impl<C: ContactLaw> Contacts<C> {
     }
 
     /// Rebuilds the list if needed, carrying each surviving pair's history over. `skin_used` is the skin
-    /// the spheres have used since the build if the pass that moved them measured it (a [`SkinProbe`](dem_geometry::SkinProbe) of
+    /// the spheres have used since the build if the pass that moved them measured it (a [`SkinProbe`] of
     /// the same positions and space); otherwise the list measures it here.
     pub(crate) fn update<S: Space, B: BondLaw>(
         &mut self,

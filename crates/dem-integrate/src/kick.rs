@@ -15,7 +15,7 @@
 //! by sphere ([`kick_each`]), with the same bits.
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
-use crate::kick_packed::{Registers, Sse2, kick_masked, kick_packed};
+use crate::kick_packed::{Registers, Sse2, kick_packed};
 use crate::rotation::turn;
 use dem_geometry::Space;
 
@@ -47,8 +47,8 @@ pub(crate) fn kick_chunk<S: Space>(
     kick_in(&Sse2, held, state, loads, work, h, drift)
 }
 
-/// The packed kick in `registers` of a chunk with `held` spheres not integrated alone (none: [`kick_packed`],
-/// else [`kick_masked`]).
+/// The packed kick in `registers` of a chunk with `held` spheres not integrated alone ([`kick_packed`], masked
+/// unless there are none).
 #[inline(always)]
 fn kick_in<R: Registers, S: Space>(
     registers: &R,
@@ -60,9 +60,9 @@ fn kick_in<R: Registers, S: Space>(
     drift: Option<&Drift<'_, S>>,
 ) -> bool {
     if held == 0 {
-        kick_packed(registers, state, loads, work, h, drift)
+        kick_packed::<false, R, S>(registers, state, loads, work, h, drift)
     } else {
-        kick_masked(registers, state, loads, work, h, drift)
+        kick_packed::<true, R, S>(registers, state, loads, work, h, drift)
     }
 }
 

@@ -11,7 +11,7 @@
 //! SSE2 compute the same IEEE-754 products and sums (no fused multiply–add), so the bits are the same on every
 //! x86-64 CPU. Only the test of finiteness differs: it looks at each value's exponent, exact, where the
 //! sphere-by-sphere kick tests a sum that can raise a false alarm. Spheres not integrated alone (a clump's, a
-//! part's ghosts) keep their values by a select per component ([`kick_masked`]).
+//! part's ghosts) keep their values by a select per component ([`kick_packed`] with `MASKED`).
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift, damper_work};
 use crate::rotation::turn;
@@ -19,13 +19,20 @@ use bytemuck::{cast_slice, cast_slice_mut};
 use dem_core::Vec3;
 use dem_geometry::{SkinProbe, Space};
 
-/// [`crate::kick::kick_chunk`] of a chunk whose every inverse mass is nonzero, in passes over the components:
-/// `v += F (h/m)` and `w += T (h/J)` four spheres at a time, then with a drift `x += v dt`, the wrap
-/// ([`Space::wrap_all`]: only groups with a sphere outside the cell are wrapped one by one) and the turn
-/// sphere by sphere, then the test of every value written (exact: no false alarm). The dampers' work is
-/// booked first, from the velocities before the kick, as [`crate::kick::kick_each`] books it.
+/// [`crate::kick::kick_chunk`] in passes over the components: `v += F (h/m)` and `w += T (h/J)` four spheres
+/// at a time, then with a drift `x += v dt`, the wrap ([`Space::wrap_all`]: only groups with a sphere outside
+/// the cell are wrapped one by one) and the turn sphere by sphere, then the test of every value written
+/// (exact: no false alarm). The dampers' work is booked first, from the velocities before the kick, as
+/// [`crate::kick::kick_each`] books it.
+///
+/// `MASKED`, for a chunk in which some spheres have a zero inverse mass (a clump's, a ghost): those are left
+/// exactly as [`crate::kick::kick_each`] leaves them, whatever their loads. The loops compute every sphere's
+/// new values and keep the old ones of those (a select per component, no branch), the wrap and the turn pass
+/// over them, and their dampers' work is 0. The test of finiteness covers them too: their values are a
+/// clump's placement or a ghost's owner's, which were tested there. Without `MASKED` every inverse mass must
+/// be nonzero.
 #[inline(always)]
-pub(crate) fn kick_packed<R: Registers, S: Space>(
+pub(crate) fn kick_packed<const MASKED: bool, R: Registers, S: Space>(
     registers: &R,
     state: &mut ChunkState<'_>,
     loads: &ChunkLoads<'_>,
@@ -33,39 +40,6 @@ pub(crate) fn kick_packed<R: Registers, S: Space>(
     h: f64,
     drift: Option<&Drift<'_, S>>,
 ) -> bool {
-    advance::<false, R, S>(registers, state, loads, work, h, drift);
-    all_written_finite(registers, state, drift.is_some())
-}
-
-/// [`kick_packed`] of a chunk in which some spheres have a zero inverse mass (a clump's, a ghost), which it
-/// leaves exactly as [`crate::kick::kick_each`] leaves them, whatever their loads: the packed loops compute
-/// every sphere's new values and keep the old ones of those (a select per component, no branch), the wrap and
-/// the turn pass over them, and their dampers' work is 0. The test of finiteness covers them too: their values
-/// are a clump's placement or a ghost's owner's, which were tested there.
-#[inline(always)]
-pub(crate) fn kick_masked<R: Registers, S: Space>(
-    registers: &R,
-    state: &mut ChunkState<'_>,
-    loads: &ChunkLoads<'_>,
-    work: &mut [f64],
-    h: f64,
-    drift: Option<&Drift<'_, S>>,
-) -> bool {
-    advance::<true, R, S>(registers, state, loads, work, h, drift);
-    all_written_finite(registers, state, drift.is_some())
-}
-
-/// The packed loops of [`kick_packed`] (`MASKED`: of [`kick_masked`]) over a whole chunk, without the test of
-/// finiteness.
-#[inline(always)]
-fn advance<const MASKED: bool, R: Registers, S: Space>(
-    registers: &R,
-    state: &mut ChunkState<'_>,
-    loads: &ChunkLoads<'_>,
-    work: &mut [f64],
-    h: f64,
-    drift: Option<&Drift<'_, S>>,
-) {
     let n = state.velocities.len();
     let (velocities, angular_velocities) = (&mut state.velocities[..n], &mut state.angular_velocities[..n]);
     let (force, torque) = (&loads.force[..n], &loads.torque[..n]);
@@ -85,25 +59,25 @@ fn advance<const MASKED: bool, R: Registers, S: Space>(
     }
     registers.kick::<MASKED>(cast_slice_mut(velocities), cast_slice(force), inverse_mass, inverse_mass, h);
     registers.kick::<MASKED>(cast_slice_mut(angular_velocities), cast_slice(torque), inverse_inertia, inverse_mass, h);
-    let Some(drift) = drift else {
-        return;
-    };
-    let positions = &mut state.positions[..n];
-    registers.drift::<MASKED>(cast_slice_mut(positions), cast_slice(velocities), inverse_mass, drift.dt);
-    if MASKED {
-        drift.space.wrap_all_where(positions, velocities, |k| inverse_mass[k] != 0.0);
-    } else {
-        drift.space.wrap_all(positions, velocities);
-    }
-    if drift.turn_orientations {
-        for ((q, w), inverse_mass) in
-            state.orientations[..n].iter_mut().zip(angular_velocities.iter()).zip(inverse_mass)
-        {
-            if !MASKED || *inverse_mass != 0.0 {
-                *q = turn(q, w, drift.dt);
+    if let Some(drift) = drift {
+        let positions = &mut state.positions[..n];
+        registers.drift::<MASKED>(cast_slice_mut(positions), cast_slice(velocities), inverse_mass, drift.dt);
+        if MASKED {
+            drift.space.wrap_all_where(positions, velocities, |k| inverse_mass[k] != 0.0);
+        } else {
+            drift.space.wrap_all(positions, velocities);
+        }
+        if drift.turn_orientations {
+            for ((q, w), inverse_mass) in
+                state.orientations[..n].iter_mut().zip(angular_velocities.iter()).zip(inverse_mass)
+            {
+                if !MASKED || *inverse_mass != 0.0 {
+                    *q = turn(q, w, drift.dt);
+                }
             }
         }
     }
+    all_written_finite(registers, state, drift.is_some())
 }
 
 /// Whether the chunk's velocities and angular velocities, and with a drift its positions, are all finite.
@@ -354,18 +328,9 @@ mod avx {
                 _mm256_storeu_pd(work.as_mut_ptr().add(4 * g), booked);
             }
         }
-        let rest = 4 * groups..n;
-        let rest_motion = super::DamperMotion {
-            damper_force: &m.damper_force[rest.clone()],
-            damper_torque: &m.damper_torque[rest.clone()],
-            velocity: &m.velocity[rest.clone()],
-            angular_velocity: &m.angular_velocity[rest.clone()],
-            force: &m.force[rest.clone()],
-            torque: &m.torque[rest.clone()],
-            inverse_mass: &m.inverse_mass[rest.clone()],
-            inverse_inertia: &m.inverse_inertia[rest.clone()],
-        };
-        super::damper_work_each::<MASKED>(&mut work[rest], &rest_motion, h);
+        let rest = 4 * groups;
+        let rest_motion = m.tail(rest);
+        super::damper_work_each::<MASKED>(&mut work[rest..], &rest_motion, h);
     }
 
     /// Four spheres' components `[x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3]` as `[x0..x3], [y0..y3], [z0..z3]`.
@@ -521,6 +486,22 @@ pub(crate) struct DamperMotion<'a> {
     torque: &'a [Vec3],
     inverse_mass: &'a [f64],
     inverse_inertia: &'a [f64],
+}
+
+impl DamperMotion<'_> {
+    /// The same, of the spheres from `first` on.
+    fn tail(&self, first: usize) -> DamperMotion<'_> {
+        DamperMotion {
+            damper_force: &self.damper_force[first..],
+            damper_torque: &self.damper_torque[first..],
+            velocity: &self.velocity[first..],
+            angular_velocity: &self.angular_velocity[first..],
+            force: &self.force[first..],
+            torque: &self.torque[first..],
+            inverse_mass: &self.inverse_mass[first..],
+            inverse_inertia: &self.inverse_inertia[first..],
+        }
+    }
 }
 
 /// [`damper_work`] of every sphere, one at a time. `MASKED`: 0 for a sphere with `m_k = 0` (a select,

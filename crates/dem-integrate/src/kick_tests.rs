@@ -4,7 +4,7 @@
 
 use crate::chunk::{ChunkLoads, ChunkState, Drift};
 use crate::kick::{kick_chunk, kick_each};
-use crate::kick_packed::{Sse2, kick_masked, kick_packed, two_largest};
+use crate::kick_packed::{Sse2, kick_packed, two_largest};
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;
 use dem_geometry::SkinProbe;
@@ -59,24 +59,14 @@ fn same(a: &Chunk, b: &Chunk) -> bool {
 
 type Kick = fn(&mut ChunkState<'_>, &ChunkLoads<'_>, &mut [f64], f64, Option<&Drift<'_, ShearedBox>>) -> bool;
 
-fn kick_sse2(
+fn kick_sse2<const MASKED: bool>(
     state: &mut ChunkState<'_>,
     loads: &ChunkLoads<'_>,
     work: &mut [f64],
     h: f64,
     drift: Option<&Drift<'_, ShearedBox>>,
 ) -> bool {
-    kick_packed(&Sse2, state, loads, work, h, drift)
-}
-
-fn kick_sse2_masked(
-    state: &mut ChunkState<'_>,
-    loads: &ChunkLoads<'_>,
-    work: &mut [f64],
-    h: f64,
-    drift: Option<&Drift<'_, ShearedBox>>,
-) -> bool {
-    kick_masked(&Sse2, state, loads, work, h, drift)
+    kick_packed::<MASKED, _, _>(&Sse2, state, loads, work, h, drift)
 }
 
 /// Every kick on a copy of one chunk of `n` spheres; returns the chunks and what each reported. With `held`,
@@ -136,7 +126,7 @@ fn run_all(
         damper_torque: &damper_torque,
     };
     let drift_of = Drift { dt: 1e-3, space: &space, turn_orientations: turn };
-    let kicks: [Kick; 3] = [kick_each, if held.is_some() { kick_sse2_masked } else { kick_sse2 }, kick_chunk];
+    let kicks: [Kick; 3] = [kick_each, if held.is_some() { kick_sse2::<true> } else { kick_sse2::<false> }, kick_chunk];
     kicks
         .iter()
         .map(|kick| {
