@@ -14,6 +14,9 @@ use rayon::prelude::*;
 /// Spheres handled by one parallel task of the pair search.
 const CHUNK: usize = 256;
 
+/// What one parallel task of the pair search finds: its pairs, and the partners of its sphere of the moment.
+type TaskPairs = (Vec<(u32, u32)>, Vec<u32>);
+
 /// Up to four cells along one axis: `(index, periods away)`.
 struct AxisCells {
     cells: [(usize, i64); 4],
@@ -35,9 +38,15 @@ pub struct CellGrid {
     periodic: [bool; 3],
     shift: f64,
     range: f64,
+    /// Every periodic axis has at least 4 cells, so a range box covers no cell twice ([`CellGrid::rows`]).
+    distinct: bool,
     cell_start: Vec<u32>,
     cell_spheres: Vec<u32>,
     cursor: Vec<u32>,
+    /// The cell of each sphere, from the binning's count to its placement.
+    sphere_cell: Vec<u32>,
+    /// Each parallel task's pairs and one sphere's partners (reused between builds).
+    found: Vec<TaskPairs>,
 }
 
 impl CellGrid {
@@ -98,13 +107,16 @@ impl CellGrid {
         }
         self.shift = space.image_shift();
         self.range = range;
+        self.distinct = (0..3).all(|axis| !self.periodic[axis] || self.counts[axis] >= 4);
 
         let cells = self.counts.iter().product::<usize>();
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
-        for x in positions {
-            let c = self.cell_of(x);
-            self.cell_start[c + 1] += 1;
+        let mut sphere_cell = std::mem::take(&mut self.sphere_cell);
+        sphere_cell.clear();
+        sphere_cell.extend(positions.iter().map(|x| self.cell_of(x) as u32));
+        for &c in &sphere_cell {
+            self.cell_start[c as usize + 1] += 1;
         }
         for c in 0..cells {
             self.cell_start[c + 1] += self.cell_start[c];
@@ -114,17 +126,18 @@ impl CellGrid {
         let mut cursor = std::mem::take(&mut self.cursor);
         cursor.clear();
         cursor.extend_from_slice(&self.cell_start[..cells]);
-        for (i, x) in positions.iter().enumerate() {
-            let c = self.cell_of(x);
+        for (i, &c) in sphere_cell.iter().enumerate() {
+            let c = c as usize;
             self.cell_spheres[cursor[c] as usize] = i as u32;
             cursor[c] += 1;
         }
         self.cursor = cursor;
+        self.sphere_cell = sphere_cell;
         Ok(())
     }
 
     fn axis_index(&self, axis: usize, coordinate: f64) -> i64 {
-        ((coordinate - self.origin[axis]) / self.widths[axis]).floor() as i64
+        floor_to_integer((coordinate - self.origin[axis]) / self.widths[axis])
     }
 
     fn cell_of(&self, x: &Vec3) -> usize {
@@ -162,7 +175,46 @@ impl CellGrid {
     }
 
     /// Calls `visit(j)` once for every sphere `j` in the cells that the range box of `x` covers.
-    fn for_each_candidate(&self, x: &Vec3, mut visit: impl FnMut(u32)) {
+    fn for_each_candidate(&self, x: &Vec3, visit: impl FnMut(u32)) {
+        if self.distinct { self.rows(x, visit) } else { self.deduplicated_cells(x, visit) }
+    }
+
+    /// [`CellGrid::for_each_candidate`] when no cell can be covered twice: the cells of one x row are
+    /// consecutive in the binning, so each row's spheres are one slice (two where the row wraps), found with
+    /// two lookups instead of two per cell.
+    fn rows(&self, x: &Vec3, mut visit: impl FnMut(u32)) {
+        let c = self.range;
+        let n = self.counts[0] as i64;
+        let ys = self.axis_cells(1, x.y - c, x.y + c);
+        let zs = self.axis_cells(2, x.z - c, x.z + c);
+        for &(cy, crossing) in ys.as_slice() {
+            // Partners beyond the y boundary are images shifted by `crossing * s` in x.
+            let offset = crossing as f64 * self.shift;
+            let first = self.axis_index(0, x.x - c - offset);
+            let last = self.axis_index(0, x.x + c - offset).min(first.saturating_add(3));
+            // The row's cells as at most two runs `[a, b)` of indices along x.
+            let runs = if self.periodic[0] {
+                let (a, b) = (first.rem_euclid(n), last.rem_euclid(n));
+                if a <= b && last - first < n { [(a, b + 1), (0, 0)] } else { [(a, n), (0, b + 1)] }
+            } else {
+                [(first.clamp(0, n), last.saturating_add(1).clamp(0, n)), (0, 0)]
+            };
+            for &(cz, _) in zs.as_slice() {
+                let row = self.flat([0, cy, cz]);
+                for (a, b) in runs {
+                    if a < b {
+                        let (start, end) =
+                            (self.cell_start[row + a as usize] as usize, self.cell_start[row + b as usize] as usize);
+                        self.cell_spheres[start..end].iter().for_each(|&j| visit(j));
+                    }
+                }
+            }
+        }
+    }
+
+    /// [`CellGrid::for_each_candidate`] in a grid with a periodic axis of fewer than 4 cells, where a range box
+    /// can cover a cell twice: the cells are listed, sorted and visited once each.
+    fn deduplicated_cells(&self, x: &Vec3, mut visit: impl FnMut(u32)) {
         let c = self.range;
         let mut cells = [0usize; 64];
         let mut found = 0;
@@ -196,7 +248,7 @@ impl CellGrid {
     /// `may_touch(i, j)`, ordered by `i` then `j`. The grid must have been built with
     /// `range >= 2 max(r) + margin`. Parallel, and the same output for any number of threads.
     pub fn pairs_within<S: Space>(
-        &self,
+        &mut self,
         space: &S,
         positions: &[Vec3],
         radii: &[f64],
@@ -205,31 +257,45 @@ impl CellGrid {
         out: &mut Vec<(u32, u32)>,
     ) {
         let chunks = positions.len().div_ceil(CHUNK);
-        let found: Vec<Vec<(u32, u32)>> = (0..chunks)
-            .into_par_iter()
-            .map(|chunk| {
-                let mut pairs = Vec::new();
-                let mut partners = Vec::new();
-                for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(positions.len()) {
-                    partners.clear();
-                    self.for_each_candidate(&positions[i], |j| {
-                        let j = j as usize;
-                        if j > i && may_touch(i, j) {
-                            let reach = radii[i] + radii[j] + margin;
-                            if space.displacement(&positions[i], &positions[j]).norm_squared() < reach * reach {
-                                partners.push(j as u32);
-                            }
+        let mut found = std::mem::take(&mut self.found);
+        found.resize_with(chunks, Default::default);
+        let grid = &*self;
+        found[..chunks].par_iter_mut().enumerate().for_each(|(chunk, (pairs, partners))| {
+            pairs.clear();
+            for i in chunk * CHUNK..((chunk + 1) * CHUNK).min(positions.len()) {
+                partners.clear();
+                grid.for_each_candidate(&positions[i], |j| {
+                    let j = j as usize;
+                    if j > i {
+                        // The distance first: `may_touch` looks up bodies and bonds, and most candidates
+                        // are out of reach.
+                        let reach = radii[i] + radii[j] + margin;
+                        if space.displacement(&positions[i], &positions[j]).norm_squared() < reach * reach
+                            && may_touch(i, j)
+                        {
+                            partners.push(j as u32);
                         }
-                    });
-                    partners.sort_unstable();
-                    pairs.extend(partners.iter().map(|&j| (i as u32, j)));
-                }
-                pairs
-            })
-            .collect();
+                    }
+                });
+                partners.sort_unstable();
+                pairs.extend(partners.iter().map(|&j| (i as u32, j)));
+            }
+        });
         out.clear();
-        out.extend(found.into_iter().flatten());
+        for (pairs, _) in &found[..chunks] {
+            out.extend_from_slice(pairs);
+        }
+        self.found = found;
     }
+}
+
+/// `t.floor() as i64` without the library call that `floor` is on baseline x86-64 (no SSE4.1 `roundsd`):
+/// truncation, one less where it rounded up (a negative fraction). The same value for every `t`, the
+/// saturation of `as` past `i64`'s range included (NaN: 0, as `floor(NaN) as i64`).
+#[inline]
+pub(crate) fn floor_to_integer(t: f64) -> i64 {
+    let truncated = t as i64;
+    if (truncated as f64) > t { truncated.saturating_sub(1) } else { truncated }
 }
 
 /// The reference answer: every pair `(i, j)`, `i < j`, with `|d_ij| < r_i + r_j + margin` and
@@ -251,4 +317,41 @@ pub fn brute_force_pairs<S: Space>(
         }
     }
     pairs
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_to_integer;
+    use proptest::prelude::*;
+
+    #[test]
+    fn the_floor_without_the_library_is_the_floor_at_the_edges() {
+        let edges = [
+            0.0,
+            -0.0,
+            0.5,
+            -0.5,
+            -1.0,
+            1.0 - f64::EPSILON,
+            -f64::MIN_POSITIVE,
+            9.223_372_036_854_775e18,
+            -9.223_372_036_854_775e18,
+            1e300,
+            -1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for t in edges {
+            assert_eq!(floor_to_integer(t), t.floor() as i64, "t = {t:e}");
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn the_floor_without_the_library_is_the_floor(t in prop::num::f64::ANY, scale in -60i32..70) {
+            let t = t * 2f64.powi(scale);
+            prop_assert_eq!(floor_to_integer(t), t.floor() as i64);
+        }
+    }
 }
