@@ -38,8 +38,6 @@ pub struct CellGrid {
     periodic: [bool; 3],
     shift: f64,
     range: f64,
-    /// Every periodic axis has at least 4 cells, so a range box covers no cell twice ([`CellGrid::rows`]).
-    distinct: bool,
     cell_start: Vec<u32>,
     cell_spheres: Vec<u32>,
     cursor: Vec<u32>,
@@ -107,7 +105,6 @@ impl CellGrid {
         }
         self.shift = space.image_shift();
         self.range = range;
-        self.distinct = (0..3).all(|axis| !self.periodic[axis] || self.counts[axis] >= 4);
 
         let cells = self.counts.iter().product::<usize>();
         self.cell_start.clear();
@@ -176,7 +173,13 @@ impl CellGrid {
 
     /// Calls `visit(j)` once for every sphere `j` in the cells that the range box of `x` covers.
     fn for_each_candidate(&self, x: &Vec3, visit: impl FnMut(u32)) {
-        if self.distinct { self.rows(x, visit) } else { self.deduplicated_cells(x, visit) }
+        if self.covers_no_cell_twice() { self.rows(x, visit) } else { self.deduplicated_cells(x, visit) }
+    }
+
+    /// Whether every periodic axis has at least 4 cells, so that a range box (at most 4 cells along an axis)
+    /// covers no cell twice.
+    fn covers_no_cell_twice(&self) -> bool {
+        (0..3).all(|axis| !self.periodic[axis] || self.counts[axis] >= 4)
     }
 
     /// [`CellGrid::for_each_candidate`] when no cell can be covered twice: the cells of one x row are
@@ -192,10 +195,11 @@ impl CellGrid {
             let offset = crossing as f64 * self.shift;
             let first = self.axis_index(0, x.x - c - offset);
             let last = self.axis_index(0, x.x + c - offset).min(first.saturating_add(3));
-            // The row's cells as at most two runs `[a, b)` of indices along x.
+            // The row's cells as at most two runs `[a, b)` of indices along x (`last - first < 4 <= n`: a
+            // periodic row wraps at most once).
             let runs = if self.periodic[0] {
                 let (a, b) = (first.rem_euclid(n), last.rem_euclid(n));
-                if a <= b && last - first < n { [(a, b + 1), (0, 0)] } else { [(a, n), (0, b + 1)] }
+                if a <= b { [(a, b + 1), (0, 0)] } else { [(a, n), (0, b + 1)] }
             } else {
                 [(first.clamp(0, n), last.saturating_add(1).clamp(0, n)), (0, 0)]
             };

@@ -107,11 +107,6 @@ impl VerletList {
         self.skin_used(space, positions) >= self.skin
     }
 
-    /// [`VerletList::needs_rebuild`] judged by the spheres marked in `watched` ([`VerletList::skin_used_of`]).
-    pub fn needs_rebuild_of<S: Space>(&self, space: &S, positions: &[Vec3], watched: &[bool]) -> bool {
-        self.skin_used_of(space, positions, watched) >= self.skin
-    }
-
     /// The pair search range for spheres of `radii`: the largest pair's contact distance plus the skin, m.
     pub fn range(&self, radii: &[f64]) -> f64 {
         2.0 * radii.iter().copied().fold(0.0, f64::max) + self.skin

@@ -243,12 +243,7 @@ mod avx {
             unsafe {
                 let scale = spread(_mm256_mul_pd(h4, _mm256_loadu_pd(inverse.as_ptr().add(4 * g))));
                 let moved = spread(_mm256_cmp_pd::<_CMP_NEQ_UQ>(_mm256_loadu_pd(m.as_ptr().add(4 * g)), zero));
-                for r in 0..3 {
-                    let at = 12 * g + 4 * r;
-                    let old = _mm256_loadu_pd(values.as_ptr().add(at));
-                    let kicked = _mm256_add_pd(old, _mm256_mul_pd(_mm256_loadu_pd(loads.as_ptr().add(at)), scale[r]));
-                    _mm256_storeu_pd(values.as_mut_ptr().add(at), opaque(_mm256_blendv_pd(old, kicked, moved[r])));
-                }
+                add_scaled_where_moved(values.as_mut_ptr().add(12 * g), loads.as_ptr().add(12 * g), scale, moved);
             }
         }
         let rest = 4 * groups..inverse.len();
@@ -259,6 +254,26 @@ mod avx {
             &m[rest],
             h,
         );
+    }
+
+    /// Four spheres' twelve components at `values`: `u + l s` where `moved`, `u` (its bits) elsewhere, in the
+    /// registers [`spread`] lays out (the kick's `s = h/m` per sphere, the drift's `dt`). The blended value
+    /// goes through [`opaque`] to its store.
+    ///
+    /// # Safety
+    /// Twelve doubles must be readable and writable at `values` and readable at `loads` (the callers check
+    /// their slices' lengths once for all groups, so that the loop has no test per group).
+    #[target_feature(enable = "avx")]
+    #[inline]
+    unsafe fn add_scaled_where_moved(values: *mut f64, loads: *const f64, scale: [__m256d; 3], moved: [__m256d; 3]) {
+        for r in 0..3 {
+            // SAFETY: the caller's promise covers the four values from `4 r`.
+            unsafe {
+                let old = _mm256_loadu_pd(values.add(4 * r));
+                let new = _mm256_add_pd(old, _mm256_mul_pd(_mm256_loadu_pd(loads.add(4 * r)), scale[r]));
+                _mm256_storeu_pd(values.add(4 * r), opaque(_mm256_blendv_pd(old, new, moved[r])));
+            }
+        }
     }
 
     /// [`super::drift_components`]`::<true>` in AVX registers, four spheres at a time.
@@ -272,12 +287,12 @@ mod avx {
             // SAFETY: the assert above keeps every load and store inside the slices.
             unsafe {
                 let moved = spread(_mm256_cmp_pd::<_CMP_NEQ_UQ>(_mm256_loadu_pd(m.as_ptr().add(4 * g)), zero));
-                for (r, moved) in moved.into_iter().enumerate() {
-                    let at = 12 * g + 4 * r;
-                    let old = _mm256_loadu_pd(positions.as_ptr().add(at));
-                    let drifted = _mm256_add_pd(old, _mm256_mul_pd(_mm256_loadu_pd(velocities.as_ptr().add(at)), dt4));
-                    _mm256_storeu_pd(positions.as_mut_ptr().add(at), opaque(_mm256_blendv_pd(old, drifted, moved)));
-                }
+                add_scaled_where_moved(
+                    positions.as_mut_ptr().add(12 * g),
+                    velocities.as_ptr().add(12 * g),
+                    [dt4; 3],
+                    moved,
+                );
             }
         }
         super::drift_components::<true>(
