@@ -16,7 +16,7 @@
 use crate::bond_centre::ElasticLoads;
 use crate::potyondy_cundall_state::PotyondyCundallState;
 use crate::{BlockVec3, BondKinematics, BondProperties, BondResponse, KinematicsBlock, ResponseBlock};
-use dem_core::{LaneVec3, Lanes, sin_cos};
+use dem_core::{LaneVec3, Lanes, lane_sin_cos};
 
 /// Bonds per kernel call.
 pub const LANES: usize = 4;
@@ -121,22 +121,6 @@ fn spin(v: V, axis: &V, cos: L, sin: L) -> V {
 #[inline(always)]
 fn perpendicular(v: V, axis: &V) -> V {
     v - axis.scale(v.dot(axis))
-}
-
-/// `(sin phi, cos phi)` in every lane, as [`sin_cos`] gives it: its series below 1e-3 rad in lanes, else the
-/// scalar function lane by lane.
-#[inline(always)]
-fn lane_sin_cos(phi: L) -> (L, L) {
-    if phi.all(|p| p.abs() < 1e-3) {
-        let one = L::splat(1.0);
-        let p2 = phi * phi;
-        let sin = phi * (one - p2 * L::splat(1.0 / 6.0) * (one - p2 * L::splat(1.0 / 20.0)));
-        let cos = one - p2 * L::splat(0.5) * (one - p2 * L::splat(1.0 / 12.0));
-        (sin, cos)
-    } else {
-        let pairs: [(f64, f64); LANES] = std::array::from_fn(|k| sin_cos(phi.0[k]));
-        (L::from_fn(|k| pairs[k].0), L::from_fn(|k| pairs[k].1))
-    }
 }
 
 /// Bonds `start..start + LANES` of the block (`properties` and `states` are theirs alone).

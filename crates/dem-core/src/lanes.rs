@@ -8,7 +8,7 @@
 //! instructions (two doubles per SSE2 register, four per AVX register): the arithmetic is the same whatever
 //! the register width, which is why the same binary gives the same bits on every x86-64 CPU.
 
-use crate::Vec3;
+use crate::{Vec3, sin_cos};
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub};
 
 /// `N` doubles, one per lane.
@@ -82,6 +82,22 @@ impl<const N: usize> Neg for Lanes<N> {
             *value = -*value;
         }
         Self(out)
+    }
+}
+
+/// `(sin phi, cos phi)` in every lane, as [`sin_cos`] gives it: its series below 1e-3 rad in lanes (the
+/// same operations in the same order), else the scalar function lane by lane.
+#[inline(always)]
+pub fn lane_sin_cos<const N: usize>(phi: Lanes<N>) -> (Lanes<N>, Lanes<N>) {
+    if phi.all(|p| p.abs() < 1e-3) {
+        let one = Lanes::splat(1.0);
+        let p2 = phi * phi;
+        let sin = phi * (one - p2 * Lanes::splat(1.0 / 6.0) * (one - p2 * Lanes::splat(1.0 / 20.0)));
+        let cos = one - p2 * Lanes::splat(0.5) * (one - p2 * Lanes::splat(1.0 / 12.0));
+        (sin, cos)
+    } else {
+        let pairs: [(f64, f64); N] = std::array::from_fn(|k| sin_cos(phi.0[k]));
+        (Lanes::from_fn(|k| pairs[k].0), Lanes::from_fn(|k| pairs[k].1))
     }
 }
 

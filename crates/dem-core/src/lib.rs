@@ -12,7 +12,7 @@ pub mod spheres;
 pub use bodies::{Bodies, Body, BodyKind};
 pub use exact_accumulator::ExactAccumulator;
 pub use exact_sum::ExactSum;
-pub use lanes::{LaneVec3, Lanes};
+pub use lanes::{LaneVec3, Lanes, lane_sin_cos};
 pub use material::{BondMaterial, ContactMaterial, MaterialError, SphereMaterial};
 pub use spheres::Spheres;
 

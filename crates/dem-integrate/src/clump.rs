@@ -10,6 +10,7 @@
 //! velocity) are interleaved ([`crate::rotation::free_rotor_lanes`]), and the branch vectors `q o_s` turned
 //! for the drift's placement are kept for the gather and the placement after the kick.
 
+use crate::clump_lanes::{GroupContext, LANES, Registers, as_lanes};
 use crate::rotation::free_rotor_lanes;
 use crate::tasks::{Task, Tasks};
 use crate::world::{World, velocity_in_body_image};
@@ -38,12 +39,12 @@ pub struct Clump {
     pub velocity: Vec3,
     /// Angular momentum about the centre of mass, world frame, kg m²/s.
     pub angular_momentum: Vec3,
-    offsets: Vec<Vec3>,
-    sphere_orientations: Vec<Quat>,
-    force: Vec3,
-    torque: Vec3,
+    pub(crate) offsets: Vec<Vec3>,
+    pub(crate) sphere_orientations: Vec<Quat>,
+    pub(crate) force: Vec3,
+    pub(crate) torque: Vec3,
     #[serde(skip)]
-    turned: Turned,
+    pub(crate) turned: Turned,
 }
 
 /// The branch vectors `q o_s` of a clump's last placement of positions, and the bits of the orientation `q`
@@ -51,7 +52,7 @@ pub struct Clump {
 /// orientation unchanged and take them from here instead of turning every offset again: the same bits.
 /// Anything else (a clump just read from a file, an orientation set from outside) turns them afresh.
 #[derive(Clone, Debug, Default)]
-struct Turned {
+pub(crate) struct Turned {
     orientation: Option<[u64; 4]>,
     branch_vectors: Vec<Vec3>,
 }
@@ -64,6 +65,25 @@ impl PartialEq for Turned {
 }
 
 impl Clump {
+    /// A clump of no spheres at rest, for tests to fill in.
+    #[cfg(test)]
+    pub(crate) fn default_for_tests() -> Self {
+        Self {
+            body: 0,
+            mass: 1.0,
+            principal_inertia: Vec3::repeat(1.0),
+            orientation: Quat::identity(),
+            centre: Vec3::zeros(),
+            velocity: Vec3::zeros(),
+            angular_momentum: Vec3::zeros(),
+            offsets: Vec::new(),
+            sphere_orientations: Vec::new(),
+            force: Vec3::zeros(),
+            torque: Vec3::zeros(),
+            turned: Turned::default(),
+        }
+    }
+
     /// The clump of body `b`, taking its mass distribution and its spheres' present motion (velocities in
     /// the y-image of the body's first sphere, as for [`World::body_velocity`], so that a rod straddling
     /// the sliding boundary of a sheared box keeps its motion).
@@ -109,14 +129,17 @@ impl Clump {
 
     /// Makes the memo hold the branch vectors `q o_s` of the present orientation, turning the offsets only
     /// if it holds another's.
-    fn turn_offsets(&mut self) {
-        let bits = Some(self.orientation.coords.map(f64::to_bits).into());
-        if self.turned.orientation != bits {
+    pub(crate) fn turn_offsets(&mut self) {
+        if self.turned.orientation != self.orientation_bits() {
             let rotation = self.orientation.to_rotation_matrix();
             self.turned.branch_vectors.clear();
             self.turned.branch_vectors.extend(self.offsets.iter().map(|offset| rotation * offset));
-            self.turned.orientation = bits;
+            self.turned.orientation = self.orientation_bits();
         }
+    }
+
+    fn orientation_bits(&self) -> Option<[u64; 4]> {
+        Some(self.orientation.coords.map(f64::to_bits).into())
     }
 
     /// Number of spheres the clump places.
@@ -137,7 +160,7 @@ impl Clump {
 
     /// Sums the loads on the clump's spheres (`force`, `torque`: every sphere's; the clump's start at
     /// `first`) into a force and a torque about the centre of mass.
-    fn gather(&mut self, first: usize, force: &[Vec3], torque: &[Vec3]) {
+    pub(crate) fn gather(&mut self, first: usize, force: &[Vec3], torque: &[Vec3]) {
         let (mut total_force, mut total_torque) = (Vec3::zeros(), Vec3::zeros());
         self.turn_offsets();
         for (k, branch_vector) in self.turned.branch_vectors.iter().enumerate() {
@@ -147,13 +170,13 @@ impl Clump {
         (self.force, self.torque) = (total_force, total_torque);
     }
 
-    fn kick(&mut self, h: f64) {
+    pub(crate) fn kick(&mut self, h: f64) {
         self.velocity += self.force / self.mass * h;
         self.angular_momentum += self.torque * h;
     }
 
     /// The centre's part of the drift, `X += V dt`, wrapped into the cell (the turn is [`turn_clumps`]).
-    fn drift_centre<S: Space>(&mut self, space: &S, dt: f64) {
+    pub(crate) fn drift_centre<S: Space>(&mut self, space: &S, dt: f64) {
         self.centre += self.velocity * dt;
         space.wrap(&mut self.centre, &mut self.velocity);
     }
@@ -164,7 +187,7 @@ impl Clump {
     /// written; orientations are written only when something reads them). `spheres` is a view of the sphere
     /// arrays whose index 0 is sphere `first`; `w` is the clump's angular velocity. Returns whether
     /// everything placed is finite.
-    fn place<S: Space>(
+    pub(crate) fn place<S: Space>(
         &mut self,
         space: &S,
         first: usize,
@@ -200,7 +223,7 @@ impl Clump {
 /// The rotation about the principal axes in a step, for a group of clumps: the free rotor of each
 /// ([`free_rotor_lanes`]), [`LANES`] clumps interleaved (a shorter group one by one). The bits are those of
 /// one clump at a time.
-fn turn_clumps(group: &mut [Clump], dt: f64) {
+pub(crate) fn turn_clumps(group: &mut [Clump], dt: f64) {
     match <&mut [Clump; LANES]>::try_from(&mut *group) {
         Ok(lanes) => turn_lanes(lanes, dt),
         Err(_) => group.iter_mut().for_each(|clump| turn_lanes(std::array::from_mut(clump), dt)),
@@ -218,15 +241,11 @@ fn turn_lanes<const N: usize>(clumps: &mut [Clump; N], dt: f64) {
     }
 }
 
-/// Clumps whose scalar work (kick, turn, angular velocity) is interleaved: each clump's is a chain of dependent
-/// operations, and independent clumps side by side fill its waits.
-const LANES: usize = 4;
-
 /// What [`Clump::place`] writes besides the spheres' velocities.
 #[derive(Clone, Copy)]
-struct Placed {
-    positions: bool,
-    orientations: bool,
+pub(crate) struct Placed {
+    pub(crate) positions: bool,
+    pub(crate) orientations: bool,
 }
 
 /// Which half of a step [`Clumps::update`] does.
@@ -238,7 +257,7 @@ enum HalfStep {
 }
 
 /// The sphere arrays a clump writes when it places its spheres: `((x, v), (w, q))`.
-type SphereStateMut<'a> = ((&'a mut [Vec3], &'a mut [Vec3]), (&'a mut [Vec3], &'a mut [Quat]));
+pub(crate) type SphereStateMut<'a> = ((&'a mut [Vec3], &'a mut [Vec3]), (&'a mut [Vec3], &'a mut [Quat]));
 
 /// Clumps per parallel task.
 const CLUMP_GRAIN: usize = 64;
@@ -326,11 +345,38 @@ impl Clumps {
             (&mut spheres.position[..], &mut spheres.velocity[..]),
             (&mut spheres.angular_velocity[..], &mut spheres.orientation[..]),
         );
+        let registers = Registers::detect();
+        let lengths = space.periodic_lengths();
+        let lower = Vec3::from_fn(|c, _| if lengths[c].is_some() { 0.0 } else { f64::NEG_INFINITY });
+        let upper = Vec3::from_fn(|c, _| lengths[c].unwrap_or(f64::INFINITY));
         let work = |task: &Task, view: SphereStateMut<'_>, clumps: &mut [Clump], finite: &mut bool| {
             let mut view = view;
             *finite = true;
             for group in clumps.chunks_mut(LANES) {
                 let first = |clump: &Clump| bodies.list[clump.body].first;
+                let context = |lanes: &[Clump; LANES]| {
+                    let global: [usize; LANES] = std::array::from_fn(|l| first(&lanes[l]));
+                    let first = global.map(|s| s - task.first_sphere);
+                    (GroupContext { space, lower, upper, first, count: lanes[0].sphere_count() }, global)
+                };
+                let in_lanes = match (half, as_lanes(group)) {
+                    (HalfStep::First { h, dt, orientations }, Some(lanes)) => {
+                        let (context, _) = context(lanes);
+                        let placed = Placed { positions: true, orientations };
+                        Some(registers.first_half(lanes, &context, reborrow(&mut view), (h, dt), placed))
+                    }
+                    (HalfStep::Second { h }, Some(lanes)) => {
+                        let (context, global) = context(lanes);
+                        let loads = ((&force[..], &torque[..]), global);
+                        Some(registers.second_half(lanes, &context, reborrow(&mut view), loads, h))
+                    }
+                    // The placement at the start, and a group of fewer or unequal clumps, go clump by clump.
+                    (HalfStep::Place, _) | (_, None) => None,
+                };
+                if let Some(lanes_finite) = in_lanes {
+                    *finite &= lanes_finite;
+                    continue;
+                }
                 let placed = match half {
                     HalfStep::First { h, dt, orientations } => {
                         for clump in group.iter_mut() {

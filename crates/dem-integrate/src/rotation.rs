@@ -47,7 +47,7 @@ pub fn free_rotor_step(orientation: &mut Quat, momentum: &mut Vec3, inertia: &Ve
 }
 
 /// The sub-rotations of the splitting: principal axis and fraction of the step.
-const SPLITTING: [(usize, f64); 5] = [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)];
+pub(crate) const SPLITTING: [(usize, f64); 5] = [(0, 0.5), (1, 0.5), (2, 1.0), (1, 0.5), (0, 0.5)];
 
 /// [`free_rotor_step`] for `N` bodies at once (lane `l`: `orientations[l]`, `momenta[l]`, `inertia[l]`).
 /// Each lane gets exactly the operations of a step of its own, so the bits do not depend on `N` or on the
