@@ -10,7 +10,8 @@
 //! clump by clump, and end to end by the engine's digests). What leaves the lanes, clump by clump: a rotor
 //! angle outside the series of [`lane_sin_cos`], the wrap of the centres, of spheres not inside the primary
 //! cell (and of non-finite ones), and the orientations of spheres (written only when a law reads them). The
-//! lanes keep no memo of branch vectors: the gather turns the offsets again, in lanes, for fewer stores.
+//! lanes keep no memo of branch vectors between the halves: the gather turns the offsets again, in lanes, and
+//! keeps them for the placement that follows it.
 
 use crate::clump::{Clump, Placed, SphereStateMut};
 use crate::rotation::SPLITTING;
@@ -199,7 +200,7 @@ pub(crate) fn first_half<S: Space>(
         clump.angular_momentum = momentum.lane(l);
     }
     let w = angular_velocity(&q, &momentum, &inertia);
-    place(clumps, context, spheres, placed, &q, &w)
+    place(clumps, context, spheres, placed, (&q, None), &w)
 }
 
 /// The second half of a step for a group: the loads gathered from the spheres (`loads`, indexed as the
@@ -216,11 +217,18 @@ pub(crate) fn second_half<S: Space>(
     let q = LaneQuat::of(clumps);
     let rows = q.rotation_rows();
     let (forces, torques) = loads;
-    let (mut force, mut torque) = (V::from_fn(|_| Vec3::zeros()), V::from_fn(|_| Vec3::zeros()));
+    let zero = V::from_fn(|_| Vec3::zeros());
+    let (mut force, mut torque) = (zero, zero);
+    // The branch vectors, kept for the placement below (same orientation) where a group's clumps are small.
+    let mut branch_vectors = [zero; KEPT];
+    let offsets = offsets_of(clumps, context.count);
     for k in 0..context.count {
         let f = V::from_fn(|l| forces[first_global[l] + k]);
         let t = V::from_fn(|l| torques[first_global[l] + k]);
-        let b = apply(&rows, &V::from_fn(|l| clumps[l].offsets[k]));
+        let b = apply(&rows, &V::from_fn(|l| offsets[l][k]));
+        if let Some(kept) = branch_vectors.get_mut(k) {
+            *kept = b;
+        }
         force = force + f;
         torque = torque + (b.cross(&f) + t);
     }
@@ -232,21 +240,33 @@ pub(crate) fn second_half<S: Space>(
         (clump.velocity, clump.angular_momentum) = (velocity.lane(l), momentum.lane(l));
     }
     let w = angular_velocity(&q, &momentum, &V::from_fn(|l| clumps[l].principal_inertia));
-    place(clumps, context, spheres, Placed { positions: false, orientations: false }, &q, &w)
+    let kept = branch_vectors.get(..context.count);
+    place(clumps, context, spheres, Placed { positions: false, orientations: false }, (&q, kept), &w)
 }
 
-/// Places the spheres of a group rigidly on its clumps (orientations `q`, angular velocities `w`), sphere `k`
-/// of every clump at once: as [`Clump::place`] does for each clump.
+/// Spheres per clump up to which [`second_half`] keeps the branch vectors of its gather for its placement.
+const KEPT: usize = 8;
+
+/// Each clump's offsets, `count` of them (so that indexing below `count` needs no test).
+#[inline(always)]
+fn offsets_of(clumps: &[Clump; LANES], count: usize) -> [&[Vec3]; LANES] {
+    std::array::from_fn(|l| &clumps[l].offsets[..count])
+}
+
+/// Places the spheres of a group rigidly on its clumps (orientations `q`, angular velocities `w`; the branch
+/// vectors `q o_s` where given, else turned here), sphere `k` of every clump at once: as [`Clump::place`] does
+/// for each clump.
 #[inline(always)]
 fn place<S: Space>(
     clumps: &[Clump; LANES],
     context: &GroupContext<'_, S>,
     spheres: SphereStateMut<'_>,
     placed: Placed,
-    q: &LaneQuat,
+    (q, branch_vectors): (&LaneQuat, Option<&[V]>),
     w: &V,
 ) -> bool {
     let rows = q.rotation_rows();
+    let offsets = offsets_of(clumps, context.count);
     let ((position, velocity), (angular_velocity, orientation)) = spheres;
     let centre = V::from_fn(|l| clumps[l].centre);
     let linear_velocity = V::from_fn(|l| clumps[l].velocity);
@@ -254,7 +274,10 @@ fn place<S: Space>(
     // Finite in one test without branches: a sum of finite values is finite unless it overflows.
     let mut sum = w.x + w.y + w.z;
     for k in 0..context.count {
-        let b = apply(&rows, &V::from_fn(|l| clumps[l].offsets[k]));
+        let b = match branch_vectors {
+            Some(kept) => kept[k],
+            None => apply(&rows, &V::from_fn(|l| offsets[l][k])),
+        };
         let mut x = centre + b;
         let mut v = linear_velocity + w.cross(&b);
         let inside = |l: usize| {

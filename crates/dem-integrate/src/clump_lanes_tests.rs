@@ -170,11 +170,12 @@ fn check(seed: u64, count: usize, spin: f64, orientations: bool, poison: Poison)
 proptest! {
     /// Spins from tiny (every rotor angle in the series) to large (angles of order 1 rad, the library's sine
     /// for some lanes); clumps placed anywhere in a sheared box, so that spheres cross every face, the
-    /// sliding one included; and now and then a non-finite load, which each must report.
+    /// sliding one included; clumps of up to and beyond the spheres whose branch vectors the second half
+    /// keeps; and now and then a non-finite load, which each must report.
     #[test]
     fn each_lane_gives_its_clump_the_scalar_bits(
         seed in any::<u64>(),
-        count in 2usize..8,
+        count in 2usize..12,
         spin in prop_oneof![1e-12..1e-9f64, 1e-6..1e-4f64],
         orientations in any::<bool>(),
         poison in prop_oneof![
