@@ -4,26 +4,10 @@
 
 use super::{GroupContext, LANES, Loads, first_half, second_half};
 use crate::clump::{Clump, Placed, SphereStateMut, Turned, turn_clumps};
+use crate::test_stream::Stream;
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;
 use proptest::prelude::*;
-
-/// A reproducible stream of doubles in [-1, 1) (xorshift64*).
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        bits as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
-    fn vec(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.next(), self.next(), self.next()) * scale
-    }
-}
 
 const LENGTHS: [f64; 3] = [1.0, 0.8, 0.6];
 
@@ -131,8 +115,8 @@ fn check(seed: u64, count: usize, spin: f64, orientations: bool, poison: Poison)
     let mut stream = Stream(seed | 1);
     let clumps: [Clump; LANES] = std::array::from_fn(|_| clump(&mut stream, count, spin));
     let n = LANES * count;
-    let mut forces: Vec<Vec3> = (0..n).map(|_| stream.vec(1e-2)).collect();
-    let mut torques: Vec<Vec3> = (0..n).map(|_| stream.vec(1e-4)).collect();
+    let mut forces = stream.vecs(n, 1e-2);
+    let mut torques = stream.vecs(n, 1e-4);
     match poison {
         Poison::None => {}
         Poison::NanForce(s) => forces[s % n].y = f64::NAN,

@@ -5,30 +5,10 @@
 use crate::chunk::{ChunkLoads, ChunkState, Drift};
 use crate::kick::{kick_chunk, kick_each};
 use crate::kick_packed::{Sse2, kick_packed, two_largest};
+use crate::test_stream::Stream;
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;
 use dem_geometry::SkinProbe;
-
-/// A reproducible stream of doubles in [-1, 1) (xorshift64*).
-struct Stream(u64);
-
-impl Stream {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let bits = self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11;
-        bits as f64 / (1u64 << 52) as f64 - 1.0
-    }
-
-    fn vec(&mut self, scale: f64) -> Vec3 {
-        Vec3::new(self.next(), self.next(), self.next()) * scale
-    }
-
-    fn vecs(&mut self, n: usize, scale: f64) -> Vec<Vec3> {
-        (0..n).map(|_| self.vec(scale)).collect()
-    }
-}
 
 struct Chunk {
     velocities: Vec<Vec3>,

@@ -32,6 +32,8 @@ pub mod phases;
 pub mod rotation;
 pub mod stepper;
 mod tasks;
+#[cfg(test)]
+mod test_stream;
 pub mod timestep;
 pub mod wall_load;
 pub mod wall_state;
