@@ -14,7 +14,6 @@ pub mod bonds;
 pub mod checkpoint;
 mod chunk;
 pub mod clump;
-mod clump_lanes;
 pub mod contacts;
 mod damper_work;
 pub mod domain;

@@ -1,9 +1,9 @@
-//! The clumps' lanes ([`super`]) against the clump-by-clump code of [`crate::clump`], bit for bit: every
+//! The clumps' lanes ([`super`]) against the clump-by-clump code of [`crate::clump::body`], bit for bit: every
 //! field of every clump (its memo of branch vectors aside: not state) and every sphere state they write, for both
 //! halves of a step, in SSE2 and (where the CPU has it) AVX registers.
 
 use super::{GroupContext, LANES, Loads, first_half, second_half};
-use crate::clump::{Clump, Placed, SphereStateMut, Turned, turn_clumps};
+use crate::clump::body::{Clump, Placed, SphereStateMut, Turned, turn_clumps};
 use crate::test_stream::Stream;
 use dem_core::{Quat, Vec3};
 use dem_geometry::ShearedBox;

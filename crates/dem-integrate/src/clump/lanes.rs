@@ -1,7 +1,7 @@
 //! Rigid clumps [`LANES`] at a time, in SIMD lanes across clumps: the half kick `V += F/M h`, `L += T h`, the
 //! free rotor, the angular velocity `w = q (I^-1 q^-1 L)`, the branch vectors `b_s = q o_s`, the gather
 //! `F = sum f_s`, `T = sum (b_s x f_s + t_s)` and the placement `x_s = X + b_s`, `v_s = V + w x b_s` of
-//! [`crate::clump`].
+//! [`super::body`].
 //!
 //! Operation for operation the scalar code's, in its order, with nalgebra's products written out: `q v`
 //! as `(t q_w + u x t) + v` with `t = (u x v) 2` (`u` the vector part; `q^-1 v` the same with `-u`), the
@@ -13,14 +13,11 @@
 //! lanes keep no memo of branch vectors between the halves: the gather turns the offsets again, in lanes, and
 //! keeps them for the placement that follows it.
 
-use crate::clump::{Clump, Placed, SphereStateMut};
+use super::body::{Clump, LANES, Placed, SphereStateMut};
 use crate::rotation::SPLITTING;
 use dem_core::{LaneVec3, Lanes, Quat, Vec3, lane_sin_cos};
 use dem_geometry::Space;
 use nalgebra::Quaternion;
-
-/// Clumps per group.
-pub(crate) const LANES: usize = 4;
 
 type L = Lanes<LANES>;
 type V = LaneVec3<LANES>;
@@ -200,7 +197,7 @@ pub(crate) fn first_half<S: Space>(
         clump.angular_momentum = momentum.lane(l);
     }
     let w = angular_velocity(&q, &momentum, &inertia);
-    place(clumps, context, spheres, placed, (&q, None), &w)
+    place(clumps, context, spheres, placed, (&q.rotation_rows(), None), &w)
 }
 
 /// The second half of a step for a group: the loads gathered from the spheres (`loads`, indexed as the
@@ -241,7 +238,7 @@ pub(crate) fn second_half<S: Space>(
     }
     let w = angular_velocity(&q, &momentum, &V::from_fn(|l| clumps[l].principal_inertia));
     let kept = branch_vectors.get(..context.count);
-    place(clumps, context, spheres, Placed { positions: false, orientations: false }, (&q, kept), &w)
+    place(clumps, context, spheres, Placed { positions: false, orientations: false }, (&rows, kept), &w)
 }
 
 /// Spheres per clump up to which [`second_half`] keeps the branch vectors of its gather for its placement.
@@ -253,19 +250,18 @@ fn offsets_of(clumps: &[Clump; LANES], count: usize) -> [&[Vec3]; LANES] {
     std::array::from_fn(|l| &clumps[l].offsets[..count])
 }
 
-/// Places the spheres of a group rigidly on its clumps (orientations `q`, angular velocities `w`; the branch
-/// vectors `q o_s` where given, else turned here), sphere `k` of every clump at once: as [`Clump::place`] does
-/// for each clump.
+/// Places the spheres of a group rigidly on its clumps (rotation matrices `rows` of their orientations `q`,
+/// angular velocities `w`; the branch vectors `q o_s` where given, else turned here), sphere `k` of every clump
+/// at once: as [`Clump::place`] does for each clump.
 #[inline(always)]
 fn place<S: Space>(
     clumps: &[Clump; LANES],
     context: &GroupContext<'_, S>,
     spheres: SphereStateMut<'_>,
     placed: Placed,
-    (q, branch_vectors): (&LaneQuat, Option<&[V]>),
+    (rows, branch_vectors): (&[V; 3], Option<&[V]>),
     w: &V,
 ) -> bool {
-    let rows = q.rotation_rows();
     let offsets = offsets_of(clumps, context.count);
     let ((position, velocity), (angular_velocity, orientation)) = spheres;
     let centre = V::from_fn(|l| clumps[l].centre);
@@ -276,7 +272,7 @@ fn place<S: Space>(
     for k in 0..context.count {
         let b = match branch_vectors {
             Some(kept) => kept[k],
-            None => apply(&rows, &V::from_fn(|l| offsets[l][k])),
+            None => apply(rows, &V::from_fn(|l| offsets[l][k])),
         };
         let mut x = centre + b;
         let mut v = linear_velocity + w.cross(&b);
@@ -396,5 +392,5 @@ mod avx {
 }
 
 #[cfg(test)]
-#[path = "clump_lanes_tests.rs"]
+#[path = "lanes_tests.rs"]
 mod tests;
